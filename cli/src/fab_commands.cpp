@@ -302,7 +302,7 @@ int run_fabricate(const FabricateOptions& options) {
     result = problem.solve();
   }
   model::Scene supported = loaded->scene;
-  const std::vector<fab::AddedSupport> added = fab::add_supports_to_scene(supported, loaded->fab, result);
+  const std::vector<fab::AddedSupport> added = fab::add_supports_to_scene(supported, loaded->fab, result, loaded->paper.thickness_m.value);
 
   OutputSet out(options.output_dir);
   json summary = result_json(result, loaded->fab, added, support_options, loaded->paper);

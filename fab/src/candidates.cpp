@@ -98,10 +98,13 @@ std::vector<Triangle> trimmed_body(const Candidate& c) {
   if (c.kind == Candidate::Kind::Ground || c.kind == Candidate::Kind::Tab) return {};
   const Vector3d axis = (c.bottom - c.top).normalized();
   const double r = c.side_m / std::sqrt(3.0);
+  // Cut back until the end's nearest corner is 0.5 mm off the plane it meets: clear of the face
+  // it is glued to and of sheets lying on the ground (a pin gap or two, 0.1-0.2 mm), but close
+  // enough that a model face the foot would run into is still caught.
   auto trim = [&](const Vector3d& plane_normal) {
     const double along = std::abs(axis.dot(plane_normal));
     const double across = axis.cross(plane_normal).norm();
-    return 0.002 + (along > 1e-3 ? r * across / along : r * 1e3);
+    return along > 1e-3 ? (0.0005 + r * across) / along : r * 1e3;
   };
   const double top_trim = trim(c.attach_normal);
   const double bottom_trim = c.kind == Candidate::Kind::Curvature ? top_trim : trim(Vector3d::UnitZ());
@@ -262,6 +265,9 @@ std::vector<Candidate> make_candidates(const FabScene& scene, const std::vector<
           c.attach_normal = s * f.normal;
           const Vector3d dir = (c.attach_normal - Vector3d::UnitZ()).normalized();
           if (dir.z() > -0.2) continue;  // too flat to reach the ground near the model
+          // Its glue tab (1 cm, support_components.cpp) runs down the steep face from the tube's
+          // end: the face must have room for both above the ground.
+          if (height < side + 0.01) continue;
           c.side_m = side;
           c.top = p.centroid;
           c.length_m = height / -dir.z();
@@ -363,7 +369,10 @@ std::vector<Candidate> make_candidates(const FabScene& scene, const std::vector<
         c.face = first_face;
         c.top = first;
         c.bottom = last;
-        c.attach_normal = scene.faces[static_cast<std::size_t>(first_face)].normal;
+        // Oriented towards the support, as for the other kinds: the strut runs to the end strip,
+        // which may lie behind the first strip's front.
+        const Vector3d first_normal = scene.faces[static_cast<std::size_t>(first_face)].normal;
+        c.attach_normal = (last - first).dot(first_normal) >= 0.0 ? first_normal : Vector3d(-first_normal);
         c.side_m = side;
         c.length_m = (last - first).norm();
         c.triangles = visible_body(c);

@@ -84,7 +84,11 @@ bool ground_under(const model::Scene& scene, const FabScene& fab, const Vector3d
 
 }  // namespace
 
-std::vector<AddedSupport> add_supports_to_scene(model::Scene& scene, const FabScene& fab, const SupportResult& result) {
+std::vector<AddedSupport> add_supports_to_scene(model::Scene& scene, const FabScene& fab, const SupportResult& result,
+                                                double paper_thickness_m) {
+  if (!(paper_thickness_m >= 0.0) || !std::isfinite(paper_thickness_m)) {
+    throw InputError("paper thickness", "must be a non-negative length, not " + std::to_string(paper_thickness_m));
+  }
   std::vector<AddedSupport> added;
   const double s = fab.physical_scale;
   int number = 0;
@@ -144,19 +148,26 @@ std::vector<AddedSupport> add_supports_to_scene(model::Scene& scene, const FabSc
       Vector3d u = top_plane.cross(Vector3d::UnitZ());
       if (u.norm() < 1e-6) u = d.cross(Vector3d::UnitX()).norm() > 1e-6 ? Vector3d(d.cross(Vector3d::UnitX())) : Vector3d::UnitY();
       u = (u - u.dot(d) * d).normalized();
+      // The tube lies on panel 0's front (n); its tabs turn out of panel 0's back, so panel 0 is
+      // the one facing away from the glued face: then the foot tab points away from the model.
+      if (u.cross(d).dot(top_plane) > 1e-9) u = -u;
       const Vector3d n = u.cross(d);
       Eigen::Matrix3d R;
       R << u, d, n;  // component x, y, z -> world u, d, n
       // The tube's three edges around its axis (the section's centroid): A at material u = 0 and
       // 3 side, B at side, C at 2 side; their axial positions where they meet the end planes.
       const Vector3d top = c.top / s, bottom = c.bottom / s;
+      // The tabs lie a paper thickness off the surfaces they are glued to (as pins keep glued
+      // sheets apart), on the support's side.
+      const double gap = paper_thickness_m / s;
+      const Vector3d bottom_side = (top - bottom).dot(bottom_plane) >= 0.0 ? bottom_plane : Vector3d(-bottom_plane);
       const double h = side * std::sqrt(3.0) / 6.0;
       const std::array<Vector3d, 3> offset{Vector3d(-0.5 * side * u - h * n), Vector3d(0.5 * side * u - h * n),
                                            Vector3d(2.0 * h * n)};
       std::array<double, 3> t_top{}, t_bottom{};
       for (std::size_t k = 0; k < 3; ++k) {
-        t_top[k] = -offset[k].dot(top_plane) / d.dot(top_plane);
-        t_bottom[k] = (bottom - top - offset[k]).dot(bottom_plane) / d.dot(bottom_plane);
+        t_top[k] = (gap - offset[k].dot(top_plane)) / d.dot(top_plane);
+        t_bottom[k] = (bottom + gap * bottom_side - top - offset[k]).dot(bottom_plane) / d.dot(bottom_plane);
       }
       const std::array<std::size_t, 4> edge_of_u{0, 1, 2, 0};
       auto corner_top = [&](int k) { return Vector2d(k * side, t_top[edge_of_u[static_cast<std::size_t>(k)]]); };
@@ -180,8 +191,22 @@ std::vector<AddedSupport> add_supports_to_scene(model::Scene& scene, const FabSc
       const Vector2d top_out = Vector2d(top_edge.y(), -top_edge.x()).normalized();
       const Vector2d bottom_out = Vector2d(-bottom_edge.y(), bottom_edge.x()).normalized();
       const Vector2d top_mid = 0.5 * (corner_top(0) + corner_top(1)), bottom_mid = 0.5 * (corner_bottom(0) + corner_bottom(1));
-      const Vector2d top_tab_centre = top_mid + 0.5 * tab * top_out, bottom_tab_centre = bottom_mid + 0.5 * tab * bottom_out;
-      log.push_back(extend_at(top_mid.x(), top_mid.y(), corner_top(0) + tab * top_out, corner_top(1) + tab * top_out));
+      const Vector3d top_start = top_out.x() * u + top_out.y() * d, bottom_start = bottom_out.x() * u + bottom_out.y() * d;
+      const double top_turn = flap_angle(top_start, n, top_plane);
+      // The top tab lies on the face; on a steep face low down it may point at the ground, so it
+      // is shortened to end 0.5 mm above it (not below 3 mm: then it is as it is).
+      double top_tab = tab;
+      {
+        const Vector3d along = std::cos(top_turn) * top_start + std::sin(top_turn) * n;
+        const double ground = fab.ground_height_m / s;
+        const double lowest = std::min((top + offset[0] + t_top[0] * d).z(), (top + offset[1] + t_top[1] * d).z());
+        if (along.z() < -1e-9) {
+          const double room = (lowest - ground - gap - 0.0005 / s) / -along.z();
+          top_tab = std::clamp(room, std::min(tab, 0.003 / s), tab);
+        }
+      }
+      const Vector2d top_tab_centre = top_mid + 0.5 * top_tab * top_out, bottom_tab_centre = bottom_mid + 0.5 * tab * bottom_out;
+      log.push_back(extend_at(top_mid.x(), top_mid.y(), corner_top(0) + top_tab * top_out, corner_top(1) + top_tab * top_out));
       log.push_back(extend_at(bottom_mid.x(), bottom_mid.y(), corner_bottom(0) + tab * bottom_out,
                               corner_bottom(1) + tab * bottom_out));
       // Two valley folds of 120° close the three panels into an equilateral tube.
@@ -192,8 +217,7 @@ std::vector<AddedSupport> add_supports_to_scene(model::Scene& scene, const FabSc
       }
       // The tabs turn onto the end planes (the world images of their outward directions: panel
       // 0 lies along u and d, its front facing n).
-      const Vector3d top_start = top_out.x() * u + top_out.y() * d, bottom_start = bottom_out.x() * u + bottom_out.y() * d;
-      log.push_back(fold_at(top_mid.x(), top_mid.y(), flap_angle(top_start, n, top_plane), top_tab_centre.x(), top_tab_centre.y()));
+      log.push_back(fold_at(top_mid.x(), top_mid.y(), top_turn, top_tab_centre.x(), top_tab_centre.y()));
       log.push_back(fold_at(bottom_mid.x(), bottom_mid.y(), flap_angle(bottom_start, n, bottom_plane), bottom_tab_centre.x(),
                             bottom_tab_centre.y()));
       // Material (0.5 side, 0) and the section's centroid at t = 0 lie on the axis through `top`.
@@ -225,13 +249,13 @@ std::vector<AddedSupport> add_supports_to_scene(model::Scene& scene, const FabSc
       model::Pin top_pin;
       top_pin.a = {out.component, model::FaceSelector::containing_material(top_tab_centre.x(), top_tab_centre.y()), top_tab_centre};
       top_pin.b = {owner, model::FaceSelector::by_id(face.face), material_at(scene, fab, c.face, s * tab_world(top_tab_centre))};
-      top_pin.gap_m = 0.0;
+      top_pin.gap_m = gap;
       set_sides(top_pin, tab_normal(top_tab_centre), face.normal, scene.anchor_point(top_pin.b));
       scene.pin(top_pin, false);
       model::Pin bottom_pin;
       bottom_pin.a = {out.component, model::FaceSelector::containing_material(bottom_tab_centre.x(), bottom_tab_centre.y()),
                       bottom_tab_centre};
-      bottom_pin.gap_m = 0.0;
+      bottom_pin.gap_m = gap;
       const Vector3d foot = s * tab_world(bottom_tab_centre);
       int under = -1;
       if (c.kind == Candidate::Kind::Curvature) {

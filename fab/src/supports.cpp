@@ -94,6 +94,9 @@ void SupportOptions::validate() const {
   if (!(sample_spacing_factor > 0.0 && sample_spacing_factor <= 2.0)) {
     bad("sample spacing factor", "must be in (0, 2], not " + num(sample_spacing_factor));
   }
+  if (!(fold_support_min_deg > 0.0 && fold_support_min_deg <= 180.0)) {
+    bad("fold support angle", "must be in (0, 180] degrees, not " + num(fold_support_min_deg));
+  }
   if (!(load_safety_factor >= 1.0)) bad("load safety factor", "must be at least 1, not " + num(load_safety_factor));
   if (max_supports_per_model < 0) bad("max supports", "must be non-negative, not " + std::to_string(max_supports_per_model));
   ground.validate();
@@ -253,6 +256,9 @@ struct SupportProblem::Impl {
   std::vector<Candidate> candidates;
   std::size_t discarded = 0;
   std::vector<std::vector<Sample>> samples;   // per model
+  /// Per model and sample: Eq. 6 for the nearest fold line (1 without fold supports), the value
+  /// each sample starts from before any support is added.
+  std::vector<std::vector<double>> baseline;
   std::vector<Reach> reach;                   // per candidate
   std::vector<ViewCamera> views;              // the selected key views
   VisibilityOptions visibility_options;
@@ -268,6 +274,40 @@ struct SupportProblem::Impl {
     // (Greenhill, sim/column.hpp), so that bounds it.
     const double linear = sim::linear_max_unsupported_length_m(options.d_m_m, sheet, tilt_rad);
     return std::min(linear, sim::self_weight_buckling_length_m(sheet));
+  }
+
+  // §5.3: "if a large face is supported at its edges, bending may occur in the middle". A fold
+  // whose faces meet at a real angle is a stiff line the sheet hangs from as a cantilever from
+  // its clamp (Eq. 4's setting), so with fold supports each sample starts at Eq. 6 for its
+  // distance to the nearest such fold of its model instead of at 1.
+  void make_baseline() {
+    baseline.assign(scene.models.size(), {});
+    std::vector<std::vector<std::pair<Vector3d, Vector3d>>> folds(scene.models.size());
+    if (options.fold_supports) {
+      const double min_rad = options.fold_support_min_deg * std::numbers::pi / 180.0;
+      for (std::size_t ci = 0; ci < scene.scene->components().size(); ++ci) {
+        const int m = scene.component_model[ci];
+        if (m < 0) continue;
+        const model::Component& comp = scene.scene->components()[ci].component;
+        for (model::EdgeId e : comp.live_edges()) {
+          const model::Edge& edge = comp.edge(e);
+          if (!edge.is_interior() || std::abs(edge.fold_angle_rad) < min_rad) continue;
+          folds[static_cast<std::size_t>(m)].emplace_back(scene.physical_scale * comp.position(edge.vertices[0]),
+                                                          scene.physical_scale * comp.position(edge.vertices[1]));
+        }
+      }
+    }
+    for (std::size_t m = 0; m < scene.models.size(); ++m) {
+      for (const Sample& s : samples[m]) {
+        double nearest = INFINITY;
+        for (const auto& [a, b] : folds[m]) {
+          const Vector3d ab = b - a;
+          const double t = std::clamp((s.position - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+          nearest = std::min(nearest, (a + t * ab - s.position).norm());
+        }
+        baseline[m].push_back(std::isfinite(nearest) ? d_d(nearest, s.l_m) : 1.0);
+      }
+    }
   }
 
   void make_samples() {
@@ -463,6 +503,7 @@ SupportProblem::SupportProblem(const FabScene& scene, const sim::PaperType& pape
   d.candidates = detail::make_candidates(scene, pieces, options, &d.discarded);
   progress.update(1);
   d.make_samples();
+  d.make_baseline();
   for (const FabModel& m : scene.models) d.model_centroid_xy.push_back(d.centroid_xy(m));
   d.make_reach();
   progress.update(2);
@@ -504,6 +545,10 @@ std::vector<Vector3d> SupportProblem::sample_points(int model) const {
   return out;
 }
 
+std::vector<double> SupportProblem::sample_baseline(int model) const {
+  return impl_->baseline.at(static_cast<std::size_t>(model));
+}
+
 std::vector<double> SupportProblem::sample_reach_m(int model) const {
   std::vector<double> out;
   for (const Sample& s : impl_->samples.at(static_cast<std::size_t>(model))) out.push_back(s.l_m);
@@ -526,7 +571,7 @@ double SupportProblem::visibility(int model, const std::vector<int>& supports) c
 
 double SupportProblem::deformation(int model, const std::vector<int>& supports) const {
   const auto& ss = impl_->samples.at(static_cast<std::size_t>(model));
-  std::vector<double> best(ss.size(), 1.0);
+  std::vector<double> best = impl_->baseline.at(static_cast<std::size_t>(model));
   for (int id : supports) {
     const Reach& r = impl_->reach.at(static_cast<std::size_t>(id));
     for (std::size_t k = 0; k < r.sample.size(); ++k) best[r.sample[k]] = std::min(best[r.sample[k]], r.d_d[k]);
@@ -555,6 +600,7 @@ SupportResult SupportProblem::solve(const SupportOptions& options) const {
         a.views != b.views || a.resolution_px != b.resolution_px || a.geodesic_distance != b.geodesic_distance ||
         a.steep_deg != b.steep_deg || a.curvature_supports != b.curvature_supports ||
         a.sample_spacing_factor != b.sample_spacing_factor || a.tab_max_height_m != b.tab_max_height_m ||
+        a.fold_supports != b.fold_supports || a.fold_support_min_deg != b.fold_support_min_deg ||
         a.tab_max_mass_kg != b.tab_max_mass_kg) {
       throw InputError("solve", "these settings change the candidate pool; build a new SupportProblem for them");
     }
@@ -581,7 +627,7 @@ SupportResult SupportProblem::solve(const SupportOptions& options) const {
   for (int m = 0; m < model_count; ++m) {
     ModelSupports out;
     const auto& ss = d.samples[static_cast<std::size_t>(m)];
-    std::vector<double> best(ss.size(), 1.0);
+    std::vector<double> best = d.baseline[static_cast<std::size_t>(m)];
     std::vector<int> contacts;  // ground pieces and chosen supports
     for (const Candidate& c : d.candidates) {
       if (c.model == m && c.kind == Candidate::Kind::Ground) contacts.push_back(c.id);
@@ -601,6 +647,14 @@ SupportResult SupportProblem::solve(const SupportOptions& options) const {
       double gain = 0.0;
       for (std::size_t k = 0; k < r.sample.size(); ++k) gain += std::max(0.0, best[r.sample[k]] - r.d_d[k]);
       return ss.empty() ? now : now - gain / static_cast<double>(ss.size());
+    };
+    // Whether a candidate brings some sample that is still farther than l_m within it.
+    auto reaches_unsupported = [&](int id) {
+      const Reach& r = d.reach[static_cast<std::size_t>(id)];
+      for (std::size_t k = 0; k < r.sample.size(); ++k) {
+        if (best[r.sample[k]] > 0.0 && r.d_d[k] <= 0.0) return true;
+      }
+      return false;
     };
     auto overload = [&](const std::vector<int>& supports) {
       double worst = 0.0;
@@ -640,24 +694,38 @@ SupportResult SupportProblem::solve(const SupportOptions& options) const {
       // only candidates that bring S down are considered (the paper counts instability as part
       // of D without a formula; this keeps Eqs. 5-9 as written and still drives S to S_min); once
       // S <= S_min only those that keep it so (a met condition is never given up); while a
-      // support is overloaded only candidates that relieve it.
+      // support is overloaded only candidates that relieve it; while parts of the sheet are
+      // unsupported only candidates that bring some of them within l_m (Eq. 6 also rewards
+      // bringing supported points closer still, which alone need not ever terminate).
       const double z_now = kI * I + kD * D;
-      int chosen = -1;
-      double chosen_dz = -INFINITY;
+      // Best by ΔZ among candidates that keep S <= S_min (strict), and among all that make
+      // progress (relaxed): when no candidate can help without unsettling S, one that does is
+      // taken, and S is brought back by the following steps.
+      int chosen = -1, relaxed = -1;
+      double chosen_dz = -INFINITY, relaxed_dz = -INFINITY;
       for (const Candidate& c : d.candidates) {
         if (c.model != m || !available[static_cast<std::size_t>(c.id)]) continue;
         std::vector<int> with = contacts;
         with.push_back(c.id);
         const double s_with = d.stability(m, with, options.base);
         if (!out.stable_s && !(s_with < S - 1e-12)) continue;
-        if (out.stable_s && !(s_with <= options.s_min_m)) continue;
         if (out.stable_s && !out.none_overloaded && !(overload(with) < worst)) continue;
+        if (out.stable_s && out.none_overloaded && !out.all_supported && !reaches_unsupported(c.id)) continue;
+        const bool keeps_s = !out.stable_s || s_with <= options.s_min_m;
         const double i_new = engine ? engine->visibility_with(m, coverage[static_cast<std::size_t>(c.id)]) : 0.0;
         const double dz = z_now - (kI * i_new + kD * deformation_with(c.id, D));
-        if (dz > chosen_dz) {
+        if (keeps_s && dz > chosen_dz) {
           chosen_dz = dz;
           chosen = c.id;
         }
+        if (dz > relaxed_dz) {
+          relaxed_dz = dz;
+          relaxed = c.id;
+        }
+      }
+      if (chosen < 0) {
+        chosen = relaxed;
+        chosen_dz = relaxed_dz;
       }
       if (chosen < 0) {
         out.status = ModelSupports::Status::PoolExhausted;
@@ -700,7 +768,12 @@ SupportResult SupportProblem::solve(const SupportOptions& options) const {
     // The reasons, in words, for anything short of stable.
     std::vector<std::string> failed;
     if (!out.stable_s) failed.push_back("S = " + std::to_string(out.stability_m) + " m exceeds S_min");
-    if (!out.all_supported) failed.push_back("parts of the sheet are farther than l_m from every support");
+    if (!out.all_supported) {
+      std::size_t loose = 0;
+      for (double b : best) loose += b > 0.0;
+      failed.push_back(std::to_string(loose) + " of " + std::to_string(best.size()) +
+                       " sample points are farther than l_m from every support and fold (unsupported_points)");
+    }
     if (!out.none_overloaded) failed.push_back("a support carries more than its buckling load allows");
     if (out.status != ModelSupports::Status::Stable && out.reason.empty()) {
       std::string joined;

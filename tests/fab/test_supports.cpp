@@ -58,6 +58,13 @@ double eq4_length_m(const sim::PaperType& paper, double d_m) {
   return std::pow(2.0 * E * h * h * d_m / (3.0 * rho * 9.80665), 0.25);
 }
 
+// The shelf's two folds (generate_test_scenes.py): flap-wall along y = 0.02, z = 0 and
+// wall-shelf along y = 0.02, z = 0.10, both for x in [0, 0.2].
+double shelf_fold_distance(const Vector3d& p) {
+  const double x = std::clamp(p.x(), 0.0, 0.2);
+  return std::min((p - Vector3d(x, 0.02, 0.0)).norm(), (p - Vector3d(x, 0.02, 0.10)).norm());
+}
+
 // Shoelace centroid of a polygon.
 Vector2d centroid(const std::vector<Vector2d>& p) {
   double a2 = 0.0;
@@ -160,9 +167,12 @@ TEST(Deformation, MaximumLengthIsEq4AtTheAllowedSag) {
               1e-12);
 }
 
-TEST(Deformation, EqualsEqs5And6OverTheSamples) {
+TEST(Deformation, EqualsEqs5And6OverTheSamplesWithTheFoldsAsLineSupports) {
   const auto s = load("shelf.json");
   const fab::SupportProblem problem(s->fab, s->paper, SupportOptions{});
+  SupportOptions literal;
+  literal.fold_supports = false;
+  const fab::SupportProblem supports_only(s->fab, s->paper, literal);
   const std::vector<Vector3d> points = problem.sample_points(0);
   const std::vector<double> reach = problem.sample_reach_m(0);
   ASSERT_GT(points.size(), 20u);
@@ -179,23 +189,31 @@ TEST(Deformation, EqualsEqs5And6OverTheSamples) {
     if (c.kind == Candidate::Kind::Vertical && std::abs(c.top.y() + 0.08) < 1e-6 && c.side_m == 0.008) supports.push_back(c.id);
   }
   ASSERT_GT(supports.size(), 3u);
-  double sum = 0.0;
+  auto d_d = [](double l, double l_m) { return l <= 2 * l_m ? l / l_m - 1.0 : 1.0; };
+  double sum = 0.0, sum_literal = 0.0, sum_folds = 0.0;
+  const std::vector<double> baseline = problem.sample_baseline(0);
   for (std::size_t k = 0; k < points.size(); ++k) {
     double best = 1.0;
-    for (int id : supports) {
-      const double l = (points[k] - problem.candidates()[static_cast<std::size_t>(id)].top).norm();
-      best = std::min(best, l <= 2 * reach[k] ? l / reach[k] - 1.0 : 1.0);
-    }
-    sum += best;
+    for (int id : supports) best = std::min(best, d_d((points[k] - problem.candidates()[static_cast<std::size_t>(id)].top).norm(), reach[k]));
+    const double fold = d_d(shelf_fold_distance(points[k]), reach[k]);
+    EXPECT_NEAR(baseline[k], fold, 1e-12) << "sample " << k;
+    sum_literal += best;
+    sum += std::min(best, fold);
+    sum_folds += fold;
   }
-  EXPECT_NEAR(problem.deformation(0, supports), sum / static_cast<double>(points.size()), 1e-12);
-  // No support at all: every sample counts 1 (Eq. 6's second branch).
-  EXPECT_DOUBLE_EQ(problem.deformation(0, {}), 1.0);
+  const double n = static_cast<double>(points.size());
+  EXPECT_NEAR(problem.deformation(0, supports), sum / n, 1e-12);
+  EXPECT_NEAR(supports_only.deformation(0, supports), sum_literal / n, 1e-12);
+  // No support at all: the folds alone, or (Eq. 5 over supports only) 1 for every sample.
+  EXPECT_NEAR(problem.deformation(0, {}), sum_folds / n, 1e-12);
+  EXPECT_DOUBLE_EQ(supports_only.deformation(0, {}), 1.0);
+  EXPECT_LT(problem.deformation(0, {}), 0.0);  // most of this shelf lies within l_m of a fold
 }
 
 TEST(Deformation, DistanceAlongTheSurfaceIsNeverShorter) {
   const auto s = load("shelf.json");
   SupportOptions straight, along;
+  straight.fold_supports = along.fold_supports = false;  // the supports alone, as in Eq. 5
   along.geodesic_distance = true;
   const fab::SupportProblem a(s->fab, s->paper, straight), b(s->fab, s->paper, along);
   // A support under the shelf's tip reaches the wall's samples through the air in a straight
@@ -255,13 +273,13 @@ TEST(Search, ShelfEndsStableWithEveryTerminationConditionMet) {
   EXPECT_GT(m.margin_m, 0.0);
   EXPECT_EQ(m.unsupported_fraction, 0.0);
   ASSERT_FALSE(m.chosen.empty());
-  // Every sample is within l_m of a contact, checked here from the points themselves.
+  // Every sample is within l_m of a contact or a fold, checked here from the points themselves.
   const std::vector<Vector3d> points = problem.sample_points(0);
   const std::vector<double> reach = problem.sample_reach_m(0);
   std::vector<int> contacts = ground_contacts(problem, 0);
   contacts.insert(contacts.end(), m.chosen.begin(), m.chosen.end());
   for (std::size_t k = 0; k < points.size(); ++k) {
-    double nearest = INFINITY;
+    double nearest = shelf_fold_distance(points[k]);
     for (int id : contacts) {
       const Candidate& c = r.candidates[static_cast<std::size_t>(id)];
       nearest = std::min(nearest, (points[k] - c.top).norm());
@@ -395,7 +413,9 @@ TEST(SupportComponents, PrismsArePinnedToTheModelAndStandOnTheGround) {
       ASSERT_EQ(p.b.component, "shelf");
       ++top_pins;
       const Vector3d at = scene.anchor_point(p.b);
-      EXPECT_LT((scene.anchor_point(p.a) - at).norm(), 1e-9) << a.component;
+      // A paper thickness apart, on the support's side.
+      EXPECT_NEAR(p.gap_m, 1e-4, 1e-15);
+      EXPECT_LT((scene.anchor_point(p.a) - (at + 1e-4 * cand.attach_normal)).norm(), 1e-9) << a.component;
       EXPECT_NEAR((at - cand.top).dot(cand.attach_normal), 0.0, 1e-9) << a.component;
       EXPECT_LT((at - cand.top).norm(), cand.side_m + std::max(cand.side_m, 0.01)) << a.component;
       EXPECT_NEAR(std::abs(scene.anchor_normal(p.a).dot(cand.attach_normal)), 1.0, 1e-9) << a.component;
@@ -409,13 +429,13 @@ TEST(SupportComponents, PrismsArePinnedToTheModelAndStandOnTheGround) {
       z_min = std::min(z_min, p.z());
       EXPECT_GE((p - cand.top).dot(cand.attach_normal), -1e-9) << a.component;  // the side it is glued to
     }
-    EXPECT_NEAR(z_min, 0.0, 1e-9) << a.component;
+    EXPECT_NEAR(z_min, 1e-4, 1e-9) << a.component;
     if (cand.kind == Candidate::Kind::Vertical) {
-      // Three panels of the prism's side by its length, plus the two square tabs.
+      // Three panels of the prism's side by its length less the two tab gaps, plus two tabs.
       double area = 0.0;
       for (model::FaceId f : c.live_faces()) area += c.face_area(f);
       const double tab = std::max(cand.side_m, 0.01);
-      EXPECT_NEAR(area, 3 * cand.side_m * cand.length_m + 2 * cand.side_m * tab, 1e-9) << a.component;
+      EXPECT_NEAR(area, 3 * cand.side_m * (cand.length_m - 2e-4) + 2 * cand.side_m * tab, 1e-12) << a.component;
     }
   }
   EXPECT_GT(prisms, 0u);
@@ -514,5 +534,44 @@ TEST(BadInput, SceneSettingsAreCheckedWhereTheyAreWritten) {
   // Written back as read.
   EXPECT_EQ(model::parse_scene(model::serialize_scene(ok), "again").settings.supports, ok.settings.supports);
 }
+
+}  // namespace
+
+namespace {
+
+class OnTheExampleScenes : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(OnTheExampleScenes, NoSupportCrossesTheFaceItIsGluedToOrTheGround) {
+  auto s = std::make_unique<Loaded>();
+  s->scene = model::load_scene(std::string(PAPERCRAFT_SOURCE_DIR) + "/data/scenes/" + GetParam() + ".json");
+  s->paper = sim::resolve_paper_type(s->scene.settings.paper_type);
+  s->fab = fab::build_fab_scene(s->scene, s->paper.grammage_kg_m2.value);
+  const fab::SupportProblem problem(s->fab, s->paper, SupportOptions{});
+  const fab::SupportResult r = problem.solve();
+  model::Scene scene = s->scene;
+  const std::vector<fab::AddedSupport> added = fab::add_supports_to_scene(scene, s->fab, r);
+  std::size_t kinds[5] = {0, 0, 0, 0, 0};
+  for (const fab::AddedSupport& a : added) {
+    const Candidate& cand = r.candidates[static_cast<std::size_t>(a.candidate)];
+    ++kinds[static_cast<int>(cand.kind)];
+    if (a.component.empty()) continue;
+    const model::Component& c = scene.component(a.component).component;
+    const double scale = s->fab.physical_scale;
+    for (model::VertexId v : c.live_vertices()) {
+      const Vector3d p = scale * c.position(v);
+      // Above its foot (which may rest on the model's own flap), the support stays on its side
+      // of the face it is glued to, a paper thickness off it.
+      if (p.z() > 1e-3) {
+        EXPECT_GE((p - cand.top).dot(cand.attach_normal), 1e-4 - 1e-9) << a.component << " " << fab::to_string(cand.kind);
+      }
+      if (cand.kind != Candidate::Kind::Curvature) {
+        EXPECT_GE(p.z(), 1e-4 - 1e-9) << a.component << " " << fab::to_string(cand.kind);
+      }
+    }
+  }
+  EXPECT_GT(kinds[static_cast<int>(Candidate::Kind::Angled)] + kinds[static_cast<int>(Candidate::Kind::Vertical)], 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(SupportComponents, OnTheExampleScenes, ::testing::Values("stage_set", "jungle", "media_centre"));
 
 }  // namespace

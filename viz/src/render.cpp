@@ -125,8 +125,9 @@ void add_edges(vtkRenderer* renderer, const Scene& scene, EdgeKind kind, double 
   vtkNew<vtkPolyDataMapper> mapper;
   mapper->SetInputData(lines);
   mapper->ScalarVisibilityOff();
-  // Lines drawn over the faces they lie on.
-  mapper->SetRelativeCoincidentTopologyLineOffsetParameters(-2.0, -4.0);
+  // Lines drawn over the faces they lie on, by a small depth offset: a larger one shows the
+  // outlines of tabs glued a paper thickness behind a sheet through it.
+  mapper->SetRelativeCoincidentTopologyLineOffsetParameters(0.0, -1.0);
   vtkNew<vtkActor> actor;
   actor->SetMapper(mapper);
   actor->GetProperty()->SetColor(gray, gray, gray);

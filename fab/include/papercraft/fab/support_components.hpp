@@ -22,9 +22,10 @@ struct AddedSupport {
 };
 
 /// Adds every chosen support of `result` to `scene` (the scene the FabScene was built from), in
-/// model units; returns what was added. Support components are white (§5.4: "white pixels are
+/// model units; returns what was added. The tabs lie `paper_thickness_m` (physical) off the faces
+/// they are glued to, as the pins' gap says. Support components are white (§5.4: "white pixels are
 /// supports").
-std::vector<AddedSupport> add_supports_to_scene(model::Scene& scene, const FabScene& fab,
-                                                const SupportResult& result);
+std::vector<AddedSupport> add_supports_to_scene(model::Scene& scene, const FabScene& fab, const SupportResult& result,
+                                                double paper_thickness_m = 1e-4);
 
 }  // namespace papercraft::fab

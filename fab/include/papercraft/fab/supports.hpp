@@ -45,6 +45,12 @@ struct SupportOptions {
   double min_support_length_m = 0.005;  ///< lower faces count as resting on the ground
   bool curvature_supports = true;       ///< one per bend (§5.1)
   bool geodesic_distance = false;       ///< D along the surface instead of the straight line
+  /// Folds count as line supports in D (§5.3 "if a large face is supported at its edges, bending
+  /// may occur in the middle"): each sample starts at Eq. 6 for its distance to the nearest fold
+  /// of at least fold_support_min_deg, not at 1. Off: Eq. 5 over the supports alone, so even a
+  /// box's top needs prisms within l_m of every point.
+  bool fold_supports = true;
+  double fold_support_min_deg = 30.0;   ///< ours: a shallower fold (a bend's strips) is not stiff
   double sample_spacing_factor = 1.0 / 3.0;  ///< sample points every factor × l_m (§5.3)
   double load_safety_factor = 2.0;      ///< a support is overloaded above critical / this
   int max_supports_per_model = 60;
@@ -68,7 +74,7 @@ struct Candidate {
   int face = 0;                    ///< FabScene face it attaches to
   Eigen::Vector3d top = Eigen::Vector3d::Zero();     ///< attachment point: c(m ∩ x)
   Eigen::Vector3d bottom = Eigen::Vector3d::Zero();  ///< foot on the ground (second end for Curvature)
-  Eigen::Vector3d attach_normal = Eigen::Vector3d::UnitZ();  ///< the face side it is glued to
+  Eigen::Vector3d attach_normal = Eigen::Vector3d::UnitZ();  ///< normal of the glued face, pointing towards the support
   double side_m = 0.0;             ///< prism outer side (tab: its width)
   double length_m = 0.0;
   double footprint_area_m2 = 0.0;
@@ -148,6 +154,9 @@ class SupportProblem {
   /// The §5.3 sample points of a model (physical metres) and each one's l_m(v).
   std::vector<Eigen::Vector3d> sample_points(int model) const;
   std::vector<double> sample_reach_m(int model) const;
+  /// Each sample's Eq. 6 value before any support: for the nearest fold line with fold supports,
+  /// 1 otherwise.
+  std::vector<double> sample_baseline(int model) const;
   /// Eq. 7 for model m with the given supports of it, from the key views of this problem.
   double visibility(int model, const std::vector<int>& supports) const;
   /// The key views this problem uses (after SupportOptions::views).
