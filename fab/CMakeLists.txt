@@ -4,6 +4,8 @@ set(PAPERCRAFT_FAB_SOURCES src/fab_scene.cpp src/candidates.cpp src/supports.cpp
 set(PAPERCRAFT_FAB_PRIVATE_DEPS CGAL::CGAL)
 # The Embree visibility engine (fab/src/visibility.cpp) adds itself here.
 include(${CMAKE_CURRENT_SOURCE_DIR}/visibility.cmake OPTIONAL)
+# The sheet renderer (fab/src/sheet_output.cpp) adds itself here.
+include(${CMAKE_CURRENT_SOURCE_DIR}/sheets.cmake OPTIONAL)
 papercraft_add_module(fab
   SOURCES ${PAPERCRAFT_FAB_SOURCES}
   PUBLIC_DEPS papercraft::model papercraft::sim papercraft::common
