@@ -1,0 +1,131 @@
+#!/usr/bin/env bash
+# Benchmark against Blender's "Export Paper Model" add-on (issue 6, "What must show it"): runs the
+# add-on headless on real meshes from Debian packages (REFERENCES.md: libcgal-demo's samples) at
+# the same printed size, paper and margin as `papercraft unfold`, and writes
+# bench/blender/results/paper_model_<UTC date>.csv. See bench/blender/README.md.
+#
+#   bench/blender/run.sh [--paper letter] [--margin-mm 10] [--tab-mm 5] [--papercraft PATH] [MESH SIZE_MM ...]
+#
+# Needs `blender` (apt-get install blender; NOT part of scripts/install-deps: it is large) and
+# libcgal-demo. If a `papercraft` binary with the `unfold` subcommand is found (--papercraft PATH,
+# $PAPERCRAFT, or build*/cli/papercraft), our side runs on the same meshes and its figures are
+# read from its layout.json into the same rows.
+set -euo pipefail
+
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+repo="$(cd "$here/../.." && pwd)"
+paper=letter
+margin=10
+tab=5
+papercraft="${PAPERCRAFT:-}"
+meshes=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --paper) paper="$2"; shift 2 ;;
+    --margin-mm) margin="$2"; shift 2 ;;
+    --tab-mm) tab="$2"; shift 2 ;;
+    --papercraft) papercraft="$2"; shift 2 ;;
+    -h|--help) sed -n 2,12p "$0"; exit 0 ;;
+    *) meshes+=("$1"); shift ;;
+  esac
+done
+
+command -v blender >/dev/null || { echo "run.sh: no blender on PATH (apt-get install blender)" >&2; exit 1; }
+data=/usr/share/doc/libcgal-dev/data.tar.gz
+work="$(mktemp -d /tmp/paper-model-bench.XXXXXX)"
+trap 'rm -rf "$work"' EXIT
+
+if [ ${#meshes[@]} -eq 0 ]; then
+  [ -f "$data" ] || { echo "run.sh: $data is missing (apt-get install libcgal-demo)" >&2; exit 1; }
+  # name, printed size of the largest bounding-box side in mm: polyhedra, a sphere, an open
+  # cylinder and organic meshes of 1-6k triangles.
+  set -- cube_quad 80 icosahedron 120 sphere 150 cactus 150 cylinder 150 mushroom 150 elephant 150
+  names=()
+  while [ $# -gt 0 ]; do names+=("data/meshes/$1.off"); meshes+=("$work/data/meshes/$1.off" "$2"); shift 2; done
+  tar -xzf "$data" -C "$work" "${names[@]}"
+fi
+
+if [ -z "$papercraft" ]; then
+  for candidate in "$repo"/build*/cli/papercraft; do
+    [ -x "$candidate" ] && { papercraft="$candidate"; break; }
+  done
+fi
+if [ -n "$papercraft" ] && ! "$papercraft" unfold --help >/dev/null 2>&1; then
+  echo "run.sh: $papercraft has no 'unfold' subcommand yet; measuring the add-on only" >&2
+  papercraft=""
+fi
+
+version="$(blender --version 2>/dev/null | head -1)"
+stamp="$(date -u +%Y-%m-%dT%H:%M:%SZ)"
+mkdir -p "$here/results"
+csv="$here/results/paper_model_$(date -u +%Y-%m-%d).csv"
+rows="$work/rows.jsonl"
+: > "$rows"
+
+i=0
+while [ $i -lt ${#meshes[@]} ]; do
+  mesh="${meshes[$i]}"; size="${meshes[$((i + 1))]}"; i=$((i + 2))
+  name="$(basename "${mesh%.*}")"
+  ours=()
+  if [ -n "$papercraft" ]; then
+    # Our --scale is printed size over model size with mesh units read as metres: the add-on
+    # script's mm_per_unit / 1000. The script computes mm_per_unit from the bounding box; do
+    # the same here with a first, quick pass over the file.
+    mm_per_unit="$(/usr/bin/python3 - "$mesh" "$size" <<'EOF'
+import sys
+lines = [l.split("#", 1)[0].split() for l in open(sys.argv[1], errors="replace")]
+lines = [l for l in lines if l]
+if sys.argv[1].lower().endswith(".obj"):
+    v = [[float(t) for t in l[1:4]] for l in lines if l[0] == "v"]
+else:
+    counts, body = (lines[0][1:], lines[1:]) if len(lines[0]) > 1 else (lines[1], lines[2:])
+    v = [[float(t) for t in l[:3]] for l in body[:int(counts[0])]]
+extent = max(max(p[k] for p in v) - min(p[k] for p in v) for k in range(3))
+print(repr(float(sys.argv[2]) / extent))
+EOF
+)"
+    scale="$(/usr/bin/python3 -c "print(repr($mm_per_unit / 1000.0))")"
+    start=$(date +%s.%N)
+    if "$papercraft" unfold "$mesh" -o "$work/ours-$name" --scale "$scale" --paper "$paper" \
+         --margin-mm "$margin" -q > "$work/ours-$name.log" 2>&1; then
+      end=$(date +%s.%N)
+      ours=(--ours "$work/ours-$name" --ours-time-s "$(/usr/bin/python3 -c "print(round($end - $start, 4))")")
+    else
+      echo "run.sh: papercraft unfold failed on $name: $(tail -1 "$work/ours-$name.log")" >&2
+    fi
+  fi
+  echo "run.sh: $name (${size} mm) ..." >&2
+  blender -b --factory-startup --python "$here/export_paper_model.py" -- "$mesh" --size-mm "$size" \
+      --paper "$paper" --margin-mm "$margin" --tab-mm "$tab" --out "$work/addon-$name" "${ours[@]}" \
+      > "$work/blender-$name.log" 2>&1 || true
+  if ! grep -h '^PAPER_MODEL_RESULT ' "$work/blender-$name.log" | sed 's/^PAPER_MODEL_RESULT //' >> "$rows"; then
+    echo "run.sh: no result for $name; blender said:" >&2
+    tail -5 "$work/blender-$name.log" >&2
+  fi
+done
+
+/usr/bin/python3 - "$rows" "$csv" "$stamp" "$version" "$(nproc)" <<'EOF'
+import csv, json, sys
+rows = [json.loads(l) for l in open(sys.argv[1]) if l.strip()]
+columns = ["date", "blender", "addon_version", "cores", "mesh", "faces", "size_mm", "mm_per_unit",
+           "paper", "margin_mm", "tab_mm", "limit_w_mm", "limit_h_mm", "attempts", "status",
+           "pieces", "sheets", "faces_area_mm2", "tabs_area_mm2", "paper_use", "tabs",
+           "tabs_over_faces", "time_s", "ours_pieces", "ours_sheets", "ours_paper_use",
+           "ours_paper_use_reported", "ours_tabs", "ours_time_s", "message"]
+with open(sys.argv[2], "w", newline="") as f:
+    w = csv.DictWriter(f, fieldnames=columns, extrasaction="ignore")
+    w.writeheader()
+    for r in rows:
+        r["date"], r["blender"], r["cores"] = sys.argv[3], sys.argv[4], sys.argv[5]
+        for k in ("paper_use", "ours_paper_use", "ours_paper_use_reported", "mm_per_unit",
+                  "faces_area_mm2", "tabs_area_mm2"):
+            if isinstance(r.get(k), float):
+                r[k] = f"{r[k]:.6g}"
+        w.writerow(r)
+print(f"run.sh: wrote {sys.argv[2]} ({len(rows)} meshes)", file=sys.stderr)
+for r in rows:
+    print(f"  {r['mesh']:<12} {r['faces']:>5} faces: {r.get('pieces', '-')} pieces, "
+          f"{r.get('sheets', '-')} sheets, paper use {r.get('paper_use', '-')}, "
+          f"{r.get('tabs_over_faces', '-')}/{r.get('tabs', '-')} tabs over faces, {r['time_s']} s "
+          f"[{r['status']}]", file=sys.stderr)
+EOF
