@@ -1,6 +1,7 @@
 # fab/: fabrication: stability, deformation, visibility and the support search of §5-6.1
 # (issue 5); guides, unfolding, sheets and the assembly order (issue 6). Uses model and sim.
 set(PAPERCRAFT_FAB_SOURCES src/fab_scene.cpp src/candidates.cpp src/supports.cpp src/support_components.cpp)
+list(APPEND PAPERCRAFT_FAB_SOURCES src/simulate.cpp)  # the shell model of a fabricated scene (issue 7)
 set(PAPERCRAFT_FAB_PRIVATE_DEPS CGAL::CGAL)
 # The Embree visibility engine (fab/src/visibility.cpp) adds itself here.
 include(${CMAKE_CURRENT_SOURCE_DIR}/visibility.cmake OPTIONAL)

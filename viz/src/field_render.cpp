@@ -1,0 +1,320 @@
+#include "papercraft/viz/field_render.hpp"
+
+#include <vtkActor.h>
+#include <vtkCamera.h>
+#include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkDoubleArray.h>
+#include <vtkImageData.h>
+#include <vtkLightKit.h>
+#include <vtkLookupTable.h>
+#include <vtkMapper.h>
+#include <vtkNew.h>
+#include <vtkPlaneSource.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
+#include <vtkScalarBarActor.h>
+#include <vtkTextProperty.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkWindowToImageFilter.h>
+#include <vtkXMLUnstructuredGridReader.h>
+#include <vtkXMLUnstructuredGridWriter.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "papercraft/common/errors.hpp"
+#include "papercraft/common/files.hpp"
+
+namespace papercraft::viz {
+
+void FieldMesh::check() const {
+  const std::size_t n = points.size();
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    for (int v : triangles[t]) {
+      PAPERCRAFT_ASSERT(v >= 0 && static_cast<std::size_t>(v) < n,
+                        "FieldMesh: triangle " + std::to_string(t) + " has vertex " + std::to_string(v) + " out of range");
+    }
+  }
+  for (const Scalars& s : point_scalars) PAPERCRAFT_ASSERT(s.values.size() == n, "FieldMesh: point field '" + s.name + "' has the wrong length");
+  for (const Vectors& s : point_vectors) PAPERCRAFT_ASSERT(s.values.size() == n, "FieldMesh: point field '" + s.name + "' has the wrong length");
+  for (const Scalars& s : cell_scalars) {
+    PAPERCRAFT_ASSERT(s.values.size() == triangles.size(), "FieldMesh: cell field '" + s.name + "' has the wrong length");
+  }
+  for (const Vectors& s : cell_vectors) {
+    PAPERCRAFT_ASSERT(s.values.size() == triangles.size(), "FieldMesh: cell field '" + s.name + "' has the wrong length");
+  }
+}
+
+const FieldMesh::Scalars* FieldMesh::point_scalar(const std::string& name) const {
+  for (const Scalars& s : point_scalars) {
+    if (s.name == name) return &s;
+  }
+  return nullptr;
+}
+
+const FieldMesh::Vectors* FieldMesh::point_vector(const std::string& name) const {
+  for (const Vectors& s : point_vectors) {
+    if (s.name == name) return &s;
+  }
+  return nullptr;
+}
+
+namespace {
+
+vtkSmartPointer<vtkDoubleArray> scalar_array(const FieldMesh::Scalars& s) {
+  auto a = vtkSmartPointer<vtkDoubleArray>::New();
+  a->SetName(s.name.c_str());
+  a->SetNumberOfComponents(1);
+  a->SetNumberOfTuples(static_cast<vtkIdType>(s.values.size()));
+  for (std::size_t i = 0; i < s.values.size(); ++i) a->SetValue(static_cast<vtkIdType>(i), s.values[i]);
+  return a;
+}
+
+vtkSmartPointer<vtkDoubleArray> vector_array(const FieldMesh::Vectors& s) {
+  auto a = vtkSmartPointer<vtkDoubleArray>::New();
+  a->SetName(s.name.c_str());
+  a->SetNumberOfComponents(3);
+  a->SetNumberOfTuples(static_cast<vtkIdType>(s.values.size()));
+  for (std::size_t i = 0; i < s.values.size(); ++i) {
+    const double v[3] = {s.values[i].x(), s.values[i].y(), s.values[i].z()};
+    a->SetTuple(static_cast<vtkIdType>(i), v);
+  }
+  return a;
+}
+
+}  // namespace
+
+void write_field_vtu(const FieldMesh& mesh, const std::filesystem::path& path) {
+  mesh.check();
+  vtkNew<vtkUnstructuredGrid> grid;
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(static_cast<vtkIdType>(mesh.points.size()));
+  for (std::size_t i = 0; i < mesh.points.size(); ++i) {
+    points->SetPoint(static_cast<vtkIdType>(i), mesh.points[i].x(), mesh.points[i].y(), mesh.points[i].z());
+  }
+  grid->SetPoints(points);
+  grid->Allocate(static_cast<vtkIdType>(mesh.triangles.size()));
+  for (const auto& t : mesh.triangles) {
+    const vtkIdType ids[3] = {t[0], t[1], t[2]};
+    grid->InsertNextCell(VTK_TRIANGLE, 3, ids);
+  }
+  for (const auto& s : mesh.point_scalars) grid->GetPointData()->AddArray(scalar_array(s));
+  for (const auto& s : mesh.point_vectors) grid->GetPointData()->AddArray(vector_array(s));
+  for (const auto& s : mesh.cell_scalars) grid->GetCellData()->AddArray(scalar_array(s));
+  for (const auto& s : mesh.cell_vectors) grid->GetCellData()->AddArray(vector_array(s));
+  write_via_temporary(path, [&](const std::filesystem::path& tmp) {
+    vtkNew<vtkXMLUnstructuredGridWriter> writer;
+    writer->SetFileName(tmp.c_str());
+    writer->SetInputData(grid);
+    writer->SetDataModeToAppended();
+    writer->EncodeAppendedDataOff();
+    writer->SetCompressorTypeToNone();  // deterministic bytes, no zlib version in the way
+    if (writer->Write() != 1) throw InputError(path.string(), "VTK could not write the .vtu file");
+  });
+}
+
+double VtuSummary::max_point_magnitude(const std::string& name) const {
+  for (const auto& [n, v] : point_array_max) {
+    if (n == name) return v;
+  }
+  return 0.0;
+}
+
+VtuSummary read_vtu_summary(const std::filesystem::path& path) {
+  if (!std::filesystem::exists(path)) throw InputError(path.string(), "no such file");
+  vtkNew<vtkXMLUnstructuredGridReader> reader;
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  vtkUnstructuredGrid* grid = reader->GetOutput();
+  if (!grid) throw InputError(path.string(), "VTK could not read it as an UnstructuredGrid");
+  VtuSummary out;
+  out.points = grid->GetNumberOfPoints();
+  out.cells = grid->GetNumberOfCells();
+  vtkPointData* pd = grid->GetPointData();
+  for (int i = 0; i < pd->GetNumberOfArrays(); ++i) {
+    vtkDataArray* a = pd->GetArray(i);
+    if (!a || !a->GetName()) continue;
+    out.point_arrays.emplace_back(a->GetName());
+    double largest = 0.0;
+    for (vtkIdType k = 0; k < a->GetNumberOfTuples(); ++k) {
+      double sum = 0.0;
+      for (int c = 0; c < a->GetNumberOfComponents(); ++c) sum += a->GetComponent(k, c) * a->GetComponent(k, c);
+      largest = std::max(largest, std::sqrt(sum));
+    }
+    out.point_array_max.emplace_back(a->GetName(), largest);
+  }
+  vtkCellData* cd = grid->GetCellData();
+  for (int i = 0; i < cd->GetNumberOfArrays(); ++i) {
+    if (cd->GetArray(i) && cd->GetArray(i)->GetName()) out.cell_arrays.emplace_back(cd->GetArray(i)->GetName());
+  }
+  return out;
+}
+
+void FieldRenderOptions::validate() const {
+  if (width_px < 0 || height_px < 0 || width_px > 16384 || height_px > 16384 || (width_px == 0) != (height_px == 0)) {
+    throw InputError("render size", "width and height must both be 0 (the view's size) or both in 1..16384, not " +
+                                        std::to_string(width_px) + " x " + std::to_string(height_px));
+  }
+  if (!(display_factor > 0.0) || !std::isfinite(display_factor)) {
+    throw InputError("render display factor", "must be positive, not " + format_double(display_factor));
+  }
+  if (!std::isfinite(warp_factor)) throw InputError("render warp factor", "must be finite");
+}
+
+Image render_field(const FieldMesh& mesh, const model::Camera& view, const FieldRenderOptions& options,
+                   const model::GroundPlane* ground) {
+  options.validate();
+  view.validate();
+  mesh.check();
+  if (!display_available()) {
+    throw InputError("render", "no X display (DISPLAY is not set): Debian's VTK renders only through X; run the "
+                               "command under `xvfb-run -a`");
+  }
+  const FieldMesh::Scalars* scalar = mesh.point_scalar(options.scalar);
+  if (!scalar) throw InputError("render field '" + options.scalar + "'", "is not a point field of the mesh");
+  const FieldMesh::Vectors* warp = nullptr;
+  if (!options.warp_vector.empty()) {
+    warp = mesh.point_vector(options.warp_vector);
+    if (!warp) throw InputError("render warp field '" + options.warp_vector + "'", "is not a point vector field of the mesh");
+  }
+  const int width = options.width_px > 0 ? options.width_px : view.width_px;
+  const int height = options.height_px > 0 ? options.height_px : view.height_px;
+
+  vtkNew<vtkPolyData> poly;
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  for (std::size_t i = 0; i < mesh.points.size(); ++i) {
+    Eigen::Vector3d p = mesh.points[i];
+    if (warp) p += options.warp_factor * warp->values[i];
+    points->InsertNextPoint(p.x(), p.y(), p.z());
+  }
+  poly->SetPoints(points);
+  vtkNew<vtkCellArray> cells;
+  for (const auto& t : mesh.triangles) {
+    const vtkIdType ids[3] = {t[0], t[1], t[2]};
+    cells->InsertNextCell(3, ids);
+  }
+  poly->SetPolys(cells);
+  vtkNew<vtkDoubleArray> values;
+  values->SetName("shown");
+  double lo = INFINITY, hi = -INFINITY;
+  for (double v : scalar->values) {
+    const double shown = v * options.display_factor;
+    values->InsertNextValue(shown);
+    lo = std::min(lo, shown);
+    hi = std::max(hi, shown);
+  }
+  if (!(lo <= hi)) lo = hi = 0.0;
+  if (hi - lo <= 1e-300) hi = lo + 1.0;  // a constant field still gets a valid range
+  poly->GetPointData()->SetScalars(values);
+
+  vtkNew<vtkLookupTable> lut;
+  lut->SetNumberOfTableValues(256);
+  lut->SetHueRange(0.667, 0.0);  // blue (low) to red (high)
+  lut->SetSaturationRange(0.85, 0.85);
+  lut->SetValueRange(0.95, 0.95);
+  lut->SetTableRange(lo, hi);
+  lut->Build();
+
+  vtkNew<vtkRenderer> renderer;
+  renderer->SetBackground(1.0, 1.0, 1.0);
+  renderer->TwoSidedLightingOn();
+  vtkNew<vtkLightKit> lights;
+  lights->AddLightsToRenderer(renderer);
+
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputData(poly);
+  mapper->SetLookupTable(lut);
+  mapper->SetScalarRange(lo, hi);
+  mapper->ScalarVisibilityOn();
+  mapper->SetInterpolateScalarsBeforeMapping(1);
+  vtkNew<vtkActor> actor;
+  actor->SetMapper(mapper);
+  actor->GetProperty()->SetAmbient(0.3);
+  actor->GetProperty()->SetDiffuse(0.7);
+  actor->GetProperty()->SetSpecular(0.0);
+  renderer->AddActor(actor);
+
+  if (ground && options.show_ground) {
+    const Eigen::Vector2d a = ground->center_m - 0.5 * ground->size_m, b = ground->center_m + 0.5 * ground->size_m;
+    vtkNew<vtkPlaneSource> plane;
+    plane->SetOrigin(a.x(), a.y(), ground->height_m);
+    plane->SetPoint1(b.x(), a.y(), ground->height_m);
+    plane->SetPoint2(a.x(), b.y(), ground->height_m);
+    vtkNew<vtkPolyDataMapper> plane_mapper;
+    plane_mapper->SetInputConnection(plane->GetOutputPort());
+    plane_mapper->SetRelativeCoincidentTopologyPolygonOffsetParameters(2.0, 4.0);
+    vtkNew<vtkActor> plane_actor;
+    plane_actor->SetMapper(plane_mapper);
+    plane_actor->GetProperty()->SetColor(0.85, 0.85, 0.83);
+    plane_actor->GetProperty()->SetAmbient(0.4);
+    plane_actor->GetProperty()->SetDiffuse(0.6);
+    renderer->AddActor(plane_actor);
+  }
+  vtkMapper::SetResolveCoincidentTopologyToPolygonOffset();
+
+  vtkNew<vtkScalarBarActor> bar;
+  bar->SetLookupTable(lut);
+  bar->SetTitle(options.title.c_str());
+  bar->SetNumberOfLabels(5);
+  bar->SetLabelFormat("%-#6.3g");
+  bar->SetPosition(0.87, 0.08);
+  bar->SetWidth(0.11);
+  bar->SetHeight(0.8);
+  bar->GetTitleTextProperty()->SetColor(0.1, 0.1, 0.1);
+  bar->GetLabelTextProperty()->SetColor(0.1, 0.1, 0.1);
+  bar->GetTitleTextProperty()->ShadowOff();
+  bar->GetLabelTextProperty()->ShadowOff();
+  bar->UnconstrainedFontSizeOn();
+  bar->GetTitleTextProperty()->SetFontSize(std::max(10, height / 40));
+  bar->GetLabelTextProperty()->SetFontSize(std::max(9, height / 48));
+  renderer->AddViewProp(bar);
+
+  vtkCamera* camera = renderer->GetActiveCamera();
+  camera->SetPosition(view.eye.x(), view.eye.y(), view.eye.z());
+  camera->SetFocalPoint(view.target.x(), view.target.y(), view.target.z());
+  camera->SetViewUp(view.up.x(), view.up.y(), view.up.z());
+  camera->SetViewAngle(view.vertical_fov_deg);
+  renderer->ResetCameraClippingRange();
+
+  vtkNew<vtkRenderWindow> window;
+  window->SetOffScreenRendering(1);
+  window->SetMultiSamples(0);
+  window->SetSize(width, height);
+  window->AddRenderer(renderer);
+  window->Render();
+
+  vtkNew<vtkWindowToImageFilter> grab;
+  grab->SetInput(window);
+  grab->SetInputBufferTypeToRGB();
+  grab->ReadFrontBufferOff();
+  grab->Update();
+  vtkImageData* pixels = grab->GetOutput();
+  int dims[3];
+  pixels->GetDimensions(dims);
+  auto* data = vtkUnsignedCharArray::SafeDownCast(pixels->GetPointData()->GetScalars());
+  if (!data || dims[0] != width || dims[1] != height || data->GetNumberOfComponents() != 3) {
+    throw InvariantError("VTK returned an unexpected image");
+  }
+  Image image;
+  image.width = width;
+  image.height = height;
+  image.rgb.resize(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 3);
+  const std::size_t row = static_cast<std::size_t>(width) * 3;
+  for (int y = 0; y < height; ++y) {  // VTK's rows run bottom to top
+    std::memcpy(image.rgb.data() + static_cast<std::size_t>(y) * row,
+                data->GetPointer(static_cast<vtkIdType>(static_cast<std::size_t>(height - 1 - y) * row)), row);
+  }
+  return image;
+}
+
+}  // namespace papercraft::viz
