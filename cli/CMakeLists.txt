@@ -13,6 +13,9 @@ add_executable(papercraft
   # --- fab commands (issue 5) ---
   src/fab_commands.cpp
   # --- end fab commands ---
+  # --- simulate command (issue 7) ---
+  src/simulate_command.cpp
+  # --- end simulate command ---
 )
 target_link_libraries(papercraft PRIVATE
   papercraft::model papercraft::viz papercraft::sim papercraft::fab papercraft::experiments papercraft::common

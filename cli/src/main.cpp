@@ -17,6 +17,9 @@
 // --- fab commands (issue 5) ---
 #include "fab_commands.hpp"
 // --- end fab commands ---
+// --- simulate command (issue 7) ---
+#include "simulate_command.hpp"
+// --- end simulate command ---
 
 int main(int argc, char** argv) {
   using namespace papercraft;
@@ -199,6 +202,46 @@ int main(int argc, char** argv) {
   sweep_cmd->add_flag("!--no-times", sweep.times, "Write zero wall times, so reruns give identical files");
   sweep_cmd->callback([&] { status = cli::run_sweep(sweep); });
   // --- end fab commands ---
+
+  // --- simulate command (issue 7) ---
+  cli::SimulateCommandOptions simulate;
+  CLI::App* simulate_cmd = app.add_subcommand(
+      "simulate", "Shell FEM of the fabricated scene (supports placed as fabricate --supports-only places them): "
+                  "displacement and stress fields (.vtu), simulate.json (largest deflection and where, support loads "
+                  "and buckling factors, mesh sizes, solve times), the per-sample comparison with D(m) and Eq. 4 "
+                  "(CSV) and renders coloured by displacement (needs X: xvfb-run -a)");
+  simulate_cmd->add_option("scene", simulate.scene, "Scene file (JSON)")->required()->check(CLI::ExistingFile);
+  simulate_cmd->add_option("-o,--output", simulate.output_dir, "Output directory")->required();
+  simulate_cmd->add_flag("--as-is", simulate.as_is, "Do not place supports: simulate the components as they are "
+                                                     "(e.g. a scene written by fabricate)");
+  simulate_cmd->add_option("--kI,--k-visibility", simulate.k_visibility, "Support search: visibility weight kI (Eq. 9)");
+  simulate_cmd->add_option("--kD,--k-deformation", simulate.k_deformation, "Support search: deformation weight kD");
+  simulate_cmd->add_option("--s-min", simulate.s_min_m, "Support search: S_min of Eq. 2, metres");
+  simulate_cmd->add_option("--d-m", simulate.d_m_m, "Largest acceptable sag d_m, metres (Eq. 4's l_m; default 0.003)");
+  simulate_cmd->add_option("--spacing", simulate.candidate_spacing_m, "Support search: candidate spacing, metres");
+  simulate_cmd->add_option("--views", simulate.views, "Support search: key views to hide supports from")->delimiter(',');
+  simulate_cmd->add_option("--thicknesses", simulate.thicknesses_m, "Support search: prism sides, metres")->delimiter(',');
+  simulate_cmd->add_option("--resolution", simulate.resolution_px, "Support search: visibility render size, pixels");
+  simulate_cmd->add_option("--max-supports", simulate.max_supports_per_model, "Support search: most supports per model");
+  simulate_cmd->add_option("--mesh-size", simulate.mesh_size_m, "Largest triangle edge on the components, metres (default 0.01)");
+  simulate_cmd->add_option("--support-mesh-factor", simulate.support_mesh_factor,
+                           "Support parts: largest edge as a fraction of the prism side (default 0.5)");
+  simulate_cmd->add_flag("!--no-buckling", simulate.buckling, "Skip the buckling analysis of each support");
+  simulate_cmd->add_option("--buckling-mesh-factor", simulate.buckling_mesh_factor,
+                           "Buckling models: largest edge as a fraction of the prism side (default 0.25)");
+  simulate_cmd->add_option("--ground", simulate.ground, "Faces on the ground: glued (all DOFs, default) or sticking (translations)")
+      ->check(CLI::IsMember({"glued", "sticking"}));
+  simulate_cmd->add_option("--young-modulus", simulate.young_modulus_pa, "Override the paper type's bending modulus, Pa");
+  simulate_cmd->add_option("--poisson", simulate.poisson_ratio, "Override Poisson's ratio");
+  simulate_cmd->add_option("--thickness", simulate.thickness_m, "Override the paper thickness, metres (the grammage stays)");
+  simulate_cmd->add_flag("!--no-render", simulate.render, "Do not render (no X display needed)");
+  simulate_cmd->add_option("--view", simulate.render_views, "Render only these key views (repeatable)");
+  simulate_cmd->add_option("--width", simulate.width_px, "Render width in pixels (default: each view's)");
+  simulate_cmd->add_option("--height", simulate.height_px, "Render height in pixels (default: each view's)");
+  simulate_cmd->add_option("--warp", simulate.warp, "Draw the surface displaced by this times u (default 0: as built)");
+  simulate_cmd->add_flag("!--no-times", simulate.times, "Write no wall times, so reruns give identical files");
+  simulate_cmd->callback([&] { status = cli::run_simulate(simulate); });
+  // --- end simulate command ---
 
   try {
     app.parse(argc, argv);

@@ -6,6 +6,9 @@ add_dependencies(test_cli_render papercraft)
 # Gesture sessions through `papercraft replay` and `papercraft build` (issue 3).
 papercraft_add_gtest(test_gestures_cli SOURCES test_gestures_cli.cpp LIBS nlohmann_json::nlohmann_json LABELS integration)
 add_dependencies(test_gestures_cli papercraft)
+# `papercraft simulate`: the shell model of a fabricated scene (issue 7); renders, so under xvfb.
+papercraft_add_gtest(test_simulate_cli SOURCES test_simulate_cli.cpp LIBS papercraft::viz nlohmann_json::nlohmann_json XVFB LABELS integration)
+add_dependencies(test_simulate_cli papercraft)
 # `papercraft fabricate --supports-only` and `papercraft sweep` (issue 5); one test renders.
 papercraft_add_gtest(test_fab_cli SOURCES test_fab_cli.cpp LIBS nlohmann_json::nlohmann_json XVFB LABELS integration)
 add_dependencies(test_fab_cli papercraft)

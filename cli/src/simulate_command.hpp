@@ -1,0 +1,46 @@
+#pragma once
+// `papercraft simulate` (issue 7): the shell model of a fabricated scene (fab/simulate.hpp), with
+// its supports placed as `fabricate --supports-only` places them. Plain options struct; CLI11
+// stays in main.cpp.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace papercraft::cli {
+
+struct SimulateCommandOptions {
+  std::filesystem::path scene;
+  std::filesystem::path output_dir;
+  /// Simulate the scene's components as they are, without placing supports (a scene written by
+  /// `fabricate`, or one that stands on its own).
+  bool as_is = false;
+  // Support search overrides (as `fabricate`; unset: the scene's settings.supports, then defaults).
+  std::optional<double> k_visibility, k_deformation, s_min_m, d_m_m, candidate_spacing_m;
+  std::vector<std::string> views;
+  std::vector<double> thicknesses_m;
+  std::optional<int> resolution_px, max_supports_per_model;
+  // The shell model (fab::SimulateOptions).
+  double mesh_size_m = 0.01;
+  double support_mesh_factor = 0.5;
+  bool buckling = true;
+  double buckling_mesh_factor = 0.25;
+  std::string ground = "glued";
+  std::optional<double> young_modulus_pa, poisson_ratio, thickness_m;
+  // Outputs.
+  bool render = true;
+  std::vector<std::string> render_views;  ///< empty: every key view
+  int width_px = 0, height_px = 0;
+  double warp = 0.0;                      ///< draw the surface displaced by warp × u (0: as built)
+  bool times = true;                      ///< wall times in simulate.json (the only varying fields)
+};
+
+/// Writes into output_dir, all together or nothing: simulate.json (largest deflection and where,
+/// per-support loads and buckling factors, mesh sizes, solve times, the D(m)/Eq. 4 comparison's
+/// summary), STEM_fields.vtu (displacement, rotation, stresses), STEM_deformation.csv (the
+/// per-sample comparison with D(m) and Eq. 4) and, unless render is off, STEM_displacement_VIEW.png.
+/// Returns 0. Bad input throws InputError (exit status 2).
+int run_simulate(const SimulateCommandOptions& options);
+
+}  // namespace papercraft::cli

@@ -1,0 +1,116 @@
+// `papercraft simulate` run as a user would (issue 7): the files it writes and what they hold,
+// determinism, the render, and bad input (exit status 2, the message naming the component or
+// value, nothing written).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cli_helpers.hpp"
+#include "papercraft/viz/field_render.hpp"
+#include "papercraft/viz/render.hpp"
+
+namespace {
+
+using namespace papercraft::cli::testing;
+using json = nlohmann::json;
+namespace viz = papercraft::viz;
+
+const std::string kScenes = std::string(PAPERCRAFT_SOURCE_DIR) + "/tests/fab/scenes/";
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(SimulateCli, ShelfWithItsSupportsWritesFieldsSummaryAndComparison) {
+  const auto dir = scratch("simulate_shelf");
+  const CommandResult r = run("simulate " + kScenes + "shelf.json -o " + (dir / "out").string() + " --no-render --no-times --buckling-mesh-factor 0.5");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const json summary = json::parse(slurp(dir / "out" / "simulate.json"));
+  EXPECT_EQ(summary["format"], "papercraft3d-simulation");
+  EXPECT_GT(summary["placement"]["supports"].get<int>(), 0);
+  EXPECT_EQ(summary["largest_displacement"]["component"].get<std::string>().rfind("shelf", 0), 0u);
+  const double largest = summary["largest_displacement"]["value_m"];
+  EXPECT_GT(largest, 0.0);
+  // Every support reports its load and, for prisms, a buckling factor.
+  int prisms = 0;
+  for (const json& s : summary["supports"]) {
+    if (s["kind"] == "tab") continue;
+    ++prisms;
+    EXPECT_EQ(s["buckling_status"], "ok");
+    EXPECT_GT(s["buckling_factor"].get<double>(), 1.0);
+    EXPECT_NEAR(s["buckling_factor"].get<double>(), s["critical_load_n"].get<double>() / s["axial_load_n"].get<double>(), 1e-9);
+  }
+  EXPECT_GT(prisms, 0);
+  EXPECT_GT(summary["mesh"]["dofs"].get<int>(), 1000);
+  EXPECT_LT(summary["solve"]["relative_residual"].get<double>(), 1e-6);
+  // The .vtu holds the same largest displacement.
+  const viz::VtuSummary vtu = viz::read_vtu_summary(dir / "out" / "shelf_fields.vtu");
+  EXPECT_EQ(vtu.points, summary["mesh"]["nodes"].get<long long>());
+  EXPECT_EQ(vtu.cells, summary["mesh"]["triangles"].get<long long>());
+  EXPECT_NEAR(vtu.max_point_magnitude("displacement_m"), largest, 1e-12 * largest);
+  for (const char* name : {"von_mises_top_pa", "von_mises_bottom_pa", "component", "face_id"}) {
+    EXPECT_NE(std::find(vtu.cell_arrays.begin(), vtu.cell_arrays.end(), name), vtu.cell_arrays.end()) << name;
+  }
+  // The comparison CSV: a row per §5.3 sample of the shelf, as many as the summary counts.
+  std::istringstream csv(slurp(dir / "out" / "shelf_deformation.csv"));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line.rfind("model,component,sample,vertex_id,face_id", 0), 0u);
+  std::size_t rows = 0;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, summary["deformation"][0]["samples"].get<std::size_t>());
+  // Deterministic: a second run writes the same bytes.
+  const CommandResult again = run("simulate " + kScenes + "shelf.json -o " + (dir / "again").string() + " --no-render --no-times --buckling-mesh-factor 0.5");
+  ASSERT_EQ(again.status, 0) << again.output;
+  for (const char* f : {"simulate.json", "shelf_fields.vtu", "shelf_deformation.csv"}) {
+    EXPECT_EQ(slurp(dir / "out" / f), slurp(dir / "again" / f)) << f;
+  }
+}
+
+TEST(SimulateCli, RendersDisplacementAsColour) {
+  const auto dir = scratch("simulate_render");
+  const CommandResult r = run("simulate " + kScenes + "table.json -o " + dir.string() +
+                              " --as-is --no-buckling --view front --width 320 --height 240");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const viz::Image image = viz::read_image(dir / "table_displacement_front.png");
+  ASSERT_EQ(image.width, 320);
+  // The colour map runs from blue (held legs) to red (the sagging top): both appear.
+  int blue = 0, red = 0;
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      const int R = image.at(x, y, 0), G = image.at(x, y, 1), B = image.at(x, y, 2);
+      blue += B > R + 60 && B > G + 20;
+      red += R > B + 60 && R > G + 60;
+    }
+  }
+  EXPECT_GT(blue, 50);
+  EXPECT_GT(red, 50);
+}
+
+TEST(SimulateCli, FreeComponentExitsTwoNamingItAndWritesNothing) {
+  const auto dir = scratch("simulate_free");
+  const CommandResult r = run("simulate " + kScenes + "floating_lid.json -o " + (dir / "out").string() + " --as-is --no-render");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("floating_lid.json"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("'lid'"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "simulate.json"));
+}
+
+TEST(SimulateCli, BadMaterialValueExitsTwoNamingIt) {
+  const auto dir = scratch("simulate_material");
+  const CommandResult r = run("simulate " + kScenes + "shelf.json -o " + (dir / "out").string() + " --no-render --poisson 0.7");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("0.7"), std::string::npos) << r.output;
+  const CommandResult e = run("simulate " + kScenes + "shelf.json -o " + (dir / "out").string() + " --no-render --young-modulus 0");
+  EXPECT_EQ(e.status, 2) << e.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+}
+
+}  // namespace
