@@ -263,6 +263,7 @@ struct SupportProblem::Impl {
   std::vector<ViewCamera> views;              // the selected key views
   VisibilityOptions visibility_options;
   std::vector<Coverage> coverage;             // per candidate, against the models alone
+  std::unique_ptr<VisibilityEngine> engine;   // the models alone: each solve() starts from a copy
   std::vector<Vector2d> model_centroid_xy;    // Eq. 3 projected
   double setup_seconds = 0.0;
 
@@ -432,6 +433,45 @@ struct SupportProblem::Impl {
     return (model_centroid_xy[static_cast<std::size_t>(m)] - centre).norm();
   }
 
+  // Eq. 2 for `supports` plus one more candidate, from the supports' terms computed once: the
+  // hull of (hull of A) ∪ B is the hull of A ∪ B, and the candidate comes last in either sum.
+  struct BaseTerms {
+    Vector2d sum = Vector2d::Zero();
+    double area = 0.0;
+    std::vector<Vector2d> hull;
+  };
+  BaseTerms base_terms(const std::vector<int>& supports) const {
+    BaseTerms t;
+    std::vector<Vector2d> corners;
+    for (int id : supports) {
+      const Candidate& c = candidates[static_cast<std::size_t>(id)];
+      if (!carries_ground_load(c)) continue;
+      t.sum += c.footprint_area_m2 * c.footprint_centroid;
+      t.area += c.footprint_area_m2;
+      corners.insert(corners.end(), c.footprint.begin(), c.footprint.end());
+    }
+    t.hull = convex_hull(corners);
+    return t;
+  }
+  double stability_with(int m, const BaseTerms& now, int id, SupportOptions::Base base) const {
+    const Candidate& c = candidates[static_cast<std::size_t>(id)];
+    if (!carries_ground_load(c)) {
+      if (now.area <= 0.0 && now.hull.empty()) return INFINITY;
+      Vector2d centre = now.area > 0.0 ? Vector2d(now.sum / now.area) : Vector2d::Zero();
+      if (base == SupportOptions::Base::SupportPolygon) centre = polygon_centroid(now.hull);
+      return (model_centroid_xy[static_cast<std::size_t>(m)] - centre).norm();
+    }
+    const Vector2d sum = now.sum + c.footprint_area_m2 * c.footprint_centroid;
+    const double area = now.area + c.footprint_area_m2;
+    Vector2d centre = area > 0.0 ? Vector2d(sum / area) : Vector2d::Zero();
+    if (base == SupportOptions::Base::SupportPolygon) {
+      std::vector<Vector2d> corners = now.hull;
+      corners.insert(corners.end(), c.footprint.begin(), c.footprint.end());
+      centre = polygon_centroid(convex_hull(std::move(corners)));
+    }
+    return (model_centroid_xy[static_cast<std::size_t>(m)] - centre).norm();
+  }
+
   double margin(int m, const std::vector<int>& supports) const {
     std::vector<Vector2d> corners;
     for (int id : supports) {
@@ -508,8 +548,9 @@ SupportProblem::SupportProblem(const FabScene& scene, const sim::PaperType& pape
   d.make_reach();
   progress.update(2);
   if (!d.views.empty()) {
-    VisibilityEngine engine(scene.triangles, scene.triangle_owner, static_cast<int>(scene.models.size()), d.views,
-                            d.visibility_options);
+    d.engine = std::make_unique<VisibilityEngine>(scene.triangles, scene.triangle_owner,
+                                                  static_cast<int>(scene.models.size()), d.views, d.visibility_options);
+    const VisibilityEngine& engine = *d.engine;
     for (int v = 0; v < engine.view_count(); ++v) {
       std::size_t seen = 0;
       for (std::size_t m = 0; m < scene.models.size(); ++m) seen += engine.model_pixels(v, static_cast<int>(m));
@@ -560,8 +601,7 @@ const std::vector<ViewCamera>& SupportProblem::views() const { return impl_->vie
 double SupportProblem::visibility(int model, const std::vector<int>& supports) const {
   const Impl& d = *impl_;
   if (d.views.empty()) return 0.0;
-  VisibilityEngine engine(d.scene.triangles, d.scene.triangle_owner, static_cast<int>(d.scene.models.size()), d.views,
-                          d.visibility_options);
+  VisibilityEngine engine(*d.engine);
   for (int id : supports) {
     const Candidate& c = d.candidates.at(static_cast<std::size_t>(id));
     if (c.kind != Candidate::Kind::Ground) engine.add_support(c.triangles, model);
@@ -613,11 +653,10 @@ SupportResult SupportProblem::solve(const SupportOptions& options) const {
   result.support_critical_n.assign(d.candidates.size(), INFINITY);
   const int model_count = static_cast<int>(d.scene.models.size());
   std::unique_ptr<VisibilityEngine> engine;
-  if (!d.views.empty()) {
-    engine = std::make_unique<VisibilityEngine>(d.scene.triangles, d.scene.triangle_owner, model_count, d.views,
-                                                d.visibility_options);
-  }
-  std::vector<Coverage> coverage = d.coverage;
+  if (!d.views.empty()) engine = std::make_unique<VisibilityEngine>(*d.engine);
+  // This search's coverages, copied from the problem's on first use (most are never scored).
+  std::vector<Coverage> coverage(d.candidates.size());
+  std::vector<char> coverage_copied(d.candidates.size(), 0);
   std::vector<char> available(d.candidates.size(), 1);
   for (const Candidate& c : d.candidates) {
     if (c.kind == Candidate::Kind::Ground) available[static_cast<std::size_t>(c.id)] = 0;
@@ -703,16 +742,28 @@ SupportResult SupportProblem::solve(const SupportOptions& options) const {
       // taken, and S is brought back by the following steps.
       int chosen = -1, relaxed = -1;
       double chosen_dz = -INFINITY, relaxed_dz = -INFINITY;
+      std::vector<int> with;
+      const Impl::BaseTerms base_now = d.base_terms(contacts);
       for (const Candidate& c : d.candidates) {
         if (c.model != m || !available[static_cast<std::size_t>(c.id)]) continue;
-        std::vector<int> with = contacts;
-        with.push_back(c.id);
-        const double s_with = d.stability(m, with, options.base);
+        const double s_with = d.stability_with(m, base_now, c.id, options.base);
         if (!out.stable_s && !(s_with < S - 1e-12)) continue;
+        with.assign(contacts.begin(), contacts.end());
+        with.push_back(c.id);
         if (out.stable_s && !out.none_overloaded && !(overload(with) < worst)) continue;
         if (out.stable_s && out.none_overloaded && !out.all_supported && !reaches_unsupported(c.id)) continue;
         const bool keeps_s = !out.stable_s || s_with <= options.s_min_m;
-        const double i_new = engine ? engine->visibility_with(m, coverage[static_cast<std::size_t>(c.id)]) : 0.0;
+        double i_new = 0.0;
+        if (engine) {
+          const auto k = static_cast<std::size_t>(c.id);
+          if (!coverage_copied[k]) {
+            coverage[k] = d.coverage[k];
+            coverage_copied[k] = 1;
+          }
+          Coverage& cov = coverage[k];
+          engine->refresh(cov);  // up to date with every support added so far (no ray cast)
+          i_new = engine->visibility_with(m, cov);
+        }
         const double dz = z_now - (kI * i_new + kD * deformation_with(c.id, D));
         if (keeps_s && dz > chosen_dz) {
           chosen_dz = dz;
@@ -744,14 +795,10 @@ SupportResult SupportProblem::solve(const SupportOptions& options) const {
         }
       }
       if (engine) {
-        // The new support now hides and is hidden by the other candidates; refresh() brings their
-        // coverages up to date from the cached depths without casting a ray (DESIGN.md §5).
+        // The new support now hides and is hidden by the other candidates. Their coverages catch
+        // up with it (and with every support added since they were last scored) from the cached
+        // depths, without casting a ray, when they are next scored (DESIGN.md §5).
         engine->add_support(c.triangles, m);
-        for (const Candidate& other : d.candidates) {
-          if (available[static_cast<std::size_t>(other.id)] && other.model >= m) {
-            engine->refresh(coverage[static_cast<std::size_t>(other.id)]);
-          }
-        }
       }
       SupportStep log;
       log.model = m;

@@ -496,6 +496,12 @@ struct VisibilityEngine::Impl {
   std::vector<std::vector<std::array<int, 4>>> support_boxes;
   mutable std::atomic<std::size_t> rays{0};  // counted by const calls too
 
+  Impl() = default;
+  Impl(const Impl& o)
+      : triangles(o.triangles), owner(o.owner), model_count(o.model_count), options(o.options), views(o.views),
+        supports(o.supports), support_codes(o.support_codes), support_boxes(o.support_boxes), rays(o.rays.load()) {}
+  Impl& operator=(const Impl&) = delete;
+
   void check_view(int view) const {
     if (view < 0 || view >= static_cast<int>(views.size()))
       throw InputError("visibility", "view " + std::to_string(view) + " out of range (" +
@@ -662,6 +668,8 @@ VisibilityEngine::VisibilityEngine(std::vector<Triangle> triangles, std::vector<
   impl->rays = rays;
   impl_ = impl.release();
 }
+
+VisibilityEngine::VisibilityEngine(const VisibilityEngine& other) : impl_(new Impl(*other.impl_)) {}
 
 VisibilityEngine::~VisibilityEngine() { delete impl_; }
 

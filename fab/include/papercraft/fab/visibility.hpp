@@ -80,7 +80,9 @@ class VisibilityEngine {
   VisibilityEngine(std::vector<Triangle> triangles, std::vector<int> owner, int model_count,
                    std::vector<ViewCamera> views, const VisibilityOptions& options = {});
   ~VisibilityEngine();
-  VisibilityEngine(const VisibilityEngine&) = delete;
+  /// A copy of the cached buffers, counts and supports added so far; casts no ray (a search that
+  /// runs many times from the same start copies its first engine instead of rendering again).
+  VisibilityEngine(const VisibilityEngine& other);
   VisibilityEngine& operator=(const VisibilityEngine&) = delete;
 
   int view_count() const;

@@ -1,0 +1,122 @@
+// Support placement (§5-6.1) on the jungle scene of §7.1, issue 5's budgets:
+//  - complete placement (candidate pool, samples, visibility coverages, greedy search) with at
+//    least 1,000 candidates and 4 key views at 512 x 512: under 2 s on this 2-core machine;
+//  - a sweep of 11 kD settings (0, 0.1, ..., 1) reusing the pool: under 2x one complete run.
+// The incremental visibility against re-rendering every candidate is bench_visibility's.
+// Run: build/bin/bench_supports (add --benchmark_repetitions=5 for spreads).
+
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include "papercraft/fab/fab_scene.hpp"
+#include "papercraft/fab/supports.hpp"
+#include "papercraft/model/scene_io.hpp"
+#include "papercraft/sim/paper_type.hpp"
+
+namespace {
+
+using namespace papercraft;
+
+struct Jungle {
+  model::Scene scene;
+  sim::PaperType paper;
+  fab::FabScene fab;
+};
+
+const Jungle& jungle() {
+  static const std::unique_ptr<Jungle> j = [] {
+    auto out = std::make_unique<Jungle>();
+    out->scene = model::load_scene(std::filesystem::path(PAPERCRAFT_SOURCE_DIR) / "data/scenes/jungle.json");
+    out->paper = sim::resolve_paper_type(out->scene.settings.paper_type);
+    out->fab = fab::build_fab_scene(out->scene, out->paper.grammage_kg_m2.value);
+    for (fab::ViewCamera& v : out->fab.views) v.width_px = v.height_px = 512;  // 4 views at 512 x 512
+    return out;
+  }();
+  return *j;
+}
+
+fab::SupportOptions options() {
+  fab::SupportOptions o;  // the paper's kD = 0.7, kI = 0.3 and our defaults
+  o.resolution_px = 512;
+  return o;
+}
+
+void record(benchmark::State& state, const fab::SupportResult& r) {
+  std::size_t chosen = 0, stable = 0;
+  for (const fab::ModelSupports& m : r.models) {
+    chosen += m.chosen.size();
+    stable += m.status == fab::ModelSupports::Status::Stable;
+  }
+  state.counters["candidates"] = static_cast<double>(r.candidates.size());
+  state.counters["views"] = static_cast<double>(jungle().fab.views.size());
+  state.counters["supports"] = static_cast<double>(chosen);
+  state.counters["stable_models"] = static_cast<double>(stable);
+  state.counters["models"] = static_cast<double>(r.models.size());
+  state.counters["setup_s"] = r.seconds_setup;
+}
+
+// One complete run, as `papercraft fabricate --supports-only` does it (without writing files).
+void BM_JunglePlacement(benchmark::State& state) {
+  const Jungle& j = jungle();
+  fab::SupportResult last;
+  double construct_s = 0.0, solve_s = 0.0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const fab::SupportProblem problem(j.fab, j.paper, options());
+    const auto t1 = std::chrono::steady_clock::now();
+    last = problem.solve();
+    const auto t2 = std::chrono::steady_clock::now();
+    construct_s += std::chrono::duration<double>(t1 - t0).count();
+    solve_s += std::chrono::duration<double>(t2 - t1).count();
+    benchmark::DoNotOptimize(last.models.data());
+  }
+  record(state, last);
+  // Wall time of the pool (candidates, samples, coverages) and of the greedy search, per run.
+  state.counters["pool_s"] = construct_s / static_cast<double>(state.iterations());
+  state.counters["search_s"] = solve_s / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_JunglePlacement)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// `papercraft sweep --param kD=0:1:0.1`: one pool, 11 searches.
+void BM_JungleSweepKd11(benchmark::State& state) {
+  const Jungle& j = jungle();
+  fab::SupportResult last;
+  std::size_t total_supports = 0;
+  for (auto _ : state) {
+    const fab::SupportProblem problem(j.fab, j.paper, options());
+    total_supports = 0;
+    for (int k = 0; k <= 10; ++k) {
+      fab::SupportOptions o = options();
+      o.k_deformation = 0.1 * k;
+      o.k_visibility = 1.0 - o.k_deformation;
+      last = problem.solve(o);
+      for (const fab::ModelSupports& m : last.models) total_supports += m.chosen.size();
+    }
+    benchmark::DoNotOptimize(total_supports);
+  }
+  record(state, last);
+  state.counters["settings"] = 11;
+  state.counters["supports_all_settings"] = static_cast<double>(total_supports);
+}
+BENCHMARK(BM_JungleSweepKd11)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// The search alone (the part a sweep repeats), for the split between setup and search.
+void BM_JungleSearchOnly(benchmark::State& state) {
+  const Jungle& j = jungle();
+  const fab::SupportProblem problem(j.fab, j.paper, options());
+  fab::SupportResult last;
+  for (auto _ : state) {
+    last = problem.solve();
+    benchmark::DoNotOptimize(last.models.data());
+  }
+  record(state, last);
+}
+BENCHMARK(BM_JungleSearchOnly)->Unit(benchmark::kMillisecond)->Iterations(10);
+
+}  // namespace
+
+BENCHMARK_MAIN();
