@@ -17,6 +17,9 @@
 // --- fab commands (issue 5) ---
 #include "fab_commands.hpp"
 // --- end fab commands ---
+// --- unfold command (issue 6) ---
+#include "unfold_command.hpp"
+// --- end unfold command ---
 // --- simulate command (issue 7) ---
 #include "simulate_command.hpp"
 // --- end simulate command ---
@@ -202,6 +205,24 @@ int main(int argc, char** argv) {
   sweep_cmd->add_flag("!--no-times", sweep.times, "Write zero wall times, so reruns give identical files");
   sweep_cmd->callback([&] { status = cli::run_sweep(sweep); });
   // --- end fab commands ---
+  // --- unfold command (issue 6) ---
+  cli::UnfoldCommandOptions unfold;
+  CLI::App* unfold_cmd = app.add_subcommand(
+      "unfold", "Unfold a mesh (OBJ, OFF, PLY, STL) or a scene (JSON) into overlap-free pieces (§6.3) and pack them "
+                "onto sheets: layout.json (pieces, faces, outlines in sheet mm, sheets, rotations, cut-edge pairs, "
+                "folds) and an SVG per sheet for checking (docs/unfolding.md)");
+  unfold_cmd->add_option("input", unfold.input, "Mesh file (.obj .off .ply .stl; units read as metres) or scene (.json)")
+      ->required();
+  unfold_cmd->add_option("-o,--output", unfold.output_dir, "Output directory")->required();
+  unfold_cmd->add_option("--scale", unfold.scale, "Printed size over model size (default: the scene's physical scale; meshes 1)");
+  unfold_cmd->add_option("--paper", unfold.paper, "letter (default), a4, a3, legal, tabloid, or WxHmm (e.g. 300x400mm)");
+  unfold_cmd->add_option("--margin-mm", unfold.margin_mm, "Margin on every side of the sheet, mm (default 10)");
+  unfold_cmd->add_option("--spacing-mm", unfold.spacing_mm, "Gap between pieces, mm (default 2)");
+  unfold_cmd->add_option("--component", unfold.components, "Scenes: unfold only this component (repeatable)");
+  unfold_cmd->add_flag("-q,--quiet", unfold.quiet, "Print nothing on success");
+  unfold_cmd->callback([&] { status = cli::run_unfold(unfold); });
+  // --- end unfold command ---
+
 
   // --- simulate command (issue 7) ---
   cli::SimulateCommandOptions simulate;

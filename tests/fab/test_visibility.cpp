@@ -411,6 +411,35 @@ TEST_P(RandomScenes, IncrementalEqualsRerenderExactly) {
   }
 }
 
+// A copy starts from the same buffers and supports and then goes its own way: what the support
+// search relies on to run many times from one rendering.
+TEST_P(RandomScenes, ACopyHasTheSameBuffersAndIsIndependent) {
+  const RandomScene s(GetParam());
+  VisibilityEngine original(s.triangles, s.owner, s.models, s.views, native_size(true, true));
+  const int m0 = s.candidate_model[0] < 0 ? 0 : s.candidate_model[0];
+  original.add_support(s.candidates[0], m0);
+  const VisibilityEngine copy(original);
+  EXPECT_EQ(copy.supports_added(), 1u);
+  for (int v = 0; v < original.view_count(); ++v) {
+    EXPECT_EQ(copy.owners(v), original.owners(v));
+    EXPECT_EQ(copy.depths(v), original.depths(v));
+  }
+  expect_counts_match_owners(copy);
+  // Adding to the original leaves the copy as it was: it still equals a rendering of one support.
+  VisibilityEngine second(copy);
+  for (std::size_t i = 1; i < s.candidates.size() && i < 4; ++i) {
+    const int m = s.candidate_model[i] < 0 ? 0 : s.candidate_model[i];
+    original.add_support(s.candidates[i], m);
+  }
+  const auto rerendered = copy.render_owners({}, 0);
+  for (int v = 0; v < copy.view_count(); ++v) EXPECT_EQ(copy.owners(v), rerendered[static_cast<std::size_t>(v)]);
+  for (int m = 0; m < copy.model_count(); ++m) EXPECT_EQ(copy.visibility(m), second.visibility(m));
+  // And a copy answers as its original does.
+  const Coverage c = second.coverage(s.candidates.back());
+  const Coverage c_copy = copy.coverage(s.candidates.back());
+  for (std::size_t v = 0; v < c.views.size(); ++v) EXPECT_EQ(c.views[v].pixels, c_copy.views[v].pixels);
+}
+
 INSTANTIATE_TEST_SUITE_P(Seeds, RandomScenes, ::testing::Values(1u, 2u, 3u, 4u, 5u));
 
 TEST(Visibility, SingleRaysAndPacketsGiveTheSameBuffersAndCoverages) {
