@@ -13,6 +13,9 @@ add_executable(papercraft
   # --- fab commands (issue 5) ---
   src/fab_commands.cpp
   # --- end fab commands ---
+  # --- unfold command (issue 6) ---
+  src/unfold_command.cpp
+  # --- end unfold command ---
   # --- simulate command (issue 7) ---
   src/simulate_command.cpp
   # --- end simulate command ---

@@ -3,6 +3,10 @@
 set(PAPERCRAFT_FAB_SOURCES src/fab_scene.cpp src/candidates.cpp src/supports.cpp src/support_components.cpp)
 list(APPEND PAPERCRAFT_FAB_SOURCES src/simulate.cpp)  # the shell model of a fabricated scene (issue 7)
 set(PAPERCRAFT_FAB_PRIVATE_DEPS CGAL::CGAL)
+# --- unfolding and layout (issue 6, §6.3) ---
+list(APPEND PAPERCRAFT_FAB_SOURCES src/unfold.cpp src/layout.cpp)
+list(APPEND PAPERCRAFT_FAB_PRIVATE_DEPS nlohmann_json::nlohmann_json)
+# --- end unfolding and layout ---
 # The Embree visibility engine (fab/src/visibility.cpp) adds itself here.
 include(${CMAKE_CURRENT_SOURCE_DIR}/visibility.cmake OPTIONAL)
 # The sheet renderer (fab/src/sheet_output.cpp) adds itself here.

@@ -1,3 +1,11 @@
 # fab/ benchmarks.
 include(${CMAKE_CURRENT_SOURCE_DIR}/visibility.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/supports.cmake OPTIONAL)
+# --- unfolding and layout benchmark (issue 6, §6.3) ---
+# build/bin/bench_unfold: a Debian mesh (CGAL's elephant, libcgal-demo) and the jungle scene.
+add_executable(bench_unfold bench_unfold.cpp)
+target_link_libraries(bench_unfold PRIVATE papercraft::fab papercraft::model papercraft::warnings benchmark::benchmark)
+target_compile_definitions(bench_unfold PRIVATE PAPERCRAFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  PAPERCRAFT_BINARY_DIR="${PROJECT_BINARY_DIR}")
+set_target_properties(bench_unfold PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+# --- end unfolding and layout benchmark ---

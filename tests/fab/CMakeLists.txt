@@ -8,3 +8,12 @@ papercraft_add_gtest(test_support_studies SOURCES test_support_studies.cpp LIBS 
   LABELS integration)
 # The shell model of fabricated scenes and its comparison with D(m) and Eq. 4 (issue 7).
 papercraft_add_gtest(test_simulate SOURCES test_simulate.cpp LIBS papercraft::fab papercraft::model papercraft::sim)
+# --- unfolding and layout tests (issue 6, §6.3) ---
+# Fixtures, the example scenes and CGAL's sample meshes (libcgal-demo, unpacked at test time);
+# test_layout also runs `papercraft unfold`.
+papercraft_add_gtest(test_unfold SOURCES test_unfold.cpp LIBS papercraft::fab papercraft::model)
+papercraft_add_gtest(test_layout SOURCES test_layout.cpp LIBS papercraft::fab papercraft::model nlohmann_json::nlohmann_json)
+if(TARGET papercraft)
+  add_dependencies(test_layout papercraft)
+endif()
+# --- end unfolding and layout tests ---

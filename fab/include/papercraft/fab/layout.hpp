@@ -1,0 +1,84 @@
+#pragma once
+// Sheets of paper for the unfolded pieces (PaperCraft3D §6.3, §6: "printing on sheets of
+// letter-sized paper using a conventional printer"): paper sizes, margins, and the packing of
+// pieces onto as few sheets as possible, each piece turned and moved rigidly (never mirrored, so
+// the front side stays up).
+//
+// Sheet coordinates: millimetres, origin at the sheet's lower-left corner, x right, y up (the SVG
+// writer flips y). A placement maps a piece-frame point p to R(rotation) p + translation.
+// docs/unfolding.md describes the packing.
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "papercraft/fab/unfold.hpp"
+
+namespace papercraft::fab {
+
+struct Paper {
+  std::string name;  // "letter", "a4", or "WxHmm" as given
+  double width_mm = 0.0;
+  double height_mm = 0.0;
+};
+
+/// "letter" (US Letter, 215.9 x 279.4 mm, the default), "a4" (210 x 297 mm), "a3", "legal",
+/// "tabloid", or a custom "WxHmm" such as "300x400mm" (decimals allowed). Case-insensitive.
+/// InputError naming the text and listing the known names otherwise.
+Paper parse_paper(const std::string& spec);
+
+struct SheetSpec {
+  Paper paper = {"letter", 215.9, 279.4};
+  double margin_mm = 10.0;  // on every side: nothing is printed there
+  double spacing_mm = 2.0;  // between pieces, room to cut
+  /// The sheet minus its margins. InputError (naming the values) if the margins leave nothing.
+  PrintableArea printable() const;
+  void validate() const;
+};
+
+/// Where one piece goes: piece-frame point p -> R(rotation_rad) p + translation_mm on `sheet`.
+struct Placement {
+  int piece = -1;
+  int sheet = -1;
+  double rotation_rad = 0.0;
+  Eigen::Vector2d translation_mm = Eigen::Vector2d::Zero();
+  Eigen::Vector2d apply(const Eigen::Vector2d& p) const;
+};
+
+struct SheetLayout {
+  SheetSpec spec;
+  int sheet_count = 0;
+  /// One per piece, indexed by Piece::id.
+  std::vector<Placement> placements;
+  /// Pieces on each sheet, by id.
+  std::vector<std::vector<int>> sheets;
+  std::string heuristic;  // the packing order and rule that won (docs/unfolding.md)
+  /// Area of the pieces over the printable area of the sheets used.
+  double paper_use(const Unfolding& unfolding) const;
+  /// A piece's vertices on its sheet (same order as Piece::vertices).
+  std::vector<Eigen::Vector2d> placed_vertices(const Piece& piece) const;
+};
+
+/// Packs the pieces (their convex hulls, at a few orientations each: the minimum-area bounding
+/// rectangle both ways up and the piece's own frame) with maximal-rectangles bin packing, first fit
+/// over the sheets in order; several piece orders and placement rules are tried and the layout
+/// with the fewest sheets (then the fullest first sheets) is kept. Deterministic. InputError if a
+/// piece does not fit on an empty sheet (unfold with the same printable area to avoid it).
+SheetLayout layout_pieces(const Unfolding& unfolding, const SheetSpec& spec);
+
+/// Checks a layout exactly: every piece placed once, every vertex inside the printable area, and no
+/// two pieces on a sheet touching (faces tested pairwise with CGAL's exact predicate). Returns ""
+/// or the first problem.
+std::string check_layout(const Unfolding& unfolding, const SheetLayout& layout);
+
+/// The layout as JSON (format "papercraft3d-layout", version 1; docs/unfolding.md): the paper,
+/// the sheets, and per piece its source, faces with their polygons on the sheet, outline, folds
+/// and cut edges with partners, all in sheet mm. Deterministic bytes.
+std::string layout_to_json(const Unfolding& unfolding, const SheetLayout& layout,
+                           const std::string& source);
+
+/// A simple SVG of one sheet for checking: the printable area, the faces, cut lines (solid),
+/// valley folds (dashed), mountain folds (dash-dot), creases (dotted) and piece numbers.
+std::string sheet_to_svg(const Unfolding& unfolding, const SheetLayout& layout, int sheet);
+
+}  // namespace papercraft::fab

@@ -1,0 +1,592 @@
+// Packing unfolded pieces onto sheets (PaperCraft3D §6.3): see
+// fab/include/papercraft/fab/layout.hpp.
+#include "papercraft/fab/layout.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <numbers>
+
+#include "flat_geometry.hpp"
+#include "papercraft/common/errors.hpp"
+
+namespace papercraft::fab {
+
+using Eigen::Vector2d;
+
+namespace {
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+std::string fmt(double v, int digits = 1) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  std::string s = buf;
+  if (s.find('.') != std::string::npos) {
+    while (s.back() == '0') s.pop_back();
+    if (s.back() == '.') s.pop_back();
+  }
+  return s;
+}
+
+}  // namespace
+
+Paper parse_paper(const std::string& spec) {
+  const std::string s = lower(spec);
+  if (s == "letter") return {"letter", 215.9, 279.4};
+  if (s == "a4") return {"a4", 210.0, 297.0};
+  if (s == "a3") return {"a3", 297.0, 420.0};
+  if (s == "legal") return {"legal", 215.9, 355.6};
+  if (s == "tabloid") return {"tabloid", 279.4, 431.8};
+  // WxHmm
+  const std::size_t x = s.find('x');
+  if (x != std::string::npos && s.size() > 2 && s.substr(s.size() - 2) == "mm") {
+    const std::string w = s.substr(0, x), h = s.substr(x + 1, s.size() - x - 3);
+    char* end = nullptr;
+    const double wv = std::strtod(w.c_str(), &end);
+    const bool w_ok = !w.empty() && end && *end == '\0';
+    const double hv = std::strtod(h.c_str(), &end);
+    const bool h_ok = !h.empty() && end && *end == '\0';
+    if (w_ok && h_ok) {
+      if (!(wv > 0.0) || !(hv > 0.0) || !std::isfinite(wv) || !std::isfinite(hv)) {
+        throw InputError("--paper '" + spec + "'", "width and height must be positive");
+      }
+      return {spec, wv, hv};
+    }
+  }
+  throw InputError(
+      "--paper '" + spec + "'",
+      "unknown paper size (known: letter, a4, a3, legal, tabloid, or WxHmm such as 300x400mm)");
+}
+
+PrintableArea SheetSpec::printable() const {
+  validate();
+  PrintableArea a;
+  a.width_mm = paper.width_mm - 2 * margin_mm;
+  a.height_mm = paper.height_mm - 2 * margin_mm;
+  a.description = paper.name + " (" + fmt(paper.width_mm) + " x " + fmt(paper.height_mm) +
+                  " mm) with " + fmt(margin_mm, 3) + " mm margins: " + fmt(a.width_mm, 3) + " x " +
+                  fmt(a.height_mm, 3) + " mm";
+  return a;
+}
+
+void SheetSpec::validate() const {
+  if (!(paper.width_mm > 0.0) || !(paper.height_mm > 0.0))
+    throw InputError("paper '" + paper.name + "'", "has no area");
+  if (!(margin_mm >= 0.0) || !std::isfinite(margin_mm)) {
+    throw InputError("--margin-mm", "must be zero or positive, not " + fmt(margin_mm, 3));
+  }
+  if (2 * margin_mm >= std::min(paper.width_mm, paper.height_mm)) {
+    throw InputError("--margin-mm " + fmt(margin_mm, 3),
+                     "margins on both sides leave nothing of the " + paper.name + " sheet (" +
+                         fmt(paper.width_mm) + " x " + fmt(paper.height_mm) + " mm)");
+  }
+  if (!(spacing_mm >= 0.0) || !std::isfinite(spacing_mm))
+    throw InputError("--spacing-mm", "must be zero or positive");
+}
+
+Vector2d Placement::apply(const Vector2d& p) const {
+  return detail::rotate(p, std::cos(rotation_rad), std::sin(rotation_rad)) + translation_mm;
+}
+
+double SheetLayout::paper_use(const Unfolding& u) const {
+  if (sheet_count == 0) return 0.0;
+  const PrintableArea a = spec.printable();
+  return u.total_area_mm2() / (sheet_count * a.width_mm * a.height_mm);
+}
+
+std::vector<Vector2d> SheetLayout::placed_vertices(const Piece& piece) const {
+  const Placement& pl = placements[static_cast<std::size_t>(piece.id)];
+  const double c = std::cos(pl.rotation_rad), s = std::sin(pl.rotation_rad);
+  std::vector<Vector2d> out;
+  out.reserve(piece.vertices.size());
+  for (const PieceVertex& v : piece.vertices)
+    out.push_back(detail::rotate(v.position_mm, c, s) + pl.translation_mm);
+  return out;
+}
+
+// --- maximal rectangles ------------------------------------------------------------------------
+
+namespace {
+
+struct Rect {
+  double x = 0, y = 0, w = 0, h = 0;
+  bool contains(const Rect& o) const {
+    return o.x >= x && o.y >= y && o.x + o.w <= x + w && o.y + o.h <= y + h;
+  }
+  bool intersects(const Rect& o) const {
+    return o.x < x + w && x < o.x + o.w && o.y < y + h && y < o.y + o.h;
+  }
+};
+
+enum class Rule { BestShortSide, BestArea, BottomLeft };
+
+class Bin {
+ public:
+  Bin(double w, double h) { free_.push_back({0, 0, w, h}); }
+
+  // Best position for a w x h item: score (lower is better) and the rectangle.
+  bool best(double w, double h, Rule rule, double& score1, double& score2, Rect& where) const {
+    bool found = false;
+    for (const Rect& f : free_) {
+      if (w > f.w || h > f.h) continue;
+      double s1 = 0, s2 = 0;
+      switch (rule) {
+        case Rule::BestShortSide:
+          s1 = std::min(f.w - w, f.h - h);
+          s2 = std::max(f.w - w, f.h - h);
+          break;
+        case Rule::BestArea:
+          s1 = f.w * f.h - w * h;
+          s2 = std::min(f.w - w, f.h - h);
+          break;
+        case Rule::BottomLeft:
+          s1 = f.y + h;
+          s2 = f.x;
+          break;
+      }
+      if (!found || s1 < score1 || (s1 == score1 && s2 < score2)) {
+        found = true;
+        score1 = s1;
+        score2 = s2;
+        where = {f.x, f.y, w, h};
+      }
+    }
+    return found;
+  }
+
+  void place(const Rect& r) {
+    std::vector<Rect> next;
+    for (const Rect& f : free_) {
+      if (!f.intersects(r)) {
+        next.push_back(f);
+        continue;
+      }
+      if (r.x > f.x) next.push_back({f.x, f.y, r.x - f.x, f.h});
+      if (r.x + r.w < f.x + f.w) next.push_back({r.x + r.w, f.y, f.x + f.w - r.x - r.w, f.h});
+      if (r.y > f.y) next.push_back({f.x, f.y, f.w, r.y - f.y});
+      if (r.y + r.h < f.y + f.h) next.push_back({f.x, r.y + r.h, f.w, f.y + f.h - r.y - r.h});
+    }
+    // Drop rectangles inside others (keep the first of equal ones).
+    std::vector<Rect> kept;
+    for (std::size_t i = 0; i < next.size(); ++i) {
+      bool inside = false;
+      for (std::size_t j = 0; j < next.size() && !inside; ++j) {
+        if (i == j) continue;
+        if (next[j].contains(next[i]) && (!next[i].contains(next[j]) || j < i)) inside = true;
+      }
+      if (!inside) kept.push_back(next[i]);
+    }
+    free_ = std::move(kept);
+  }
+
+ private:
+  std::vector<Rect> free_;
+};
+
+struct Candidate {
+  double angle = 0.0;
+  double w = 0.0, h = 0.0;          // rotated bounding box of the hull
+  double min_x = 0.0, min_y = 0.0;  // of the rotated hull
+};
+
+// Orientations tried for a piece: those that fit an empty sheet, the smallest bounding boxes
+// first, at most 8 (the minimum-area rectangle both ways up comes first when it fits).
+std::vector<Candidate> candidates(const Piece& p, double width, double height) {
+  std::vector<detail::Orientation> o = detail::orientations(p.hull_mm);
+  std::stable_sort(o.begin(), o.end(),
+                   [](const detail::Orientation& a, const detail::Orientation& b) {
+                     return a.width * a.height < b.width * b.height;
+                   });
+  std::vector<Candidate> out;
+  for (const detail::Orientation& x : o) {
+    if (out.size() >= 8) break;
+    Candidate c;
+    c.angle = x.angle_rad;
+    const double cs = std::cos(c.angle), sn = std::sin(c.angle);
+    double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
+    // The box of every vertex (not only the hull), computed as placement computes it.
+    for (const PieceVertex& v : p.vertices) {
+      const Vector2d q = detail::rotate(v.position_mm, cs, sn);
+      x0 = std::min(x0, q.x());
+      x1 = std::max(x1, q.x());
+      y0 = std::min(y0, q.y());
+      y1 = std::max(y1, q.y());
+    }
+    c.w = x1 - x0;
+    c.h = y1 - y0;
+    c.min_x = x0;
+    c.min_y = y0;
+    if (c.w + 2 * detail::kPlacementInsetMm <= width &&
+        c.h + 2 * detail::kPlacementInsetMm <= height)
+      out.push_back(c);
+  }
+  return out;
+}
+
+struct Trial {
+  std::vector<Placement> placements;
+  std::vector<std::vector<int>> sheets;
+  std::vector<double> sheet_area;
+};
+
+}  // namespace
+
+SheetLayout layout_pieces(const Unfolding& u, const SheetSpec& spec) {
+  const PrintableArea area = spec.printable();
+  const double inset = detail::kPlacementInsetMm;
+  const double bin_w = area.width_mm + spec.spacing_mm, bin_h = area.height_mm + spec.spacing_mm;
+  std::vector<std::vector<Candidate>> cands;
+  for (const Piece& p : u.pieces) {
+    cands.push_back(candidates(p, area.width_mm, area.height_mm));
+    if (cands.back().empty()) {
+      const detail::Orientation c = detail::min_area_orientation(p.hull_mm);
+      throw InputError("piece " + std::to_string(p.id) + " (" + p.source + ")",
+                       "is " + fmt(std::max(c.width, c.height)) + " x " +
+                           fmt(std::min(c.width, c.height)) +
+                           " mm and does not fit on the printable area (" + area.description +
+                           "); unfold it for this paper and margin");
+    }
+  }
+  struct Order {
+    const char* name;
+    double (*key)(const Candidate&);
+  };
+  const Order orders[] = {
+      {"area", [](const Candidate& c) { return c.w * c.h; }},
+      {"long-side", [](const Candidate& c) { return std::max(c.w, c.h); }},
+      {"perimeter", [](const Candidate& c) { return c.w + c.h; }},
+  };
+  const std::pair<Rule, const char*> rules[] = {{Rule::BestShortSide, "best-short-side"},
+                                                {Rule::BestArea, "best-area"},
+                                                {Rule::BottomLeft, "bottom-left"}};
+
+  SheetLayout best;
+  best.spec = spec;
+  bool have = false;
+  std::vector<double> best_fill;
+  for (const Order& order : orders) {
+    std::vector<int> ids(u.pieces.size());
+    for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<int>(i);
+    std::stable_sort(ids.begin(), ids.end(), [&](int a, int b) {
+      return order.key(cands[static_cast<std::size_t>(a)].front()) >
+             order.key(cands[static_cast<std::size_t>(b)].front());
+    });
+    for (const bool turn_only_if_needed : {false, true}) {
+      for (const auto& [rule, rule_name] : rules) {
+        std::vector<Bin> bins;
+        Trial t;
+        t.placements.resize(u.pieces.size());
+        for (int id : ids) {
+          const Piece& p = u.pieces[static_cast<std::size_t>(id)];
+          int placed_sheet = -1;
+          Rect where;
+          Candidate chosen;
+          for (std::size_t s = 0; s <= bins.size() && placed_sheet < 0; ++s) {
+            if (s == bins.size()) bins.emplace_back(bin_w, bin_h);
+            double best1 = 0, best2 = 0;
+            bool found = false;
+            for (const Candidate& c : cands[static_cast<std::size_t>(id)]) {
+              if (turn_only_if_needed && found) break;  // the first orientation that fits, in order
+              double s1 = 0, s2 = 0;
+              Rect r;
+              if (bins[s].best(c.w + spec.spacing_mm + 2 * inset, c.h + spec.spacing_mm + 2 * inset,
+                               rule, s1, s2, r) &&
+                  (!found || s1 < best1 || (s1 == best1 && s2 < best2))) {
+                found = true;
+                best1 = s1;
+                best2 = s2;
+                where = r;
+                chosen = c;
+              }
+            }
+            if (found) placed_sheet = static_cast<int>(s);
+          }
+          PAPERCRAFT_ASSERT(placed_sheet >= 0,
+                            "layout: a piece that fits an empty sheet was not placed");
+          bins[static_cast<std::size_t>(placed_sheet)].place(where);
+          Placement& pl = t.placements[static_cast<std::size_t>(id)];
+          pl.piece = id;
+          pl.sheet = placed_sheet;
+          pl.rotation_rad = chosen.angle;
+          pl.translation_mm = Vector2d(spec.margin_mm + where.x + inset - chosen.min_x,
+                                       spec.margin_mm + where.y + inset - chosen.min_y);
+          if (t.sheets.size() <= static_cast<std::size_t>(placed_sheet)) {
+            t.sheets.resize(static_cast<std::size_t>(placed_sheet) + 1);
+            t.sheet_area.resize(static_cast<std::size_t>(placed_sheet) + 1, 0.0);
+          }
+          t.sheets[static_cast<std::size_t>(placed_sheet)].push_back(id);
+          t.sheet_area[static_cast<std::size_t>(placed_sheet)] += p.area_mm2;
+        }
+        // Fewest sheets; then the fullest sheets first (lexicographically).
+        bool better = !have || t.sheets.size() < best.sheets.size();
+        if (have && t.sheets.size() == best.sheets.size()) {
+          for (std::size_t s = 0; s < t.sheet_area.size(); ++s) {
+            if (t.sheet_area[s] != best_fill[s]) {
+              better = t.sheet_area[s] > best_fill[s];
+              break;
+            }
+          }
+        }
+        if (better) {
+          have = true;
+          best.placements = t.placements;
+          best.sheets = t.sheets;
+          best_fill = t.sheet_area;
+          best.heuristic = std::string(order.name) + " order, " + rule_name +
+                           (turn_only_if_needed ? ", turned only if needed" : ", best turn");
+        }
+      }
+    }
+  }
+  for (std::vector<int>& s : best.sheets) std::sort(s.begin(), s.end());
+  best.sheet_count = static_cast<int>(best.sheets.size());
+  return best;
+}
+
+std::string check_layout(const Unfolding& u, const SheetLayout& layout) {
+  if (layout.placements.size() != u.pieces.size())
+    return "the layout places " + std::to_string(layout.placements.size()) +
+           " pieces, the unfolding has " + std::to_string(u.pieces.size());
+  const double x0 = layout.spec.margin_mm, y0 = layout.spec.margin_mm;
+  const double x1 = layout.spec.paper.width_mm - layout.spec.margin_mm,
+               y1 = layout.spec.paper.height_mm - layout.spec.margin_mm;
+  std::vector<int> seen(u.pieces.size(), 0);
+  for (std::size_t s = 0; s < layout.sheets.size(); ++s) {
+    for (int id : layout.sheets[s]) {
+      if (layout.placements[static_cast<std::size_t>(id)].sheet != static_cast<int>(s)) {
+        return "piece " + std::to_string(id) + " is listed on sheet " + std::to_string(s) +
+               " but placed elsewhere";
+      }
+      ++seen[static_cast<std::size_t>(id)];
+    }
+  }
+  for (std::size_t i = 0; i < seen.size(); ++i) {
+    if (seen[i] != 1)
+      return "piece " + std::to_string(i) + " is on " + std::to_string(seen[i]) + " sheets";
+  }
+  // Placed face polygons with their boxes, per sheet.
+  struct Item {
+    int piece;
+    int face;
+    Eigen::AlignedBox2d box;
+    std::vector<Vector2d> poly;
+  };
+  for (std::size_t s = 0; s < layout.sheets.size(); ++s) {
+    std::vector<Item> items;
+    for (int id : layout.sheets[s]) {
+      const Piece& p = u.pieces[static_cast<std::size_t>(id)];
+      const std::vector<Vector2d> v = layout.placed_vertices(p);
+      for (const Vector2d& q : v) {
+        if (!(q.x() >= x0 && q.x() <= x1 && q.y() >= y0 && q.y() <= y1)) {
+          return "piece " + std::to_string(id) + " has a corner at (" + fmt(q.x(), 6) + ", " +
+                 fmt(q.y(), 6) + ") mm, outside the printable area of sheet " + std::to_string(s);
+        }
+      }
+      for (std::size_t k = 0; k < p.faces.size(); ++k) {
+        Item it{id, static_cast<int>(k), {}, {}};
+        for (int c : p.faces[k].corners) {
+          it.poly.push_back(v[static_cast<std::size_t>(c)]);
+          it.box.extend(v[static_cast<std::size_t>(c)]);
+        }
+        items.push_back(std::move(it));
+      }
+    }
+    std::sort(items.begin(), items.end(), [](const Item& a, const Item& b) {
+      return a.box.min().x() < b.box.min().x() ||
+             (a.box.min().x() == b.box.min().x() &&
+              (a.piece < b.piece || (a.piece == b.piece && a.face < b.face)));
+    });
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      for (std::size_t j = i + 1;
+           j < items.size() && items[j].box.min().x() <= items[i].box.max().x(); ++j) {
+        if (items[i].piece == items[j].piece || !items[i].box.intersects(items[j].box)) continue;
+        const bool hit = layout.spec.spacing_mm > 0.0
+                             ? detail::convex_closed_intersect(items[i].poly, items[j].poly)
+                             : detail::convex_interiors_overlap(items[i].poly, items[j].poly);
+        if (hit) {
+          return "pieces " + std::to_string(items[i].piece) + " and " +
+                 std::to_string(items[j].piece) + " touch on sheet " + std::to_string(s);
+        }
+      }
+    }
+  }
+  return "";
+}
+
+// --- outputs -------------------------------------------------------------------------------------
+
+std::string layout_to_json(const Unfolding& u, const SheetLayout& layout,
+                           const std::string& source) {
+  using nlohmann::ordered_json;
+  auto point = [](const Vector2d& p) { return ordered_json::array({p.x(), p.y()}); };
+  ordered_json j;
+  j["format"] = "papercraft3d-layout";
+  j["version"] = 1;
+  j["source"] = source;
+  j["scale"] = u.scale;
+  j["paper"] = {{"name", layout.spec.paper.name},
+                {"width_mm", layout.spec.paper.width_mm},
+                {"height_mm", layout.spec.paper.height_mm},
+                {"margin_mm", layout.spec.margin_mm},
+                {"spacing_mm", layout.spec.spacing_mm}};
+  std::size_t cuts = 0;
+  for (const Piece& p : u.pieces) cuts += p.cut_edges.size();
+  j["summary"] = {{"pieces", u.pieces.size()},
+                  {"sheets", layout.sheet_count},
+                  {"faces", u.stats.faces},
+                  {"cut_edges", cuts / 2},
+                  {"cuts_overlap", u.stats.cuts_overlap},
+                  {"cuts_size", u.stats.cuts_size},
+                  {"cuts_development", u.stats.cuts_development},
+                  {"piece_area_mm2", u.total_area_mm2()},
+                  {"paper_use", layout.paper_use(u)},
+                  {"packing", layout.heuristic}};
+  ordered_json sheets = ordered_json::array();
+  const PrintableArea area = layout.spec.printable();
+  for (std::size_t s = 0; s < layout.sheets.size(); ++s) {
+    double a = 0.0;
+    for (int id : layout.sheets[s]) a += u.pieces[static_cast<std::size_t>(id)].area_mm2;
+    sheets.push_back({{"index", s},
+                      {"pieces", layout.sheets[s]},
+                      {"paper_use", a / (area.width_mm * area.height_mm)}});
+  }
+  j["sheets"] = sheets;
+  ordered_json pieces = ordered_json::array();
+  for (const Piece& p : u.pieces) {
+    const Placement& pl = layout.placements[static_cast<std::size_t>(p.id)];
+    const std::vector<Vector2d> v = layout.placed_vertices(p);
+    ordered_json jp;
+    jp["id"] = p.id;
+    jp["source"] = p.source;
+    jp["component"] = p.component;
+    jp["sheet"] = pl.sheet;
+    jp["rotation_deg"] = pl.rotation_rad * 180.0 / std::numbers::pi;
+    jp["translation_mm"] = point(pl.translation_mm);
+    jp["area_mm2"] = p.area_mm2;
+    ordered_json verts = ordered_json::array();
+    for (std::size_t i = 0; i < p.vertices.size(); ++i) {
+      verts.push_back({{"vertex", p.vertices[i].source.value}, {"position_mm", point(v[i])}});
+    }
+    jp["vertices"] = verts;
+    ordered_json faces = ordered_json::array();
+    for (const PieceFace& f : p.faces) {
+      ordered_json poly = ordered_json::array(), edges = ordered_json::array();
+      for (int c : f.corners) poly.push_back(point(v[static_cast<std::size_t>(c)]));
+      for (model::EdgeId e : f.edges) edges.push_back(e.value);
+      faces.push_back({{"face", f.source.value},
+                       {"corners", f.corners},
+                       {"edges", edges},
+                       {"polygon_mm", poly}});
+    }
+    jp["faces"] = faces;
+    ordered_json outline = ordered_json::array();
+    for (const std::vector<int>& loop : p.outline) {
+      ordered_json l = ordered_json::array();
+      for (int c : loop) l.push_back(point(v[static_cast<std::size_t>(c)]));
+      outline.push_back(l);
+    }
+    jp["outline_mm"] = outline;
+    ordered_json folds = ordered_json::array();
+    for (const FoldEdge& f : p.folds) {
+      folds.push_back({{"edge", f.source.value},
+                       {"faces", {f.face_a, f.face_b}},
+                       {"slots", {f.slot_a, f.slot_b}},
+                       {"kind", f.is_valley()     ? "valley"
+                                : f.is_mountain() ? "mountain"
+                                                  : "crease"},
+                       {"angle_deg", f.angle_rad * 180.0 / std::numbers::pi}});
+    }
+    jp["folds"] = folds;
+    ordered_json cutj = ordered_json::array();
+    for (const CutEdge& c : p.cut_edges) {
+      const PieceFace& f = p.faces[static_cast<std::size_t>(c.face)];
+      const Vector2d a = v[static_cast<std::size_t>(f.corners[static_cast<std::size_t>(c.slot)])];
+      const Vector2d b = v[static_cast<std::size_t>(
+          f.corners[(static_cast<std::size_t>(c.slot) + 1) % f.corners.size()])];
+      cutj.push_back({{"edge", c.source.value},
+                      {"face", c.face},
+                      {"slot", c.slot},
+                      {"from_mm", point(a)},
+                      {"to_mm", point(b)},
+                      {"partner_piece", c.partner_piece},
+                      {"partner_cut", c.partner_cut},
+                      {"angle_deg", c.angle_rad * 180.0 / std::numbers::pi},
+                      {"reason", to_string(c.reason)},
+                      {"length_mm", c.length_mm}});
+    }
+    jp["cut_edges"] = cutj;
+    pieces.push_back(std::move(jp));
+  }
+  j["pieces"] = pieces;
+  return j.dump(1) + "\n";
+}
+
+std::string sheet_to_svg(const Unfolding& u, const SheetLayout& layout, int sheet) {
+  const double W = layout.spec.paper.width_mm, H = layout.spec.paper.height_mm,
+               m = layout.spec.margin_mm;
+  auto X = [](double x) { return fmt(x, 4); };
+  auto Y = [&](double y) { return fmt(H - y, 4); };
+  std::string s;
+  s += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  s += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + X(W) + "mm\" height=\"" + X(H) +
+       "mm\" viewBox=\"0 0 " + X(W) + " " + X(H) + "\">\n";
+  s += "<title>sheet " + std::to_string(sheet + 1) + " of " + std::to_string(layout.sheet_count) +
+       "</title>\n";
+  s += "<rect x=\"0\" y=\"0\" width=\"" + X(W) + "\" height=\"" + X(H) + "\" fill=\"white\"/>\n";
+  s += "<rect x=\"" + X(m) + "\" y=\"" + X(m) + "\" width=\"" + X(W - 2 * m) + "\" height=\"" +
+       X(H - 2 * m) +
+       "\" fill=\"none\" stroke=\"#bbbbbb\" stroke-width=\"0.2\" stroke-dasharray=\"2 2\"/>\n";
+  for (int id : layout.sheets[static_cast<std::size_t>(sheet)]) {
+    const Piece& p = u.pieces[static_cast<std::size_t>(id)];
+    const std::vector<Vector2d> v = layout.placed_vertices(p);
+    s += "<g id=\"piece-" + std::to_string(id) + "\">\n";
+    for (const PieceFace& f : p.faces) {
+      s += "<polygon fill=\"#f3f1e8\" stroke=\"none\" points=\"";
+      for (std::size_t i = 0; i < f.corners.size(); ++i) {
+        const Vector2d& q = v[static_cast<std::size_t>(f.corners[i])];
+        s += (i ? " " : "") + X(q.x()) + "," + Y(q.y());
+      }
+      s += "\"/>\n";
+    }
+    for (const FoldEdge& f : p.folds) {
+      const PieceFace& a = p.faces[static_cast<std::size_t>(f.face_a)];
+      const Vector2d& q0 =
+          v[static_cast<std::size_t>(a.corners[static_cast<std::size_t>(f.slot_a)])];
+      const Vector2d& q1 = v[static_cast<std::size_t>(
+          a.corners[(static_cast<std::size_t>(f.slot_a) + 1) % a.corners.size()])];
+      const char* style = f.is_valley()     ? "stroke=\"#2255cc\" stroke-dasharray=\"3 1.5\""
+                          : f.is_mountain() ? "stroke=\"#cc3322\" stroke-dasharray=\"3 1 0.6 1\""
+                                            : "stroke=\"#999999\" stroke-dasharray=\"0.5 1\"";
+      s += "<line x1=\"" + X(q0.x()) + "\" y1=\"" + Y(q0.y()) + "\" x2=\"" + X(q1.x()) +
+           "\" y2=\"" + Y(q1.y()) + "\" " + style + " stroke-width=\"0.3\"/>\n";
+    }
+    for (const std::vector<int>& loop : p.outline) {
+      s += "<polygon fill=\"none\" stroke=\"black\" stroke-width=\"0.3\" stroke-linejoin=\"round\" "
+           "points=\"";
+      for (std::size_t i = 0; i < loop.size(); ++i) {
+        const Vector2d& q = v[static_cast<std::size_t>(loop[i])];
+        s += (i ? " " : "") + X(q.x()) + "," + Y(q.y());
+      }
+      s += "\"/>\n";
+    }
+    Vector2d c = Vector2d::Zero();
+    for (const Vector2d& q : v) c += q;
+    c /= static_cast<double>(v.size());
+    s += "<text x=\"" + X(c.x()) + "\" y=\"" + Y(c.y()) +
+         "\" font-family=\"sans-serif\" font-size=\"3\" text-anchor=\"middle\" fill=\"#555555\">" +
+         std::to_string(id) + "</text>\n";
+    s += "</g>\n";
+  }
+  s += "</svg>\n";
+  return s;
+}
+
+}  // namespace papercraft::fab
