@@ -252,6 +252,8 @@ int main(int argc, char** argv) {
                            "Buckling models: largest edge as a fraction of the prism side (default 0.25)");
   simulate_cmd->add_option("--ground", simulate.ground, "Faces on the ground: glued (all DOFs, default) or sticking (translations)")
       ->check(CLI::IsMember({"glued", "sticking"}));
+  simulate_cmd->add_flag("--glue-seams", simulate.glue_seams, "Also glue edges of a component that meet without a fold "
+                                                                "(e.g. a box's corners), as if taped");
   simulate_cmd->add_option("--young-modulus", simulate.young_modulus_pa, "Override the paper type's bending modulus, Pa");
   simulate_cmd->add_option("--poisson", simulate.poisson_ratio, "Override Poisson's ratio");
   simulate_cmd->add_option("--thickness", simulate.thickness_m, "Override the paper thickness, metres (the grammage stays)");

@@ -145,6 +145,7 @@ int run_simulate(const SimulateCommandOptions& options) {
   so.buckling = options.buckling;
   so.buckling_mesh_factor = options.buckling_mesh_factor;
   so.ground = fab::parse_ground_hold(options.ground);
+  so.glue_component_seams = options.glue_seams;
   so.young_modulus_pa = options.young_modulus_pa;
   so.poisson_ratio = options.poisson_ratio;
   so.thickness_m = options.thickness_m;
@@ -291,6 +292,7 @@ int run_simulate(const SimulateCommandOptions& options) {
                    {"buckling_mesh_factor", so.buckling_mesh_factor},
                    {"ground", fab::to_string(so.ground)},
                    {"tie_tolerance_m", so.tie_tolerance_m},
+                   {"glue_component_seams", so.glue_component_seams},
                    {"d_m_m", placement.d_m_m},
                    {"gravity_m_s2", 9.80665}}},
       {"placement", {{"supports", sim.supports.size()}, {"all_stable", options.as_is ? json(nullptr) : json(result.all_stable())}}},

@@ -27,6 +27,7 @@ struct SimulateCommandOptions {
   bool buckling = true;
   double buckling_mesh_factor = 0.25;
   std::string ground = "glued";
+  bool glue_seams = false;
   std::optional<double> young_modulus_pa, poisson_ratio, thickness_m;
   // Outputs.
   bool render = true;

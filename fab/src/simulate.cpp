@@ -448,8 +448,10 @@ SimulationResult simulate_scene(const model::Scene& scene, const sim::PaperType&
 
   // Support tubes: their seams glued (support_components.hpp leaves the last panel's edge free
   // against the first's; a fabricated tube is taped there, or it would not be a tube).
+  // With glue_component_seams, every component's edges that meet in space (a box folded from a
+  // cross has its walls' corner edges side by side, unjoined) are glued the same way.
   for (SimPart& p : out.parts) {
-    if (p.support < 0) continue;
+    if (p.support < 0 && !options.glue_component_seams) continue;
     for (const auto& [a, b] : coincident_vertices(p.mesh.mesh, 1e-7 + 1e-6 * p.mesh_size_m)) {
       const int na = out.model.node(p.part, a), nb = out.model.node(p.part, b);
       if (!book.can_slave(nb)) continue;

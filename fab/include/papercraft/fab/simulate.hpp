@@ -57,6 +57,10 @@ struct SimulateOptions {
   /// Nodes of a pinned face within the pin's gap plus this of the other face are glued to it;
   /// taped edges likewise.
   double tie_tolerance_m = 5e-4;
+  /// Also glue the coincident edges within each model component (boundary edges that meet in
+  /// space without a fold or tape between them, as a box folded from a cross has at its corners).
+  /// Off: the components as they are built (support tubes' seams are always glued).
+  bool glue_component_seams = false;
   /// Material overrides (what-if studies); unset: the paper type's values.
   std::optional<double> young_modulus_pa, poisson_ratio, thickness_m;
   bool show_progress = true;
