@@ -536,8 +536,10 @@ void SheetOutputOptions::validate() const {
     throw InputError("PDF file name", "must be a plain file name, got '" + pdf_name + "'");
 }
 
-void validate_sheet(const SheetDrawing& sheet) {
-  const std::string where = sheet.name.empty() ? std::string("sheet") : "sheet '" + sheet.name + "'";
+namespace {
+
+// `where` names the sheet in messages: "sheet 'a4'" alone, "sheet 2 ('a4')" within a list.
+void validate_sheet_as(const SheetDrawing& sheet, const std::string& where) {
   if (!sheet.name.empty() && !safe_file_stem(sheet.name)) {
     throw InputError(where, "the name must be letters, digits, '-', '_' or '.' (not first), it names the files");
   }
@@ -593,6 +595,12 @@ void validate_sheet(const SheetDrawing& sheet) {
   }
 }
 
+}  // namespace
+
+void validate_sheet(const SheetDrawing& sheet) {
+  validate_sheet_as(sheet, sheet.name.empty() ? std::string("sheet") : "sheet '" + sheet.name + "'");
+}
+
 SheetRaster rasterize_sheet_side(const SheetDrawing& sheet, SheetSide side, double dpi) {
   SheetOutputOptions options;
   options.png_dpi = dpi;
@@ -608,11 +616,7 @@ SheetOutputFiles write_sheets(const std::vector<SheetDrawing>& sheets, OutputSet
   if (sheets.empty()) throw InputError("sheets", "there is no sheet to write");
   std::set<std::string> stems;
   for (std::size_t i = 0; i < sheets.size(); ++i) {
-    try {
-      validate_sheet(sheets[i]);
-    } catch (const InputError& e) {
-      throw e.within("sheet " + std::to_string(i + 1));
-    }
+    validate_sheet_as(sheets[i], sheet_where(sheets, i));
     const std::string stem = sheet_stem(sheets, i);
     if (!stems.insert(stem).second) throw InputError(sheet_where(sheets, i), "the name is used twice");
     if (options.pdf && stem + ".pdf" == options.pdf_name)

@@ -742,7 +742,13 @@ TEST(SheetOutput, BadDrawingsAreRejectedNamingTheElementAndNothingIsWritten) {
     SheetDrawing s = small_sheet();
     s.width_mm = -3;
     const std::string e = error_of({s}, dir);
-    EXPECT_TRUE(has(e, "sheet 's'") && has(e, "width -3 mm")) << e;
+    EXPECT_TRUE(has(e, "sheet 1 ('s'): width -3 mm")) << e;
+    try {
+      validate_sheet(s);
+      ADD_FAILURE() << "no error";
+    } catch (const InputError& alone) {
+      EXPECT_EQ(std::string(alone.what()), "sheet 's': width -3 mm must lie in (0, 1200] mm");
+    }
   }
   {
     SheetDrawing s = small_sheet();
@@ -751,7 +757,7 @@ TEST(SheetOutput, BadDrawingsAreRejectedNamingTheElementAndNothingIsWritten) {
     two.points = {{1, 1}, {2, 2}};
     s.front.polygons.push_back(two);
     const std::string e = error_of({s}, dir);
-    EXPECT_TRUE(has(e, "front polygon 1") && has(e, "at least 3 points, got 2")) << e;
+    EXPECT_TRUE(has(e, "sheet 1 ('s') front polygon 1: needs at least 3 points, got 2")) << e;
   }
   {
     SheetDrawing s = small_sheet();
@@ -814,6 +820,12 @@ TEST(SheetOutput, BadDrawingsAreRejectedNamingTheElementAndNothingIsWritten) {
   {
     const std::string e = error_of({small_sheet("x"), small_sheet("x")}, dir);
     EXPECT_TRUE(has(e, "sheet 2 ('x')") && has(e, "used twice")) << e;
+  }
+  {
+    SheetDrawing unnamed = small_sheet("");
+    unnamed.front.texts.push_back({"", {-1, 3}});
+    const std::string e = error_of({small_sheet("a"), unnamed}, dir);
+    EXPECT_TRUE(has(e, "sheet 2 ('sheet-02') front text 0 '': point (-1, 3) mm lies outside")) << e;
   }
   {
     const std::string e = error_of({small_sheet("../evil")}, dir);
