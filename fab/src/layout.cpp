@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -237,6 +238,270 @@ struct Trial {
   std::vector<double> sheet_area;
 };
 
+// --- polygon-aware placement on a raster
+// ------------------------------------------------------------
+//
+// A cell of side r belongs to a piece's mask if the cell, grown by half the spacing on every side,
+// meets a face of the piece. If two pieces' masks share no cell, the pieces are at least the
+// spacing apart: for points p, q of the two closer than that, the cell of their midpoint is in
+// both masks. So masks that do not collide on the sheet's raster give pieces that do not touch.
+
+struct Mask {
+  int w = 0, h = 0;                 // cells
+  int words = 0;                    // per row
+  std::vector<std::uint64_t> bits;  // h rows of `words` words
+  bool get(int x, int y) const {
+    return (bits[static_cast<std::size_t>(y * words + x / 64)] >> (x % 64)) & 1u;
+  }
+  void set(int x, int y) {
+    bits[static_cast<std::size_t>(y * words + x / 64)] |= std::uint64_t{1} << (x % 64);
+  }
+};
+
+// Does the axis-aligned box [x0, x1] x [y0, y1] meet the convex polygon (counter-clockwise)?
+// Separating axes in doubles, with a small slack so that it errs towards "meets".
+bool box_meets_convex(double x0, double y0, double x1, double y1,
+                      const std::vector<Vector2d>& poly) {
+  const double slack = 1e-9;
+  double px0 = std::numeric_limits<double>::infinity(), px1 = -px0, py0 = px0, py1 = -px0;
+  for (const Vector2d& q : poly) {
+    px0 = std::min(px0, q.x());
+    px1 = std::max(px1, q.x());
+    py0 = std::min(py0, q.y());
+    py1 = std::max(py1, q.y());
+  }
+  if (px1 < x0 - slack || px0 > x1 + slack || py1 < y0 - slack || py0 > y1 + slack) return false;
+  const Vector2d corners[4] = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Vector2d a = poly[i], b = poly[(i + 1) % poly.size()];
+    const Vector2d d = b - a;
+    const double len = d.norm();
+    if (len == 0.0) continue;
+    bool all_outside = true;
+    for (const Vector2d& c : corners) {
+      // Left of a->b is inside; outside by more than the slack for every corner separates.
+      if ((d.x() * (c.y() - a.y()) - d.y() * (c.x() - a.x())) / len > -slack) {
+        all_outside = false;
+        break;
+      }
+    }
+    if (all_outside) return false;
+  }
+  return true;
+}
+
+struct RasterShape {
+  Candidate c;  // orientation and rotated box
+  Mask mask;
+  int pad = 0;     // mask cell (pad, pad) is the cell at the box's lower-left corner
+  long inner = 0;  // cells of the sheet the piece itself must have free (a lower bound)
+};
+
+RasterShape raster_shape(const Piece& p, const Candidate& c, double cell, double grow) {
+  RasterShape r;
+  r.c = c;
+  r.pad = static_cast<int>(std::ceil(grow / cell)) + 1;
+  const double cs = std::cos(c.angle), sn = std::sin(c.angle);
+  // Local frame: rotated, with the box's lower-left corner at the origin.
+  std::vector<Vector2d> v;
+  for (const PieceVertex& pv : p.vertices) {
+    v.push_back(detail::rotate(pv.position_mm, cs, sn) - Vector2d(c.min_x, c.min_y));
+  }
+  Mask& m = r.mask;
+  // Mask cell (x, y) is the local square [(x - pad) cell, (x - pad + 1) cell) x (same in y).
+  m.w = static_cast<int>(std::ceil(c.w / cell)) + 2 * r.pad + 1;
+  m.h = static_cast<int>(std::ceil(c.h / cell)) + 2 * r.pad + 1;
+  m.words = (m.w + 63) / 64;
+  m.bits.assign(static_cast<std::size_t>(m.h * m.words), 0);
+  for (const PieceFace& f : p.faces) {
+    std::vector<Vector2d> poly;
+    double fx0 = std::numeric_limits<double>::infinity(), fx1 = -fx0, fy0 = fx0, fy1 = -fx0;
+    for (int k : f.corners) {
+      poly.push_back(v[static_cast<std::size_t>(k)]);
+      fx0 = std::min(fx0, poly.back().x());
+      fx1 = std::max(fx1, poly.back().x());
+      fy0 = std::min(fy0, poly.back().y());
+      fy1 = std::max(fy1, poly.back().y());
+    }
+    const int ix0 = std::max(0, static_cast<int>(std::floor((fx0 - grow) / cell)) + r.pad - 1);
+    const int ix1 =
+        std::min(m.w - 1, static_cast<int>(std::floor((fx1 + grow) / cell)) + r.pad + 1);
+    const int iy0 = std::max(0, static_cast<int>(std::floor((fy0 - grow) / cell)) + r.pad - 1);
+    const int iy1 =
+        std::min(m.h - 1, static_cast<int>(std::floor((fy1 + grow) / cell)) + r.pad + 1);
+    for (int y = iy0; y <= iy1; ++y) {
+      for (int x = ix0; x <= ix1; ++x) {
+        if (m.get(x, y)) continue;
+        const double bx0 = (x - r.pad) * cell, by0 = (y - r.pad) * cell;
+        if (box_meets_convex(bx0 - grow, by0 - grow, bx0 + cell + grow, by0 + cell + grow, poly)) {
+          m.set(x, y);
+        }
+      }
+    }
+  }
+  // Every cell whose centre lies in the piece is covered by it; a conservative count of those.
+  r.inner = static_cast<long>(std::floor(p.area_mm2 / (cell * cell) * 0.5));
+  return r;
+}
+
+class RasterSheet {
+ public:
+  RasterSheet(int w, int h)
+      : w_(w), h_(h), words_((w + 63) / 64 + 1), bits_(static_cast<std::size_t>(h * words_), 0) {}
+  long free_cells() const { return static_cast<long>(w_) * h_ - used_; }
+
+  // 64 bits of row y starting at bit x (bits past the row's end read as 0).
+  std::uint64_t window(int y, int x) const {
+    const int q = x / 64, s = x % 64;
+    const std::uint64_t* row = &bits_[static_cast<std::size_t>(y * words_)];
+    const std::uint64_t lo = q < words_ ? row[q] >> s : 0;
+    const std::uint64_t hi = (s != 0 && q + 1 < words_) ? row[q + 1] << (64 - s) : 0;
+    return lo | hi;
+  }
+  // Mask cell (mx, my) lands on sheet cell (ox + mx, oy + my); cells off the sheet are free
+  // (the box test keeps the piece itself inside).
+  bool collides(const Mask& m, int ox, int oy) const {
+    for (int my = 0; my < m.h; ++my) {
+      const int y = oy + my;
+      if (y < 0 || y >= h_) continue;
+      for (int k = 0; k < m.words; ++k) {
+        const std::uint64_t mb = m.bits[static_cast<std::size_t>(my * m.words + k)];
+        if (mb == 0) continue;
+        const int x = ox + 64 * k;
+        std::uint64_t sb;
+        if (x >= 0) {
+          sb = window(y, x);
+        } else {
+          sb = x > -64 ? window(y, 0) << (-x) : 0;
+        }
+        if (sb & mb) return true;
+      }
+    }
+    return false;
+  }
+  void add(const Mask& m, int ox, int oy) {
+    for (int my = 0; my < m.h; ++my) {
+      const int y = oy + my;
+      if (y < 0 || y >= h_) continue;
+      for (int mx = 0; mx < m.w; ++mx) {
+        const int x = ox + mx;
+        if (x < 0 || x >= w_ || !m.get(mx, my)) continue;
+        std::uint64_t& word = bits_[static_cast<std::size_t>(y * words_ + x / 64)];
+        const std::uint64_t bit = std::uint64_t{1} << (x % 64);
+        used_ += (word & bit) ? 0 : 1;
+        word |= bit;
+      }
+    }
+  }
+
+ private:
+  int w_, h_, words_;
+  std::vector<std::uint64_t> bits_;
+  long used_ = 0;
+};
+
+Trial raster_fill(const Unfolding& u, const std::vector<std::vector<Candidate>>& cands,
+                  const SheetSpec& spec, double cell) {
+  const PrintableArea area = spec.printable();
+  const double inset = detail::kPlacementInsetMm;
+  const double grow = 0.5 * spec.spacing_mm + 1e-6;
+  const int sw = static_cast<int>(std::floor(area.width_mm / cell)) + 1;
+  const int sh = static_cast<int>(std::floor(area.height_mm / cell)) + 1;
+  // Orientations: the two smallest boxes that fit, each also turned half way round.
+  std::vector<std::vector<RasterShape>> shapes(u.pieces.size());
+  for (const Piece& p : u.pieces) {
+    const std::vector<Candidate>& cs = cands[static_cast<std::size_t>(p.id)];
+    for (std::size_t k = 0; k < cs.size() && k < 2; ++k) {
+      for (const double turn : {0.0, std::numbers::pi}) {
+        Candidate c = cs[k];
+        c.angle = cs[k].angle + turn;
+        const double co = std::cos(c.angle), si = std::sin(c.angle);
+        double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
+        for (const PieceVertex& v : p.vertices) {
+          const Vector2d q = detail::rotate(v.position_mm, co, si);
+          x0 = std::min(x0, q.x());
+          x1 = std::max(x1, q.x());
+          y0 = std::min(y0, q.y());
+          y1 = std::max(y1, q.y());
+        }
+        c.w = x1 - x0;
+        c.h = y1 - y0;
+        c.min_x = x0;
+        c.min_y = y0;
+        if (c.w + 2 * inset > area.width_mm || c.h + 2 * inset > area.height_mm) continue;
+        shapes[static_cast<std::size_t>(p.id)].push_back(raster_shape(p, c, cell, grow));
+      }
+    }
+  }
+  std::vector<int> ids(u.pieces.size());
+  for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<int>(i);
+  std::stable_sort(ids.begin(), ids.end(), [&](int a, int b) {
+    return u.pieces[static_cast<std::size_t>(a)].area_mm2 >
+           u.pieces[static_cast<std::size_t>(b)].area_mm2;
+  });
+  Trial t;
+  t.placements.resize(u.pieces.size());
+  std::vector<RasterSheet> sheets;
+  for (int id : ids) {
+    const Piece& p = u.pieces[static_cast<std::size_t>(id)];
+    int placed = -1;
+    const RasterShape* chosen = nullptr;
+    int best_x = 0, best_y = 0;
+    for (std::size_t s = 0; s <= sheets.size() && placed < 0; ++s) {
+      if (s == sheets.size()) sheets.emplace_back(sw, sh);
+      long best_key = std::numeric_limits<long>::max();
+      for (const RasterShape& shape : shapes[static_cast<std::size_t>(id)]) {
+        // A sheet with fewer free cells than the piece's own (inner) cells cannot take it.
+        if (sheets[s].free_cells() < shape.inner) continue;
+        // The piece's box starts at cell (x, y) of the printable area and must end inside it.
+        const int max_x =
+            static_cast<int>(std::floor((area.width_mm - shape.c.w - 2 * inset) / cell));
+        const int max_y =
+            static_cast<int>(std::floor((area.height_mm - shape.c.h - 2 * inset) / cell));
+        bool found = false;
+        for (int y = 0; y <= max_y && !found; ++y) {
+          // Bottom-left by the top edge: stop once no lower top edge is possible.
+          const long key_floor = static_cast<long>(y) * 100000;
+          if (key_floor >= best_key) break;
+          for (int x = 0; x <= max_x; ++x) {
+            if (!sheets[s].collides(shape.mask, x - shape.pad, y - shape.pad)) {
+              const long key =
+                  (static_cast<long>(y) + static_cast<long>(std::ceil(shape.c.h / cell))) * 100000 +
+                  x;
+              if (key < best_key) {
+                best_key = key;
+                chosen = &shape;
+                best_x = x;
+                best_y = y;
+              }
+              found = true;
+              break;
+            }
+          }
+        }
+      }
+      if (chosen) placed = static_cast<int>(s);
+    }
+    PAPERCRAFT_ASSERT(placed >= 0 && chosen,
+                      "layout: a piece that fits an empty sheet was not placed");
+    sheets[static_cast<std::size_t>(placed)].add(chosen->mask, best_x - chosen->pad,
+                                                 best_y - chosen->pad);
+    Placement& pl = t.placements[static_cast<std::size_t>(id)];
+    pl.piece = id;
+    pl.sheet = placed;
+    pl.rotation_rad = chosen->c.angle;
+    pl.translation_mm = Vector2d(spec.margin_mm + best_x * cell + inset - chosen->c.min_x,
+                                 spec.margin_mm + best_y * cell + inset - chosen->c.min_y);
+    if (t.sheets.size() <= static_cast<std::size_t>(placed)) {
+      t.sheets.resize(static_cast<std::size_t>(placed) + 1);
+      t.sheet_area.resize(static_cast<std::size_t>(placed) + 1, 0.0);
+    }
+    t.sheets[static_cast<std::size_t>(placed)].push_back(id);
+    t.sheet_area[static_cast<std::size_t>(placed)] += p.area_mm2;
+  }
+  return t;
+}
+
 }  // namespace
 
 SheetLayout layout_pieces(const Unfolding& u, const SheetSpec& spec) {
@@ -272,6 +537,26 @@ SheetLayout layout_pieces(const Unfolding& u, const SheetSpec& spec) {
   best.spec = spec;
   bool have = false;
   std::vector<double> best_fill;
+  // Fewest sheets; then the fullest sheets first (lexicographically).
+  auto consider = [&](const Trial& t, const std::string& name) {
+    bool better = !have || t.sheets.size() < best.sheets.size();
+    if (have && t.sheets.size() == best.sheets.size()) {
+      better = false;
+      for (std::size_t s = 0; s < t.sheet_area.size(); ++s) {
+        if (t.sheet_area[s] != best_fill[s]) {
+          better = t.sheet_area[s] > best_fill[s];
+          break;
+        }
+      }
+    }
+    if (better) {
+      have = true;
+      best.placements = t.placements;
+      best.sheets = t.sheets;
+      best_fill = t.sheet_area;
+      best.heuristic = name;
+    }
+  };
   for (const Order& order : orders) {
     std::vector<int> ids(u.pieces.size());
     for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<int>(i);
@@ -325,25 +610,26 @@ SheetLayout layout_pieces(const Unfolding& u, const SheetSpec& spec) {
           t.sheets[static_cast<std::size_t>(placed_sheet)].push_back(id);
           t.sheet_area[static_cast<std::size_t>(placed_sheet)] += p.area_mm2;
         }
-        // Fewest sheets; then the fullest sheets first (lexicographically).
-        bool better = !have || t.sheets.size() < best.sheets.size();
-        if (have && t.sheets.size() == best.sheets.size()) {
-          for (std::size_t s = 0; s < t.sheet_area.size(); ++s) {
-            if (t.sheet_area[s] != best_fill[s]) {
-              better = t.sheet_area[s] > best_fill[s];
-              break;
-            }
-          }
-        }
-        if (better) {
-          have = true;
-          best.placements = t.placements;
-          best.sheets = t.sheets;
-          best_fill = t.sheet_area;
-          best.heuristic = std::string(order.name) + " order, " + rule_name +
-                           (turn_only_if_needed ? ", turned only if needed" : ", best turn");
-        }
+        consider(t, std::string(order.name) + " order, " + rule_name +
+                        (turn_only_if_needed ? ", turned only if needed" : ", best turn"));
       }
+    }
+  }
+  // Polygon-aware: bottom-left fill on a raster of the sheet, pieces turned four ways. Kept only if
+  // the exact check agrees (the raster is conservative, so it always should).
+  // Paper use depends only on the number of sheets: stop once it is the area's lower bound.
+  const std::size_t lower_bound = static_cast<std::size_t>(
+      std::ceil(u.total_area_mm2() / (area.width_mm * area.height_mm) - 1e-9));
+  for (const double cell : {1.0, 0.5}) {
+    if (best.sheets.size() <= lower_bound || u.pieces.size() > 4000) break;
+    Trial t = raster_fill(u, cands, spec, cell);
+    SheetLayout trial;
+    trial.spec = spec;
+    trial.placements = t.placements;
+    trial.sheets = t.sheets;
+    trial.sheet_count = static_cast<int>(t.sheets.size());
+    if (check_layout(u, trial).empty()) {
+      consider(t, "polygon bottom-left fill on a " + fmt(cell) + " mm raster");
     }
   }
   for (std::vector<int>& s : best.sheets) std::sort(s.begin(), s.end());
