@@ -121,10 +121,15 @@ TEST(SheetPng, SizeIs300DpiAndTheResolutionIsInTheFile) {
   SheetDrawing a4 = small_sheet("a4");
   a4.width_mm = 210.0;
   a4.height_mm = 297.0;
+  // Full-size pages are the slow part of this suite: write one side of each (the backs are empty
+  // and skipped).
+  letter.front.polygons.push_back(rect(1, 1, 2, 2, {0, 0, 0, 1}));
+  a4.back.polygons.push_back(rect(1, 1, 2, 2, {0, 0, 0, 1}));
+  SheetOutputOptions o = png_only();
+  o.write_empty_sides = false;
   const fs::path dir = fresh_dir("size");
-  const SheetOutputFiles files = write_sheets({letter, a4}, dir, png_only());
-  ASSERT_EQ(files.png, (std::vector<std::string>{"letter-front.png", "letter-back.png",
-                                                 "a4-front.png", "a4-back.png"}));
+  const SheetOutputFiles files = write_sheets({letter, a4}, dir, o);
+  ASSERT_EQ(files.png, (std::vector<std::string>{"letter-front.png", "a4-back.png"}));
   const Png front = read_png(dir / "letter-front.png");
   EXPECT_EQ(front.width, 2550);
   EXPECT_EQ(front.height, 3300);
