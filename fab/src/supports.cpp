@@ -156,6 +156,21 @@ std::vector<ViewCamera> ring_views(const FabScene& scene, int count, double elev
 
 namespace {
 
+// Axis-aligned box of a candidate's triangles (empty for none), for the quick rejection
+// detail::supports_intersect starts with.
+struct Box3 {
+  Vector3d lo = Vector3d::Constant(INFINITY), hi = Vector3d::Constant(-INFINITY);
+  explicit Box3(const std::vector<Triangle>& triangles) {
+    for (const Triangle& t : triangles) {
+      for (const Vector3d& p : {t.a, t.b, t.c}) {
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
+      }
+    }
+  }
+  bool overlaps(const Box3& o) const { return !((lo.array() > o.hi.array()).any() || (o.lo.array() > hi.array()).any()); }
+};
+
 struct Sample {
   Vector3d position;
   int face = 0;
@@ -264,6 +279,7 @@ struct SupportProblem::Impl {
   VisibilityOptions visibility_options;
   std::vector<Coverage> coverage;             // per candidate, against the models alone
   std::unique_ptr<VisibilityEngine> engine;   // the models alone: each solve() starts from a copy
+  std::vector<Box3> body_box;                 // per candidate, of its triangles
   std::vector<Vector2d> model_centroid_xy;    // Eq. 3 projected
   double setup_seconds = 0.0;
 
@@ -546,6 +562,7 @@ SupportProblem::SupportProblem(const FabScene& scene, const sim::PaperType& pape
   d.make_baseline();
   for (const FabModel& m : scene.models) d.model_centroid_xy.push_back(d.centroid_xy(m));
   d.make_reach();
+  for (const Candidate& c : d.candidates) d.body_box.emplace_back(c.triangles);
   progress.update(2);
   if (!d.views.empty()) {
     d.engine = std::make_unique<VisibilityEngine>(scene.triangles, scene.triangle_owner,
@@ -789,8 +806,11 @@ SupportResult SupportProblem::solve(const SupportOptions& options) const {
       absorb(chosen);
       available[static_cast<std::size_t>(chosen)] = 0;
       // §6.1: "we discard supports remaining in X that intersect the previously added support".
+      const Box3& chosen_box = d.body_box[static_cast<std::size_t>(chosen)];
       for (const Candidate& other : d.candidates) {
-        if (available[static_cast<std::size_t>(other.id)] && detail::supports_intersect(c, other)) {
+        if (!available[static_cast<std::size_t>(other.id)]) continue;
+        if (!chosen_box.overlaps(d.body_box[static_cast<std::size_t>(other.id)])) continue;  // as supports_intersect's first test
+        if (detail::supports_intersect(c, other)) {
           available[static_cast<std::size_t>(other.id)] = 0;
         }
       }

@@ -512,6 +512,27 @@ struct VisibilityEngine::Impl {
       throw InputError("visibility", "model " + std::to_string(model) + " out of range (" +
                                          std::to_string(model_count) + " models)");
   }
+  // What visibility_with reads: the views, the generation and the arrays' sizes (it counts
+  // `hidden` and the number of pixels, and indexes no buffer by a pixel). Pixels are ascending
+  // (row-major, as coverage() makes them), so the ends are checked against the view, not each.
+  void check_coverage_shape(const Coverage& c) const {
+    if (c.views.size() != views.size())
+      throw InputError("visibility", "coverage has " + std::to_string(c.views.size()) +
+                                         " views, the engine " + std::to_string(views.size()));
+    if (c.generation != supports.size())
+      throw InputError("visibility", "coverage computed with " + std::to_string(c.generation) +
+                                         " supports added, now " + std::to_string(supports.size()) +
+                                         ": refresh() it first");
+    for (std::size_t v = 0; v < views.size(); ++v) {
+      const auto& p = c.views[v];
+      if (p.hidden.size() != p.pixels.size() || p.depth.size() != p.pixels.size())
+        throw InputError("visibility", "coverage of view " + std::to_string(v) +
+                                           " has arrays of different sizes");
+      if (!p.pixels.empty() && std::max(p.pixels.front(), p.pixels.back()) >= views[v].pixel_count())
+        throw InputError("visibility", "coverage pixel " + std::to_string(std::max(p.pixels.front(), p.pixels.back())) +
+                                           " outside view " + std::to_string(v));
+    }
+  }
   void check_coverage(const Coverage& c) const {
     if (c.views.size() != views.size())
       throw InputError("visibility", "coverage has " + std::to_string(c.views.size()) +
@@ -781,7 +802,7 @@ double VisibilityEngine::visibility(int model) const {
 
 double VisibilityEngine::visibility_with(int model, const Coverage& coverage) const {
   impl_->check_model(model);
-  impl_->check_coverage(coverage);
+  impl_->check_coverage_shape(coverage);  // the search's hot path: no per-pixel bounds check
   const auto m = static_cast<std::size_t>(model);
   const std::int32_t model_code = model;
   const std::int32_t support_code = impl_->model_count + model;

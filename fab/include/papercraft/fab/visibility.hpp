@@ -58,7 +58,7 @@ struct VisibilityOptions {
 /// support of model m, or -1 for the background (or geometry that is neither).
 struct Coverage {
   struct ViewPixels {
-    std::vector<std::uint32_t> pixels;    // row-major pixel indices
+    std::vector<std::uint32_t> pixels;    // row-major pixel indices, ascending
     std::vector<std::int32_t> hidden;     // owner seen there now (model index, support owner, -1)
     /// The candidate's hit distance at each pixel (along the view axis, as the depth buffer), so
     /// refresh() can bring the coverage up to date after add_support without casting a ray.
