@@ -287,23 +287,27 @@ SupportBuckling buckle_support(const model::Scene& scene, int component, const S
   const model::SceneComponent& sc = scene.components()[static_cast<std::size_t>(component)];
   const model::Component& c = sc.component;
   const Vector3d axis = (support.bottom - support.top).normalized();
-  // Glued faces: where pins hold it, and where it rests on the ground.
+  // Glued faces: where pins hold it, and where it rests on the ground. add_supports_to_scene pins
+  // the top tab first and the foot tab second; other pins onto it go by the nearer end.
   std::set<long> top_faces, foot_faces;
-  auto classify = [&](model::FaceId f) {
-    const Vector3d centre = s * c.face_centroid(f);
-    ((centre - support.top).norm() <= (centre - support.bottom).norm() ? top_faces : foot_faces)
-        .insert(static_cast<long>(f.index()));
-  };
+  int pin_number = 0;
   for (const model::Pin& p : scene.pins) {
-    if (p.a.component == sc.name) classify(model::resolve(c, p.a.face));
-    if (p.b.component == sc.name) classify(model::resolve(c, p.b.face));
+    for (const model::FaceAnchor* anchor : {&p.a, &p.b}) {
+      if (anchor->component != sc.name) continue;
+      const model::FaceId f = model::resolve(c, anchor->face);
+      const Vector3d centre = s * c.face_centroid(f);
+      const bool nearer_top = (centre - support.top).norm() <= (centre - support.bottom).norm();
+      const bool top = pin_number == 0 ? true : pin_number == 1 ? false : nearer_top;
+      (top ? top_faces : foot_faces).insert(static_cast<long>(f.index()));
+      ++pin_number;
+    }
   }
   for (const auto& [ci, f] : ground.on_ground) {
     if (ci == component) foot_faces.insert(f);
   }
   for (long f : foot_faces) top_faces.erase(f);
   if (top_faces.empty() || foot_faces.empty()) {
-    out.status = top_faces.empty() ? "no glued top tab" : "no glued foot";
+    out.status = top_faces.empty() ? "no glued top tab off the ground" : "no glued foot";
     return out;
   }
   std::vector<model::VertexId> vertices;

@@ -8,6 +8,8 @@ papercraft_add_gtest(test_support_studies SOURCES test_support_studies.cpp LIBS 
   LABELS integration)
 # The shell model of fabricated scenes and its comparison with D(m) and Eq. 4 (issue 7).
 papercraft_add_gtest(test_simulate SOURCES test_simulate.cpp LIBS papercraft::fab papercraft::model papercraft::sim)
+papercraft_add_gtest(test_simulate_scenes SOURCES test_simulate_scenes.cpp LIBS papercraft::fab papercraft::model papercraft::sim
+  LABELS slow)
 # --- unfolding and layout tests (issue 6, §6.3) ---
 # Fixtures, the example scenes and CGAL's sample meshes (libcgal-demo, unpacked at test time);
 # test_layout also runs `papercraft unfold`.
