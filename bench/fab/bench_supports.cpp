@@ -79,30 +79,34 @@ void BM_JunglePlacement(benchmark::State& state) {
   state.counters["pool_s"] = construct_s / static_cast<double>(state.iterations());
   state.counters["search_s"] = solve_s / static_cast<double>(state.iterations());
 }
-BENCHMARK(BM_JunglePlacement)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_JunglePlacement)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
 
-// `papercraft sweep --param kD=0:1:0.1`: one pool, 11 searches.
+// `papercraft sweep --param kD=0:1:0.1`: one pool, 11 searches, over state.range(0) threads
+// (0: one per core, as the command runs them; 1: one after another).
 void BM_JungleSweepKd11(benchmark::State& state) {
   const Jungle& j = jungle();
-  fab::SupportResult last;
-  std::size_t total_supports = 0;
+  std::vector<fab::SupportOptions> settings;
+  for (int k = 0; k <= 10; ++k) {
+    fab::SupportOptions o = options();
+    o.k_deformation = 0.1 * k;
+    o.k_visibility = 1.0 - o.k_deformation;
+    settings.push_back(o);
+  }
+  std::vector<fab::SupportResult> results;
   for (auto _ : state) {
     const fab::SupportProblem problem(j.fab, j.paper, options());
-    total_supports = 0;
-    for (int k = 0; k <= 10; ++k) {
-      fab::SupportOptions o = options();
-      o.k_deformation = 0.1 * k;
-      o.k_visibility = 1.0 - o.k_deformation;
-      last = problem.solve(o);
-      for (const fab::ModelSupports& m : last.models) total_supports += m.chosen.size();
-    }
-    benchmark::DoNotOptimize(total_supports);
+    results = problem.solve_all(settings, static_cast<int>(state.range(0)));
+    benchmark::DoNotOptimize(results.data());
   }
-  record(state, last);
+  std::size_t total_supports = 0;
+  for (const fab::SupportResult& r : results) {
+    for (const fab::ModelSupports& m : r.models) total_supports += m.chosen.size();
+  }
+  record(state, results.back());
   state.counters["settings"] = 11;
   state.counters["supports_all_settings"] = static_cast<double>(total_supports);
 }
-BENCHMARK(BM_JungleSweepKd11)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_JungleSweepKd11)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
 
 // The search alone (the part a sweep repeats), for the split between setup and search.
 void BM_JungleSearchOnly(benchmark::State& state) {

@@ -3,9 +3,13 @@
 
 #include "papercraft/fab/supports.hpp"
 
-#include <array>
-#include <memory>
 #include <algorithm>
+#include <array>
+#include <atomic>
+#include <exception>
+#include <memory>
+#include <optional>
+#include <thread>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -638,7 +642,45 @@ double SupportProblem::deformation(int model, const std::vector<int>& supports) 
   return ss.empty() ? 0.0 : sum / static_cast<double>(ss.size());  // Eq. 5
 }
 
+namespace {
+// Set in solve_all's workers: their searches draw no progress line of their own.
+thread_local bool quiet_search = false;
+}  // namespace
+
 SupportResult SupportProblem::solve() const { return solve(impl_->options); }
+
+std::vector<SupportResult> SupportProblem::solve_all(const std::vector<SupportOptions>& settings, int threads) const {
+  std::vector<SupportResult> results(settings.size());
+  std::vector<std::exception_ptr> errors(settings.size());
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t workers =
+      std::min<std::size_t>(settings.size(), threads > 0 ? static_cast<std::size_t>(threads) : cores);
+  std::atomic<std::size_t> next{0}, done{0};
+  Progress progress("support searches", settings.size());
+  // Each search reads the problem only (its engine and coverages are its own copies).
+  auto work = [&](bool report) {
+    quiet_search = true;
+    for (std::size_t i = next++; i < settings.size(); i = next++) {
+      try {
+        results[i] = solve(settings[i]);
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+      ++done;
+      if (report) progress.update(done.load());
+    }
+    quiet_search = false;
+  };
+  std::vector<std::thread> pool;
+  for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(work, false);
+  work(true);
+  for (std::thread& t : pool) t.join();
+  progress.finish();
+  for (const std::exception_ptr& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
+  return results;
+}
 
 SupportResult SupportProblem::solve(const SupportOptions& options) const {
   const auto start = std::chrono::steady_clock::now();
@@ -679,7 +721,8 @@ SupportResult SupportProblem::solve(const SupportOptions& options) const {
     if (c.kind == Candidate::Kind::Ground) available[static_cast<std::size_t>(c.id)] = 0;
   }
   const double kI = options.k_visibility, kD = options.k_deformation;
-  Progress progress("support placement", static_cast<std::size_t>(model_count));
+  std::optional<Progress> progress;
+  if (!quiet_search) progress.emplace("support placement", static_cast<std::size_t>(model_count));
   for (int m = 0; m < model_count; ++m) {
     ModelSupports out;
     const auto& ss = d.samples[static_cast<std::size_t>(m)];
@@ -861,9 +904,9 @@ SupportResult SupportProblem::solve(const SupportOptions& options) const {
       result.support_critical_n[static_cast<std::size_t>(id)] = d.critical_load(d.candidates[static_cast<std::size_t>(id)]);
     }
     result.models.push_back(std::move(out));
-    progress.update(static_cast<std::size_t>(m + 1));
+    if (progress) progress->update(static_cast<std::size_t>(m + 1));
   }
-  progress.finish();
+  if (progress) progress->finish();
   result.seconds_total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() + d.setup_seconds;
   return result;
 }

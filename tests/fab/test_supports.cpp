@@ -343,6 +343,38 @@ TEST(Search, IsDeterministic) {
   }
 }
 
+TEST(Search, SolveAllOverThreadsEqualsSolveOneByOne) {
+  auto s = load("shelf_behind_screen.json");
+  const fab::SupportProblem problem(s->fab, s->paper, SupportOptions{});
+  std::vector<SupportOptions> settings;
+  for (double kd : {0.0, 0.3, 0.7, 1.0}) {
+    SupportOptions o;
+    o.k_deformation = kd;
+    o.k_visibility = 1.0 - kd;
+    settings.push_back(o);
+  }
+  const std::vector<fab::SupportResult> all = problem.solve_all(settings, 2);
+  ASSERT_EQ(all.size(), settings.size());
+  for (std::size_t i = 0; i < settings.size(); ++i) {
+    const fab::SupportResult one = problem.solve(settings[i]);
+    ASSERT_EQ(all[i].models.size(), one.models.size());
+    for (std::size_t m = 0; m < one.models.size(); ++m) {
+      EXPECT_EQ(all[i].models[m].chosen, one.models[m].chosen) << "setting " << i;
+      EXPECT_EQ(all[i].models[m].visibility, one.models[m].visibility);
+      EXPECT_EQ(all[i].models[m].deformation, one.models[m].deformation);
+      EXPECT_EQ(all[i].models[m].stability_m, one.models[m].stability_m);
+    }
+  }
+  // A bad setting is reported, after the others ran, naming the value.
+  settings[2].k_visibility = 0.9;
+  try {
+    (void)problem.solve_all(settings, 2);
+    FAIL() << "kI + kD = 1.6 accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("kI + kD"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Search, SolveWithOtherWeightsEqualsAFreshProblem) {
   const auto s = load("shelf_behind_screen.json");
   const fab::SupportProblem shared(s->fab, s->paper, SupportOptions{});

@@ -143,6 +143,11 @@ class SupportProblem {
   /// max_supports_per_model, load_safety_factor). InputError otherwise.
   SupportResult solve(const SupportOptions& options) const;
   SupportResult solve() const;
+  /// solve() for each of `settings` (the same restrictions apply), spread over up to `threads`
+  /// threads (0: one per core). Results come in the order given, each equal to what solve() of
+  /// that setting returns, bit for bit; an InputError of a setting is thrown after all finish
+  /// (the first in order). Progress is shown per setting, not per model.
+  std::vector<SupportResult> solve_all(const std::vector<SupportOptions>& settings, int threads = 0) const;
 
   const std::vector<Candidate>& candidates() const;
   /// Stability terms of a model with the given supports (for tests and reports).
