@@ -11,6 +11,8 @@ list(APPEND PAPERCRAFT_FAB_PRIVATE_DEPS nlohmann_json::nlohmann_json)
 include(${CMAKE_CURRENT_SOURCE_DIR}/visibility.cmake OPTIONAL)
 # The sheet renderer (fab/src/sheet_output.cpp) adds itself here.
 include(${CMAKE_CURRENT_SOURCE_DIR}/sheets.cmake OPTIONAL)
+# Assembly guides and the assembly order (fab/src/guides.cpp, assembly_order.cpp) add themselves here.
+include(${CMAKE_CURRENT_SOURCE_DIR}/guides.cmake OPTIONAL)
 papercraft_add_module(fab
   SOURCES ${PAPERCRAFT_FAB_SOURCES}
   PUBLIC_DEPS papercraft::model papercraft::sim papercraft::common

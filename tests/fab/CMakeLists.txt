@@ -1,6 +1,7 @@
 # fab/ tests.
 include(${CMAKE_CURRENT_SOURCE_DIR}/visibility.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/sheets.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/guides.cmake OPTIONAL)
 # Support placement (§5-6.1) on hand-computed scenes (tests/fab/scenes).
 papercraft_add_gtest(test_supports SOURCES test_supports.cpp LIBS papercraft::fab papercraft::model papercraft::sim)
 # The paper's qualitative results (Fig. 10, §5.4 many views) on the example scenes.
