@@ -55,10 +55,13 @@ def parse_args():
     p.add_argument("--tab-mm", type=float, default=5.0, help="the add-on's tab (sticker) width")
     p.add_argument("--out", required=True, help="directory for the add-on's PDF")
     p.add_argument("--ours", default="", help="directory of `papercraft unfold` (layout.json)")
+    p.add_argument("--repeat", type=int, default=3, help="exports timed (the minimum is reported)")
     p.add_argument("--dump-geometry", default="",
                    help="write the add-on's pages (face triangles, tabs, overlap flags) as JSON")
     p.add_argument("--ours-time-s", type=float, default=float("nan"),
-                   help="wall time of `papercraft unfold`, measured by the caller")
+                   help="time `papercraft unfold` reports for itself")
+    p.add_argument("--ours-wall-s", type=float, default=float("nan"),
+                   help="wall time of the `papercraft unfold` process, measured by the caller")
     return p.parse_args(argv)
 
 
@@ -228,11 +231,15 @@ def run_addon(mod, obj, args, page_mm, limit_mm, pdf_path):
 
     def save_and_measure(self, properties):
         original_save(self, properties)
+        # The net must be read here, while the add-on's edit-mode mesh is alive; the time this
+        # takes is taken off the operator's time below.
+        begin = time.perf_counter()
         geometry = [] if args.dump_geometry else None
         captured.update(measure(self.mesh, 1000.0, geometry))  # the net is in metres after save()
         if geometry is not None:
             with open(args.dump_geometry, "w", encoding="utf-8") as f:
                 json.dump({"margin_mm": args.margin_mm, "page_mm": page_mm, "pages": geometry}, f)
+        captured["measure_s"] = time.perf_counter() - begin
 
     reports = []
     mod.Unfolder.save = save_and_measure
@@ -250,7 +257,7 @@ def run_addon(mod, obj, args, page_mm, limit_mm, pdf_path):
     except Exception as e:  # the operator raises RuntimeError carrying its report
         status, reports = "failed", [str(e)]
     finally:
-        seconds = time.perf_counter() - start
+        seconds = time.perf_counter() - start - captured.pop("measure_s", 0.0)
         mod.Unfolder.save = original_save
     return status, " ".join(reports).strip(), captured, seconds
 
@@ -259,7 +266,8 @@ def read_ours(directory, printable_mm):
     """Figures from our layout.json (format "papercraft3d-layout"; fields read loosely):
     summary.pieces / summary.sheets (else len(pieces) / len(sheets)), and paper use recomputed the
     same way as the add-on's: every piece's faces[].polygon_mm plus tabs[].polygon_mm (if the
-    layout has tabs) over sheets x printable area; summary.paper_use is kept as reported."""
+    layout has tabs) over sheets x printable area; summary.paper_use is kept as reported. Tabs
+    (and guides) over a face on the same sheet (pieces[].sheet) are counted as for the add-on."""
     path = os.path.join(directory, "layout.json")
     if not os.path.isfile(path):
         return {}
@@ -270,14 +278,35 @@ def read_ours(directory, printable_mm):
     sheets = summary.get("sheets", len(j.get("sheets", [])))
     faces_area = tabs_area = 0.0
     tabs = 0
+    triangles, sheet_tabs = {}, {}  # per sheet, as for the add-on's tabs-over-faces count
     for piece in pieces:
+        sheet = piece.get("sheet", 0)
         for face in piece.get("faces", []):
             if "polygon_mm" in face:
-                faces_area += abs(polygon_area([tuple(p) for p in face["polygon_mm"]]))
+                pts = [tuple(p) for p in face["polygon_mm"]]
+                faces_area += abs(polygon_area(pts))
+                pts = ccw(pts)  # faces are convex (DESIGN.md §3): a fan triangulates them
+                for i in range(1, len(pts) - 1):
+                    t = [pts[0], pts[i], pts[i + 1]]
+                    triangles.setdefault(sheet, []).append((bbox(t), t))
         for tab in piece.get("tabs", []) + piece.get("guides", []):
             if "polygon_mm" in tab:
-                tabs_area += abs(polygon_area([tuple(p) for p in tab["polygon_mm"]]))
+                pts = [tuple(p) for p in tab["polygon_mm"]]
+                tabs_area += abs(polygon_area(pts))
                 tabs += 1
+                sheet_tabs.setdefault(sheet, []).append(ccw(pts))
+    tabs_over = 0
+    for sheet, its_tabs in sheet_tabs.items():
+        for tab in its_tabs:
+            bx0, by0, bx1, by1 = bbox(tab)
+            overlap = 0.0
+            for (x0, y0, x1, y1), tri in triangles.get(sheet, []):
+                if x1 <= bx0 or x0 >= bx1 or y1 <= by0 or y0 >= by1:
+                    continue
+                part = clip_convex(tab, tri)
+                if len(part) >= 3:
+                    overlap += abs(polygon_area(part))
+            tabs_over += overlap > 0.01
     paper = j.get("paper", {})
     if "width_mm" in paper and "margin_mm" in paper:
         printable_mm = (paper["width_mm"] - 2 * paper["margin_mm"],
@@ -285,6 +314,7 @@ def read_ours(directory, printable_mm):
     printable = printable_mm[0] * printable_mm[1]
     out = {"ours_pieces": summary.get("pieces", len(pieces)), "ours_sheets": sheets,
            "ours_faces_area_mm2": faces_area, "ours_tabs_area_mm2": tabs_area, "ours_tabs": tabs,
+           "ours_tabs_over_faces": tabs_over,
            "ours_paper_use": (faces_area + tabs_area) / (sheets * printable) if sheets else float("nan"),
            "ours_paper_use_reported": summary.get("paper_use", float("nan"))}
     return out
@@ -339,6 +369,18 @@ def main():
         if status == "ok" or "too big" not in message:
             break
         limit = [0.9 * limit[0], 0.9 * limit[1]]
+    # Repeat the successful export for the time (the machine is shared: the minimum is the
+    # figure, the spread says how noisy it was). The add-on's nets can differ slightly between
+    # runs (it keeps islands in Python sets); the figures are those of the first run.
+    times = [attempts[-1]["seconds"]]
+    if attempts[-1]["status"] == "ok":
+        for _ in range(max(args.repeat, 1) - 1):
+            st, _, again, seconds = run_addon(mod, obj, args, page_mm, limit, pdf_path)
+            if st == "ok":
+                times.append(round(seconds, 4))
+                if (again["pieces"], again["sheets"]) != (stats["pieces"], stats["sheets"]):
+                    attempts[-1]["message"] += " (a repeat gave %d pieces, %d sheets)" % (
+                        again["pieces"], again["sheets"])
 
     printable = printable_mm[0] * printable_mm[1]
     row = {
@@ -349,7 +391,8 @@ def main():
         "limit_w_mm": round(limit[0], 3), "limit_h_mm": round(limit[1], 3),
         "attempts": len(attempts), "status": attempts[-1]["status"],
         "message": attempts[-1]["message"],
-        "time_s": attempts[-1]["seconds"], "time_all_attempts_s": round(total_seconds, 4),
+        "time_s": min(times), "times_s": " ".join(str(t) for t in times),
+        "time_all_attempts_s": round(total_seconds, 4),
         "blender": bpy.app.version_string,
         "addon_version": ".".join(str(v) for v in mod.bl_info["version"]),
     }
@@ -361,6 +404,7 @@ def main():
         ours = read_ours(args.ours, printable_mm)
         row.update(ours)
         row["ours_time_s"] = args.ours_time_s
+        row["ours_wall_s"] = args.ours_wall_s
     print("PAPER_MODEL_RESULT " + json.dumps(row, sort_keys=True))
     sys.stdout.flush()
 

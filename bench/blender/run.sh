@@ -4,11 +4,12 @@
 # the same printed size, paper and margin as `papercraft unfold`, and writes
 # bench/blender/results/paper_model_<UTC date>.csv. See bench/blender/README.md.
 #
-#   bench/blender/run.sh [--paper letter] [--margin-mm 10] [--tab-mm 5] [--papercraft PATH] [MESH SIZE_MM ...]
+#   bench/blender/run.sh [--paper letter] [--margin-mm 10] [--tab-mm 5] [--papercraft PATH|none]
+#                        [--csv PATH] [MESH SIZE_MM ...]
 #
 # Needs `blender` (apt-get install blender; NOT part of scripts/install-deps: it is large) and
 # libcgal-demo. If a `papercraft` binary with the `unfold` subcommand is found (--papercraft PATH,
-# $PAPERCRAFT, or build*/cli/papercraft), our side runs on the same meshes and its figures are
+# $PAPERCRAFT, or build*/bin/papercraft), our side runs on the same meshes and its figures are
 # read from its layout.json into the same rows.
 set -euo pipefail
 
@@ -18,6 +19,7 @@ paper=letter
 margin=10
 tab=5
 papercraft="${PAPERCRAFT:-}"
+csv=""
 meshes=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -25,7 +27,8 @@ while [ $# -gt 0 ]; do
     --margin-mm) margin="$2"; shift 2 ;;
     --tab-mm) tab="$2"; shift 2 ;;
     --papercraft) papercraft="$2"; shift 2 ;;
-    -h|--help) sed -n 2,12p "$0"; exit 0 ;;
+    --csv) csv="$2"; shift 2 ;;
+    -h|--help) sed -n 2,13p "$0"; exit 0 ;;
     *) meshes+=("$1"); shift ;;
   esac
 done
@@ -45,20 +48,24 @@ if [ ${#meshes[@]} -eq 0 ]; then
   tar -xzf "$data" -C "$work" "${names[@]}"
 fi
 
-if [ -z "$papercraft" ]; then
-  for candidate in "$repo"/build*/cli/papercraft; do
-    [ -x "$candidate" ] && { papercraft="$candidate"; break; }
+has_unfold() { "$1" unfold --help 2>&1 | grep -q -- "--margin-mm"; }
+if [ "$papercraft" = none ]; then
+  papercraft=""
+elif [ -z "$papercraft" ]; then
+  # The most recently built binary that has the subcommand.
+  for candidate in $(ls -t "$repo"/build*/bin/papercraft "$repo"/build*/cli/papercraft 2>/dev/null); do
+    if [ -x "$candidate" ] && has_unfold "$candidate"; then papercraft="$candidate"; break; fi
   done
-fi
-if [ -n "$papercraft" ] && ! "$papercraft" unfold --help >/dev/null 2>&1; then
+elif ! has_unfold "$papercraft"; then
   echo "run.sh: $papercraft has no 'unfold' subcommand yet; measuring the add-on only" >&2
   papercraft=""
 fi
+[ -n "$papercraft" ] && echo "run.sh: our side: $papercraft" >&2
 
 version="$(blender --version 2>/dev/null | head -1)"
 stamp="$(date -u +%Y-%m-%dT%H:%M:%SZ)"
 mkdir -p "$here/results"
-csv="$here/results/paper_model_$(date -u +%Y-%m-%d).csv"
+[ -n "$csv" ] || csv="$here/results/paper_model_$(date -u +%Y-%m-%d).csv"
 rows="$work/rows.jsonl"
 : > "$rows"
 
@@ -85,38 +92,63 @@ print(repr(float(sys.argv[2]) / extent))
 EOF
 )"
     scale="$(/usr/bin/python3 -c "print(repr($mm_per_unit / 1000.0))")"
-    start=$(date +%s.%N)
-    if "$papercraft" unfold "$mesh" -o "$work/ours-$name" --scale "$scale" --paper "$paper" \
-         --margin-mm "$margin" -q > "$work/ours-$name.log" 2>&1; then
-      end=$(date +%s.%N)
-      ours=(--ours "$work/ours-$name" --ours-time-s "$(/usr/bin/python3 -c "print(round($end - $start, 4))")")
-    else
-      echo "run.sh: papercraft unfold failed on $name: $(tail -1 "$work/ours-$name.log")" >&2
+    # Three runs; the figures are the first's, the times the minimum over the runs: its own
+    # time (the last figure of the "N sheets of ..." line, like the add-on's operator time
+    # without Blender's start-up) and the process's wall time (about 1 s of it is loading the
+    # shared libraries here).
+    own_times=(); wall_times=(); ok=1
+    for run in 1 2 3; do
+      start=$(date +%s.%N)
+      if "$papercraft" unfold "$mesh" -o "$work/ours-$name-$run" --scale "$scale" --paper "$paper" \
+           --margin-mm "$margin" > "$work/ours-$name.log" 2>&1; then
+        end=$(date +%s.%N)
+        own_times+=("$(grep -o '[0-9.]* s$' "$work/ours-$name.log" | tail -1 | cut -d' ' -f1)")
+        wall_times+=("$(/usr/bin/python3 -c "print(round($end - $start, 4))")")
+      else
+        echo "run.sh: papercraft unfold failed on $name: $(tail -1 "$work/ours-$name.log")" >&2
+        ok=0; break
+      fi
+    done
+    if [ $ok = 1 ]; then
+      min() { printf '%s\n' "$@" | sort -g | head -1; }
+      ours=(--ours "$work/ours-$name-1" --ours-time-s "$(min "${own_times[@]}")"
+            --ours-wall-s "$(min "${wall_times[@]}")")
     fi
   fi
   echo "run.sh: $name (${size} mm) ..." >&2
+  load="$(cut -d' ' -f1 /proc/loadavg)"
   blender -b --factory-startup --python "$here/export_paper_model.py" -- "$mesh" --size-mm "$size" \
       --paper "$paper" --margin-mm "$margin" --tab-mm "$tab" --out "$work/addon-$name" "${ours[@]}" \
       > "$work/blender-$name.log" 2>&1 || true
-  if ! grep -h '^PAPER_MODEL_RESULT ' "$work/blender-$name.log" | sed 's/^PAPER_MODEL_RESULT //' >> "$rows"; then
+  # The machine's 1-minute load average before the mesh (the times are only as good as it).
+  if ! grep -h '^PAPER_MODEL_RESULT ' "$work/blender-$name.log" |
+       sed "s/^PAPER_MODEL_RESULT {/{\"load_avg\": $load, /" >> "$rows"; then
     echo "run.sh: no result for $name; blender said:" >&2
     tail -5 "$work/blender-$name.log" >&2
   fi
 done
 
-/usr/bin/python3 - "$rows" "$csv" "$stamp" "$version" "$(nproc)" <<'EOF'
+build=""
+if [ -n "$papercraft" ]; then
+  # Which code our numbers come from: the repository's commit (+dirty for uncommitted changes)
+  # and when the binary was built.
+  build="${papercraft#"$repo"/} of $(git -C "$repo" describe --always --dirty 2>/dev/null || echo unknown), built $(date -u -r "$papercraft" +%Y-%m-%dT%H:%MZ)"
+fi
+/usr/bin/python3 - "$rows" "$csv" "$stamp" "$version" "$(nproc)" "$build" <<'EOF'
 import csv, json, sys
 rows = [json.loads(l) for l in open(sys.argv[1]) if l.strip()]
-columns = ["date", "blender", "addon_version", "cores", "mesh", "faces", "size_mm", "mm_per_unit",
+columns = ["date", "blender", "addon_version", "cores", "load_avg", "mesh", "faces", "size_mm", "mm_per_unit",
            "paper", "margin_mm", "tab_mm", "limit_w_mm", "limit_h_mm", "attempts", "status",
            "pieces", "sheets", "faces_area_mm2", "tabs_area_mm2", "paper_use", "tabs",
-           "tabs_over_faces", "time_s", "ours_pieces", "ours_sheets", "ours_paper_use",
-           "ours_paper_use_reported", "ours_tabs", "ours_time_s", "message"]
+           "tabs_over_faces", "time_s", "times_s", "ours_pieces", "ours_sheets", "ours_paper_use",
+           "ours_paper_use_reported", "ours_tabs", "ours_tabs_over_faces", "ours_time_s", "ours_wall_s", "ours_build", "message"]
 with open(sys.argv[2], "w", newline="") as f:
     w = csv.DictWriter(f, fieldnames=columns, extrasaction="ignore")
     w.writeheader()
     for r in rows:
         r["date"], r["blender"], r["cores"] = sys.argv[3], sys.argv[4], sys.argv[5]
+        if "ours_sheets" in r:
+            r["ours_build"] = sys.argv[6]
         for k in ("paper_use", "ours_paper_use", "ours_paper_use_reported", "mm_per_unit",
                   "faces_area_mm2", "tabs_area_mm2"):
             if isinstance(r.get(k), float):
@@ -128,4 +160,8 @@ for r in rows:
           f"{r.get('sheets', '-')} sheets, paper use {r.get('paper_use', '-')}, "
           f"{r.get('tabs_over_faces', '-')}/{r.get('tabs', '-')} tabs over faces, {r['time_s']} s "
           f"[{r['status']}]", file=sys.stderr)
+    if "ours_sheets" in r:
+        print(f"  {'  ours':<12} {'':>5}        {r['ours_pieces']} pieces, {r['ours_sheets']} sheets, "
+              f"paper use {r['ours_paper_use']}, {r['ours_time_s']} s ({r['ours_wall_s']} s with start-up)",
+              file=sys.stderr)
 EOF
