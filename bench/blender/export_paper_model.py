@@ -295,6 +295,27 @@ def read_ours(directory, printable_mm):
                 tabs_area += abs(polygon_area(pts))
                 tabs += 1
                 sheet_tabs.setdefault(sheet, []).append(ccw(pts))
+    # Guides (format "papercraft3d-guides", DIR/guides.json if the command writes one): outlines
+    # in the piece frame; the Outward ones (tabs, fold guide faces) are new paper, placed with
+    # the piece's rotation_deg and translation_mm from layout.json. Inward guides lie on their
+    # own face by design and add no paper.
+    gpath = os.path.join(directory, "guides.json")
+    if os.path.isfile(gpath):
+        with open(gpath, encoding="utf-8") as f:
+            g = json.load(f)
+        by_id = {piece.get("id", i): piece for i, piece in enumerate(pieces)}
+        for guide in g.get("guides", []):
+            piece = by_id.get(guide.get("piece"))
+            if piece is None or str(guide.get("role", "")).lower() != "outward":
+                continue
+            a = math.radians(piece.get("rotation_deg", 0.0))
+            tx, ty = piece.get("translation_mm", [0.0, 0.0])
+            pts = [(math.cos(a) * x - math.sin(a) * y + tx, math.sin(a) * x + math.cos(a) * y + ty)
+                   for x, y in guide.get("outline_mm", [])]
+            if len(pts) >= 3:
+                tabs_area += abs(polygon_area(pts))
+                tabs += 1
+                sheet_tabs.setdefault(piece.get("sheet", 0), []).append(ccw(pts))
     tabs_over = 0
     for sheet, its_tabs in sheet_tabs.items():
         for tab in its_tabs:
