@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <bit>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
@@ -360,10 +361,13 @@ class RasterSheet {
   }
   // Mask cell (mx, my) lands on sheet cell (ox + mx, oy + my); cells off the sheet are free
   // (the box test keeps the piece itself inside).
-  bool collides(const Mask& m, int ox, int oy) const {
-    for (int my = 0; my < m.h; ++my) {
+  // 0 if the mask fits with its cell (0, 0) on sheet cell (ox, oy); otherwise how far to move
+  // right before the next position worth testing (no position that fits is skipped).
+  // `hint`: the mask row that collided last, tested first (collisions are local).
+  int collision_skip(const Mask& m, int ox, int oy, int& hint) const {
+    auto row_skip = [&](int my) {
       const int y = oy + my;
-      if (y < 0 || y >= h_) continue;
+      if (y < 0 || y >= h_) return 0;
       for (int k = 0; k < m.words; ++k) {
         const std::uint64_t mb = m.bits[static_cast<std::size_t>(my * m.words + k)];
         if (mb == 0) continue;
@@ -374,10 +378,29 @@ class RasterSheet {
         } else {
           sb = x > -64 ? window(y, 0) << (-x) : 0;
         }
-        if (sb & mb) return true;
+        const std::uint64_t hit = sb & mb;
+        if (hit) {
+          // The mask cell b met an occupied cell c: every shift that still covers c with a set
+          // cell of this row collides too, so move until the run of set cells through b passes.
+          const int b = 64 * k + std::countr_zero(hit);
+          int d = 1;
+          while (b - d >= 0 && m.get(b - d, my)) ++d;
+          return d;
+        }
+      }
+      return 0;
+    };
+    if (hint >= 0 && hint < m.h) {
+      if (const int skip = row_skip(hint)) return skip;
+    }
+    for (int my = 0; my < m.h; ++my) {
+      if (my == hint) continue;
+      if (const int skip = row_skip(my)) {
+        hint = my;
+        return skip;
       }
     }
-    return false;
+    return 0;
   }
   void add(const Mask& m, int ox, int oy) {
     for (int my = 0; my < m.h; ++my) {
@@ -459,12 +482,19 @@ Trial raster_fill(const Unfolding& u, const std::vector<std::vector<Candidate>>&
         const int max_y =
             static_cast<int>(std::floor((area.height_mm - shape.c.h - 2 * inset) / cell));
         bool found = false;
+        int hint = -1;
         for (int y = 0; y <= max_y && !found; ++y) {
           // Bottom-left by the top edge: stop once no lower top edge is possible.
           const long key_floor = static_cast<long>(y) * 100000;
           if (key_floor >= best_key) break;
-          for (int x = 0; x <= max_x; ++x) {
-            if (!sheets[s].collides(shape.mask, x - shape.pad, y - shape.pad)) {
+          for (int x = 0; x <= max_x;) {
+            const int skip =
+                sheets[s].collision_skip(shape.mask, x - shape.pad, y - shape.pad, hint);
+            if (skip > 0) {
+              x += skip;
+              continue;
+            }
+            {
               const long key =
                   (static_cast<long>(y) + static_cast<long>(std::ceil(shape.c.h / cell))) * 100000 +
                   x;

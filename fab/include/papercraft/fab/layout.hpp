@@ -59,11 +59,18 @@ struct SheetLayout {
   std::vector<Eigen::Vector2d> placed_vertices(const Piece& piece) const;
 };
 
-/// Packs the pieces (their convex hulls, at a few orientations each: the minimum-area bounding
-/// rectangle both ways up and the piece's own frame) with maximal-rectangles bin packing, first fit
-/// over the sheets in order; several piece orders and placement rules are tried and the layout
-/// with the fewest sheets (then the fullest first sheets) is kept. Deterministic. InputError if a
-/// piece does not fit on an empty sheet (unfold with the same printable area to avoid it).
+/// Packs the pieces onto as few sheets as possible. Two families of trials, the layout with the
+/// fewest sheets (then the fullest first sheets) is kept, and the search stops once the sheets
+/// reach the area's lower bound:
+/// - maximal-rectangles bin packing of the pieces' bounding boxes at up to 8 orientations each
+///   (the minimum-area rectangle both ways up and the piece's own frame first), first fit over the
+///   sheets; 3 piece orders x 3 placement rules x 2 turning policies;
+/// - polygon-aware bottom-left fill on a raster of the sheet (1 mm, then 0.5 mm cells): each piece
+///   is a conservative mask of the cells within half the spacing of its faces, turned four ways,
+///   placed at the lowest top edge where it collides with no earlier mask; kept only if
+///   check_layout() passes.
+/// Deterministic. InputError if a piece does not fit on an empty sheet (unfold with the same
+/// printable area to avoid it).
 SheetLayout layout_pieces(const Unfolding& unfolding, const SheetSpec& spec);
 
 /// Checks a layout exactly: every piece placed once, every vertex inside the printable area, and no
