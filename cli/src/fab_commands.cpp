@@ -430,26 +430,44 @@ int run_sweep(const SweepOptions& options) {
     o.base = SupportOptions::Base::SupportPolygon;
     return options_json(o).dump();
   };
-  std::map<std::string, std::unique_ptr<fab::SupportProblem>> problems;
+  // Rows grouped by pool, in order of first appearance; each pool is built once and its rows'
+  // searches run over the cores (SupportProblem::solve_all: same results as one by one).
+  std::vector<std::string> keys;
+  std::map<std::string, std::vector<std::size_t>> rows_of;
+  for (std::size_t row = 0; row < settings.size(); ++row) {
+    const std::string key = pool_key(settings[row]);
+    if (!rows_of.count(key)) keys.push_back(key);
+    rows_of[key].push_back(row);
+  }
+  std::vector<SupportResult> results(settings.size());
+  std::vector<double> row_seconds(settings.size(), 0.0);
+  std::vector<char> reused(settings.size(), 1);
+  const auto start = std::chrono::steady_clock::now();
+  for (const std::string& key : keys) {
+    const std::vector<std::size_t>& rows_here = rows_of[key];
+    const auto build_start = std::chrono::steady_clock::now();
+    const fab::SupportProblem problem(loaded->fab, loaded->paper, settings[rows_here.front()]);
+    const double build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - build_start).count();
+    std::vector<SupportOptions> group;
+    for (std::size_t row : rows_here) group.push_back(settings[row]);
+    std::vector<SupportResult> solved = problem.solve_all(group);
+    for (std::size_t k = 0; k < rows_here.size(); ++k) {
+      const std::size_t row = rows_here[k];
+      // A row's time: its search, plus building the pool for the row that built it.
+      row_seconds[row] = solved[k].seconds_total - solved[k].seconds_setup + (k == 0 ? build_seconds : 0.0);
+      reused[row] = k != 0;
+      results[row] = std::move(solved[k]);
+    }
+  }
   std::ostringstream csv;
   for (const SweepParam& p : params) csv << p.name << ',';
   csv << "k_visibility,k_deformation,s_min_m,d_m_m,candidate_spacing_m,resolution_px,candidates,supports,models,"
          "stable_models,visibility_mean,deformation_mean,stability_max_m,margin_min_m,reused_problem,seconds,status,"
          "reasons\n";
-  const auto start = std::chrono::steady_clock::now();
-  Progress progress("sweep", settings.size());
   for (std::size_t row = 0; row < settings.size(); ++row) {
     const SupportOptions& o = settings[row];
-    const std::string key = pool_key(o);
-    const auto row_start = std::chrono::steady_clock::now();
-    bool reused = true;
-    auto it = problems.find(key);
-    if (it == problems.end()) {
-      reused = false;
-      it = problems.emplace(key, std::make_unique<fab::SupportProblem>(loaded->fab, loaded->paper, o)).first;
-    }
-    const SupportResult r = it->second->solve(o);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - row_start).count();
+    const SupportResult& r = results[row];
+    const double seconds = row_seconds[row];
     std::size_t supports = 0, stable = 0;
     double i_sum = 0.0, d_sum = 0.0, s_max = 0.0, margin_min = INFINITY;
     std::string reasons;
@@ -469,17 +487,15 @@ int run_sweep(const SweepOptions& options) {
         << format_double(o.d_m_m) << ',' << format_double(o.candidate_spacing_m) << ',' << o.resolution_px << ','
         << r.candidates.size() << ',' << supports << ',' << r.models.size() << ',' << stable << ','
         << format_double(i_sum / n) << ',' << format_double(d_sum / n) << ',' << format_double(s_max) << ','
-        << format_double(margin_min) << ',' << (reused ? "yes" : "no") << ',' << format_double(options.times ? seconds : 0.0) << ','
+        << format_double(margin_min) << ',' << (reused[row] ? "yes" : "no") << ',' << format_double(options.times ? seconds : 0.0) << ','
         << (r.all_stable() ? "stable" : "incomplete") << ',' << csv_field(reasons) << '\n';
-    progress.update(row + 1);
   }
-  progress.finish();
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const std::filesystem::path output =
       options.output_csv.empty() ? std::filesystem::path("sweep-" + stem_of(options.scene) + ".csv") : options.output_csv;
   write_file_atomically(output, csv.str());
   std::printf("swept %zu settings of '%s' (%zu candidate pools built, %.2f s) -> %s\n", settings.size(),
-              loaded->scene.name.c_str(), problems.size(), total, output.string().c_str());
+              loaded->scene.name.c_str(), keys.size(), total, output.string().c_str());
   return 0;
 }
 
