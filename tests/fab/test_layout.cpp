@@ -147,6 +147,27 @@ TEST(Layout, CardsShareSheetsTurnedWhereNeededOnTheFewestSheets) {
   }
 }
 
+TEST(Layout, PolygonAwarePlacementNestsTrianglesThatBoxesCannot) {
+  // Right triangles with 90 mm legs: their boxes go four to a letter sheet, so eight take two
+  // sheets by boxes; turned half way round they nest along their hypotenuses, eight on one.
+  model::Scene s;
+  for (int i = 0; i < 8; ++i) {
+    const std::string name = "triangle" + std::to_string(i);
+    s.add_component(name);
+    model::CreateSheet sheet;
+    sheet.shape = model::CreateSheet::Shape::Outline;
+    sheet.outline = {{0.0, 0.0}, {0.09, 0.0}, {0.0, 0.09}};
+    s.apply(name, sheet);
+  }
+  const SheetSpec spec;
+  const Unfolding u = unfold_for(s, spec);
+  const SheetLayout l = layout_pieces(u, spec);
+  EXPECT_EQ(l.sheet_count, 1) << l.heuristic;
+  EXPECT_NE(l.heuristic.find("polygon"), std::string::npos) << l.heuristic;
+  EXPECT_EQ(check_layout(u, l), "");
+  EXPECT_NEAR(l.paper_use(u), 8 * 4050.0 / (195.9 * 259.4), 1e-12);
+}
+
 TEST(Layout, CheckFindsPiecesOutsideTheAreaOrOnTopOfEachOther) {
   const SheetSpec spec;
   const model::Scene s = cards({{0.05, 0.05}, {0.05, 0.05}});
