@@ -417,6 +417,20 @@ SimulationResult simulate_scene(const model::Scene& scene, const sim::PaperType&
       if (side > 0.0) part.mesh_size_m = std::min(options.mesh_size_m, options.support_mesh_factor * side);
     }
     const fem::PolygonSurface surface = surface_of(sc.component, s, &part.vertices);
+    // A face narrower than the paper is thick is not a shell, and meshing it with the mesher's
+    // angle bound would take triangles as small as its width: a degenerate face, named.
+    for (model::FaceId f : sc.component.live_faces()) {
+      const Polygon poly = face_polygon(sc.component, f, s);
+      double perimeter = 0.0;
+      for (std::size_t k = 0; k < poly.points.size(); ++k) perimeter += (poly.points[(k + 1) % poly.points.size()] - poly.points[k]).norm();
+      const double width = perimeter > 0.0 ? 2.0 * sc.component.face_area(f) * s * s / perimeter : 0.0;
+      if (!(width >= out.material.thickness_m)) {
+        throw InputError("component '" + sc.name + "': face " + std::to_string(f.index()),
+                         "is degenerate for the shell model: " + format_double(width) +
+                             " m wide (2 area / perimeter), narrower than the paper's thickness " +
+                             format_double(out.material.thickness_m) + " m");
+      }
+    }
     fem::MeshingOptions mo;
     mo.max_edge_length_m = part.mesh_size_m;
     try {

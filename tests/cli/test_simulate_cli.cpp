@@ -103,6 +103,21 @@ TEST(SimulateCli, FreeComponentExitsTwoNamingItAndWritesNothing) {
   EXPECT_FALSE(std::filesystem::exists(dir / "out" / "simulate.json"));
 }
 
+TEST(SimulateCli, DegenerateFaceExitsTwoNamingIt) {
+  // The shelf with a crease 1 µm from its edge: the kernel keeps the sliver, the shell model
+  // refuses it (before meshing, which would not finish).
+  const auto dir = scratch("simulate_sliver");
+  json scene = json::parse(slurp(kScenes + "shelf.json"));
+  auto& log = scene["components"][0]["log"];
+  log.insert(log.begin() + 1, json{{"op", "crease"}, {"p0", {0.0, 1e-6}}, {"p1", {0.2, 1e-6}}});
+  write(dir / "sliver.json", scene.dump(1));
+  const CommandResult r = run("simulate " + (dir / "sliver.json").string() + " -o " + (dir / "out").string() + " --no-render");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("sliver.json: component 'shelf': face"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("degenerate"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+}
+
 TEST(SimulateCli, BadMaterialValueExitsTwoNamingIt) {
   const auto dir = scratch("simulate_material");
   const CommandResult r = run("simulate " + kScenes + "shelf.json -o " + (dir / "out").string() + " --no-render --poisson 0.7");

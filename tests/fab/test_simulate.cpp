@@ -257,6 +257,28 @@ TEST(FabSimulate, BadMaterialValuesAreNamed) {
   EXPECT_THROW(fab::simulate_scene(scene, paper, {}, o), InputError);
 }
 
+TEST(FabSimulate, SliverFaceIsRefusedAsDegenerate) {
+  // A crease 2 µm from the flap's edge leaves a 2 µm strip (the kernel allows it): narrower than
+  // the paper's 0.1 mm, not a shell; meshing it at the 20.7° bound would take ~10⁵ triangles per
+  // edge. Refused, naming the component, the face and its width.
+  model::Scene scene = glued_strip(0.02, 0.02, 0.04, 10.0);
+  model::Crease crease;
+  crease.p0 = model::PointSpec::material(0.0, 2e-6);
+  crease.p1 = model::PointSpec::material(0.02, 2e-6);
+  scene.apply("strip", crease);
+  const sim::PaperType paper = sim::resolve_paper_type(scene.settings.paper_type);
+  try {
+    fab::simulate_scene(scene, paper, {}, quiet(0.01));
+    FAIL() << "a 2 um face must be refused";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("component 'strip': face"), std::string::npos) << what;
+    EXPECT_NE(what.find("degenerate"), std::string::npos) << what;
+    EXPECT_NE(what.find("1.9998"), std::string::npos) << what;  // its width, m
+    EXPECT_NE(what.find("narrower than the paper's thickness 1e-04 m"), std::string::npos) << what;
+  }
+}
+
 TEST(FabSimulate, SupportsCarryTheShelfAndBuckleLikeThePlateEstimate) {
   // The cantilevered shelf with the supports the search places under it.
   model::Scene scene = model::load_scene(kScenes + "shelf.json");
