@@ -10,5 +10,5 @@ add_dependencies(test_gestures_cli papercraft)
 papercraft_add_gtest(test_simulate_cli SOURCES test_simulate_cli.cpp LIBS papercraft::viz nlohmann_json::nlohmann_json XVFB LABELS integration)
 add_dependencies(test_simulate_cli papercraft)
 # `papercraft fabricate --supports-only` and `papercraft sweep` (issue 5); one test renders.
-papercraft_add_gtest(test_fab_cli SOURCES test_fab_cli.cpp LIBS nlohmann_json::nlohmann_json XVFB LABELS integration)
+papercraft_add_gtest(test_fab_cli SOURCES test_fab_cli.cpp LIBS papercraft::viz nlohmann_json::nlohmann_json XVFB LABELS integration)
 add_dependencies(test_fab_cli papercraft)

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "cli_helpers.hpp"
+#include "papercraft/viz/render.hpp"
 
 namespace {
 
@@ -113,6 +114,30 @@ TEST(Fabricate, RendersEveryKeyViewWithTheSupports) {
     ASSERT_TRUE(fs::exists(png)) << png;
     EXPECT_EQ(png_size(png), std::make_pair(320, 240)) << png;
   }
+  // The supports show, in white: from the side, where a render of the scene without them
+  // differs, the supported render is neutral grey (white paper, shaded, and its dark edges), not
+  // the shelf's or the ground's colour.
+  const fs::path bare = out.parent_path() / "bare_side.png";
+  ASSERT_EQ(run("render " + kScenes + "shelf.json --view side --width 320 --height 240 -o " + bare.string()).status, 0);
+  const papercraft::viz::Image before = papercraft::viz::read_image(bare);
+  const papercraft::viz::Image after = papercraft::viz::read_image(out / "shelf_supported_side.png");
+  ASSERT_EQ(before.rgb.size(), after.rgb.size());
+  int changed = 0, neutral = 0;
+  for (int y = 0; y < after.height; ++y) {
+    for (int x = 0; x < after.width; ++x) {
+      int diff = 0, lo = 255, hi = 0;
+      for (int k = 0; k < 3; ++k) {
+        diff = std::max(diff, std::abs(static_cast<int>(after.at(x, y, k)) - static_cast<int>(before.at(x, y, k))));
+        lo = std::min(lo, static_cast<int>(after.at(x, y, k)));
+        hi = std::max(hi, static_cast<int>(after.at(x, y, k)));
+      }
+      if (diff <= 30) continue;
+      ++changed;
+      neutral += hi - lo <= 8;
+    }
+  }
+  EXPECT_GT(changed, 200) << "the supports do not show in the side view";
+  EXPECT_GT(neutral, 0.95 * changed) << neutral << " of " << changed << " changed pixels are neutral grey";
 }
 
 TEST(Fabricate, AModelThatCannotBeSupportedExitsThreeWithTheReason) {
