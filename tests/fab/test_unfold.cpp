@@ -162,6 +162,34 @@ TEST(UnfoldSheet, OverlappingExtensionIsDividedAlongAnEdgeAndTapedInternally) {
   expect_sound(u, c, 0, 1.0);
 }
 
+TEST(UnfoldSheet, FoldedExtensionThatComesBackOverTheSheetIsCutAndFoldsBack) {
+  // A 100 x 40 mm card creased at x = 60 mm; a flap extended up from the right of its top edge, and
+  // from the flap's left edge a second one slanting back down over the card. The flaps are folded
+  // up by 60 degrees, so in 3D nothing meets, but on the sheet the second flap covers the card.
+  Component c;
+  model::apply(c, rectangle(0.1, 0.04));
+  crease(c, 0.06, 0.0, 0.06, 0.04);  // so that the first flap sits on the top edge's right part
+  Extend up;
+  up.edge = EdgeSelector::near_material(0.08, 0.04);
+  up.p0 = PointSpec::material(0.1, 0.08);
+  up.p1 = PointSpec::material(0.06, 0.08);
+  model::apply(c, up);
+  Extend back;
+  back.edge = EdgeSelector::near_material(0.06, 0.06);
+  back.p0 = PointSpec::material(0.02, 0.07);
+  back.p1 = PointSpec::material(0.02, 0.02);
+  model::apply(c, back);
+  fold(c, 0.08, 0.04, 60.0);
+  c.check_invariants();
+  const Unfolding u = unfold_component(c, "flaps", 0, options(1.0));
+  ASSERT_EQ(u.pieces.size(), 2u);
+  EXPECT_EQ(u.stats.cuts_overlap, 1u);
+  ASSERT_EQ(u.pieces[0].cut_edges.size(), 1u);
+  const double angle = u.pieces[0].cut_edges[0].angle_rad;
+  EXPECT_TRUE(angle == 0.0 || std::abs(std::abs(angle) - std::numbers::pi / 3) < 1e-12) << angle;
+  expect_sound(u, c, 0, 1.0);
+}
+
 TEST(UnfoldSheet, PieceLargerThanThePrintableAreaIsDividedAlongEdges) {
   // A 1 m strip of ten 100 x 50 mm faces: on letter (259.4 mm long inside 10 mm margins) at most
   // two faces fit in a piece, so five pieces joined by four taped cuts.
