@@ -13,6 +13,8 @@
 #include "papercraft/common/files.hpp"
 #include "papercraft/common/progress.hpp"
 #include "papercraft/fab/fab_scene.hpp"
+#include "papercraft/fab/fabrication.hpp"
+#include "papercraft/fab/sheet_output.hpp"
 #include "papercraft/fab/support_components.hpp"
 #include "papercraft/fab/supports.hpp"
 #include "papercraft/fab/visibility.hpp"
@@ -64,9 +66,11 @@ struct Loaded {
   fab::FabScene fab;
 };
 
-std::unique_ptr<Loaded> load(const std::filesystem::path& path, const SupportFlags& flags) {
+std::unique_ptr<Loaded> load(const std::filesystem::path& path, const SupportFlags& flags,
+                             std::optional<double> scale = std::nullopt) {
   auto out = std::make_unique<Loaded>();
   out->scene = model::load_scene(path);
+  if (scale) out->scene.settings.physical_scale = *scale;  // fabricate --scale: the printed size
   out->paper = sim::resolve_scene_paper_type(out->scene.settings.paper_type, path);
   try {
     out->fab = fab::build_fab_scene(out->scene, out->paper.grammage_kg_m2.value);
@@ -282,14 +286,110 @@ SweepParam parse_param(const std::string& spec) {
   return p;
 }
 
+// The rest of `fabricate` (§6.2-6.4) on the supported scene: staged into `out` with the supports' files.
+void write_fabrication(const FabricateOptions& options, const Loaded& loaded, const SupportResult& result,
+                       const std::vector<fab::AddedSupport>& added, const model::Scene& supported,
+                       fab::FabricationSettings settings, double support_seconds, const json& support_files, OutputSet& out) {
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<std::string> ground;
+  for (std::size_t i = 0; i < loaded.scene.components().size(); ++i) {
+    if (loaded.fab.ground_component[i]) ground.push_back(loaded.scene.components()[i].name);
+  }
+  std::vector<fab::AssemblySupport> supports;
+  for (const fab::AddedSupport& a : added) {
+    if (a.component.empty()) continue;  // a tab support extends its model's own face
+    supports.push_back({a.component, result.candidates[static_cast<std::size_t>(a.candidate)].kind == Candidate::Kind::Curvature});
+  }
+  settings.scale = supported.settings.physical_scale;
+  fab::Fabrication f;
+  try {
+    f = fab::fabricate_supported_scene(supported, ground, supports, settings);
+  } catch (const InputError& e) {
+    throw e.within(options.scene.string());
+  }
+  const std::string stem = stem_of(options.scene);
+  json files = support_files;
+  out.add_text("layout.json", fab::layout_to_json(f.unfolding, f.layout, options.scene.filename().string()));
+  out.add_text("guides.json", fab::guides_to_json(f.unfolding, f.guides));
+  out.add_text("assembly.md", fab::assembly_to_markdown(f.order, "'" + supported.name + "' (" + options.scene.filename().string() + ")"));
+  out.add_text("assembly.json", fab::assembly_to_json(f.order));
+  for (const char* name : {"layout.json", "guides.json", "assembly.md", "assembly.json"}) files.push_back(name);
+  const auto write_start = std::chrono::steady_clock::now();
+  const fab::SheetOutputFiles written = fab::write_sheets(f.sheets, out);
+  const double write_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - write_start).count();
+  for (const auto* list : {&written.png, &written.svg}) {
+    for (const std::string& name : *list) files.push_back(name);
+  }
+  if (!written.pdf.empty()) files.push_back(written.pdf);
+  files.push_back("fabricate.json");
+
+  std::size_t faces = 0, cut_sides = 0, support_count = 0;
+  for (const fab::Piece& p : f.unfolding.pieces) {
+    faces += p.faces.size();
+    cut_sides += p.cut_edges.size();
+  }
+  for (const ModelSupports& m : result.models) support_count += m.chosen.size();
+  const fab::GuideStats& g = f.guides.stats;
+  json sheets = json::array();
+  for (int s = 0; s < f.layout.sheet_count; ++s) {
+    json pieces = json::array();
+    for (int p : f.layout.sheets[static_cast<std::size_t>(s)]) pieces.push_back(fab::piece_label(p));
+    sheets.push_back({{"name", fab::sheet_name(s)}, {"pieces", pieces}});
+  }
+  json summary = {
+      {"format", "papercraft3d-fabricate"},
+      {"version", 1},
+      {"scene", supported.name},
+      {"source", options.scene.filename().string()},
+      {"scale", f.unfolding.scale},
+      {"paper", {{"name", settings.sheet.paper.name}, {"width_mm", settings.sheet.paper.width_mm},
+                 {"height_mm", settings.sheet.paper.height_mm}, {"margin_mm", settings.sheet.margin_mm},
+                 {"spacing_mm", settings.sheet.spacing_mm}}},
+      {"layout", {{"margin_mm", f.layout_spec.margin_mm}, {"spacing_mm", f.layout_spec.spacing_mm},
+                  {"packing", f.layout.heuristic}}},
+      {"supports", {{"placed", support_count}, {"components", supports.size()}, {"all_stable", result.all_stable()}}},
+      {"pieces", f.unfolding.pieces.size()},
+      {"faces", faces},
+      {"cut_edges", cut_sides / 2},
+      {"sheet_count", f.layout.sheet_count},
+      {"sheets", sheets},
+      {"piece_area_mm2", f.unfolding.total_area_mm2()},
+      {"paper_use", f.layout.paper_use(f.unfolding)},
+      {"guides", {{"pairs", f.guides.pair_count()}, {"tape_pairs", g.tape_pairs}, {"cut_edge_pairs", g.cut_edge_pairs},
+                  {"scene_tape_pairs", g.scene_tape_pairs}, {"pin_pairs", g.pin_pairs}, {"fold_pairs", g.fold_pairs},
+                  {"textures_transferred", g.textures_transferred}, {"skipped_folds", f.guides.skipped_folds.size()},
+                  {"skipped_relations", f.guides.skipped_relations.size()}}},
+      {"steps", f.order.steps.size()},
+      {"models", f.order.models.size()},
+      {"files", files}};
+  if (options.times) {
+    const double total = support_seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    summary["seconds"] = {{"supports", support_seconds}, {"unfold", f.seconds.unfold}, {"layout", f.seconds.layout},
+                          {"guides", f.seconds.guides}, {"sheets", f.seconds.sheets}, {"write_sheets", write_seconds},
+                          {"order", f.seconds.order}, {"total", total}};
+  }
+  out.add_text("fabricate.json", summary.dump(2) + "\n");
+  std::printf("unfolded at scale %g: %zu pieces on %d %s sheets (paper use %.1f %%), %d guide pairs, %zu assembly steps\n",
+              f.unfolding.scale, f.unfolding.pieces.size(), f.layout.sheet_count, settings.sheet.paper.name.c_str(),
+              100.0 * f.layout.paper_use(f.unfolding), f.guides.pair_count(), f.order.steps.size());
+}
+
 }  // namespace
 
 int run_fabricate(const FabricateOptions& options) {
-  if (!options.supports_only) {
-    throw InputError("fabricate", "only --supports-only is available so far: assembly guides, unfolding, sheet "
-                                  "layout and the assembly order (PaperCraft3D §6.2-6.5) are not built yet");
+  const auto started = std::chrono::steady_clock::now();
+  // The sheet settings are checked before any work.
+  fab::FabricationSettings sheet_settings;
+  if (options.scale && (!(*options.scale > 0.0) || !std::isfinite(*options.scale))) {
+    throw InputError("--scale " + format_double(*options.scale), "must be a positive number");
   }
-  const std::unique_ptr<Loaded> loaded = load(options.scene, options.flags);
+  if (!options.supports_only) {
+    sheet_settings.sheet.paper = fab::parse_paper(options.paper);
+    sheet_settings.sheet.margin_mm = options.margin_mm;
+    sheet_settings.sheet.spacing_mm = options.spacing_mm;
+    (void)fab::guided_sheet_spec(sheet_settings);
+  }
+  const std::unique_ptr<Loaded> loaded = load(options.scene, options.flags, options.scale);
   const SupportOptions support_options = resolve_options(loaded->scene, options.flags);
   if (options.render && !viz::display_available()) {
     throw InputError("render", "no X display (DISPLAY is not set): Debian's VTK renders only through X; run under "
@@ -355,6 +455,10 @@ int run_fabricate(const FabricateOptions& options) {
   }
   summary["files"] = files;
   out.add_text("supports.json", summary.dump(2) + "\n");
+  const double support_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  if (!options.supports_only) {
+    write_fabrication(options, *loaded, result, added, supported, sheet_settings, support_seconds, files, out);
+  }
   out.commit();
   std::size_t total = 0;
   for (const ModelSupports& m : result.models) total += m.chosen.size();

@@ -1,6 +1,8 @@
 #pragma once
-// The fabrication subcommands of `papercraft` (issue 5: support placement, PaperCraft3D §5-6.1):
-// `fabricate --supports-only` and `sweep`. Plain options structs; CLI11 stays in main.cpp.
+// The fabrication subcommands of `papercraft` (issue 5: support placement, PaperCraft3D §5-6.1;
+// issue 6: guides, unfolding, sheets and the assembly order, §6.2-6.4): `fabricate` (with
+// `--supports-only` it stops after the supports) and `sweep`. Plain options structs; CLI11 stays in
+// main.cpp.
 
 #include <filesystem>
 #include <optional>
@@ -27,8 +29,14 @@ struct SupportFlags {
 struct FabricateOptions {
   std::filesystem::path scene;
   std::filesystem::path output_dir;
-  bool supports_only = false;  // guides, unfolding and sheets come with issue 6
+  bool supports_only = false;  // stop after the supports (no guides, unfolding, sheets, order)
   SupportFlags flags;
+  /// Printed size over model size; unset: the scene's settings.physical_scale. Set, it is the
+  /// scene's physical scale for the supports too (they are placed for the printed size).
+  std::optional<double> scale;
+  std::string paper = "letter";  // letter, a4, a3, legal, tabloid or WxHmm (layout.hpp parse_paper)
+  double margin_mm = 10.0;
+  double spacing_mm = 2.0;
   bool render = true;          // renders of every key view with the supports (white)
   bool visibility_png = false; // Fig. 8's colour-coded renders, one per model and view
   int width_px = 0, height_px = 0;
@@ -36,9 +44,12 @@ struct FabricateOptions {
 };
 /// Places supports and writes, into output_dir: supports.json, support_steps.csv (one row per
 /// greedy step), candidates.csv, STEM_supported.json (the scene with the supports as components)
-/// and, unless render is off, STEM_supported_VIEW.png. All files appear together or not at all.
+/// and, unless render is off, STEM_supported_VIEW.png. Without supports_only it goes on with the
+/// supported scene (fab/fabrication.hpp): layout.json, guides.json, both sides of every sheet
+/// (sheet-NN-front.png/.svg, sheet-NN-back.png/.svg at 300 dpi, sheets.pdf), assembly.md,
+/// assembly.json and fabricate.json (the summary). All files appear together or not at all.
 /// Returns 0 when every model is stable, 3 when the search ended with a model short of a
-/// condition (the files say which and why).
+/// condition (the files say which and why; the sheets are written all the same).
 int run_fabricate(const FabricateOptions& options);
 
 struct SweepOptions {

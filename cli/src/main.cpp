@@ -177,12 +177,19 @@ int main(int argc, char** argv) {
   };
   cli::FabricateOptions fabricate;
   CLI::App* fabricate_cmd = app.add_subcommand(
-      "fabricate", "Place hidden support structures (§5-6.1) and write them: supports.json, a CSV log per greedy "
-                   "step, the candidate pool, the scene with the supports as components and renders of every key "
-                   "view with the supports in white. Exit status 3: done, but a model is not stable (see reasons)");
+      "fabricate", "Fabricate a scene (§5-6.4): place hidden support structures and write them (supports.json, a CSV "
+                   "log per greedy step, the candidate pool, the scene with the supports as components, renders of every "
+                   "key view with the supports in white), then unfold and lay out the supported scene, add assembly "
+                   "guides, draw both sides of every sheet (PNG 300 dpi, PDF, SVG) and write the assembly order "
+                   "(assembly.md, assembly.json) and fabricate.json. Exit status 3: done, but a model is not stable (see reasons)");
   fabricate_cmd->add_option("scene", fabricate.scene, "Scene file (JSON)")->required()->check(CLI::ExistingFile);
   fabricate_cmd->add_option("-o,--output", fabricate.output_dir, "Output directory")->required();
-  fabricate_cmd->add_flag("--supports-only", fabricate.supports_only, "Stop after the supports (guides, unfolding and layout are issue 6)");
+  fabricate_cmd->add_flag("--supports-only", fabricate.supports_only, "Stop after the supports (no guides, unfolding, sheets or order)");
+  fabricate_cmd->add_option("--scale", fabricate.scale, "Printed size over model size (default: the scene's physical scale); "
+                                                        "the supports are placed for this size too");
+  fabricate_cmd->add_option("--paper", fabricate.paper, "letter (default), a4, a3, legal, tabloid, or WxHmm (e.g. 300x400mm)");
+  fabricate_cmd->add_option("--margin-mm", fabricate.margin_mm, "Margin on every side of the sheet, mm (default 10)");
+  fabricate_cmd->add_option("--spacing-mm", fabricate.spacing_mm, "Gap between pieces and their tabs, mm (default 2)");
   add_support_flags(fabricate_cmd, fabricate.flags);
   fabricate_cmd->add_flag("!--no-render", fabricate.render, "Do not render the key views (no X display needed)");
   fabricate_cmd->add_flag("--visibility-png", fabricate.visibility_png, "Also write Fig. 8's colour-coded renders (model black, supports white)");

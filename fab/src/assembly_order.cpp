@@ -410,7 +410,7 @@ std::string assembly_to_markdown(const AssemblyOrder& order, const std::string& 
   std::ostringstream out;
   out << "# Assembly of " << title << "\n\n";
   out << order.steps.size() << " steps: supports first, then the models from the smallest to the largest ("
-      << order.models.size() << " models), curvature supports last (PaperCraft3D §6.4). Pieces are labelled P1, P2, ... "
+      << order.models.size() << (order.models.size() == 1 ? " model" : " models") << "), curvature supports last (PaperCraft3D §6.4). Pieces are labelled P1, P2, ... "
       << "on the back of the sheets; guides with the same number are glued together.\n\n";
   for (const AssemblyStep& s : order.steps) out << s.number << ". " << s.text << "\n";
   return out.str();

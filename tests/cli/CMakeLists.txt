@@ -12,3 +12,7 @@ add_dependencies(test_simulate_cli papercraft)
 # `papercraft fabricate --supports-only` and `papercraft sweep` (issue 5); one test renders.
 papercraft_add_gtest(test_fab_cli SOURCES test_fab_cli.cpp LIBS papercraft::viz nlohmann_json::nlohmann_json XVFB LABELS integration)
 add_dependencies(test_fab_cli papercraft)
+# `papercraft fabricate` without --supports-only (issue 6): sheets, guides, order, fabricate.json.
+papercraft_add_gtest(test_fabricate_full_cli SOURCES test_fabricate_full_cli.cpp LIBS nlohmann_json::nlohmann_json
+  LABELS integration)
+add_dependencies(test_fabricate_full_cli papercraft)

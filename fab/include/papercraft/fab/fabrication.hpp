@@ -1,0 +1,68 @@
+#pragma once
+// From a supported scene to what a person prints and follows (PaperCraft3D §6.2-6.4): unfolding,
+// layout with room for the guides, the guides, a SheetDrawing per sheet and the assembly order.
+// `papercraft fabricate` places the supports (supports.hpp, support_components.hpp) and calls
+// fabricate_supported_scene; bench_fabricate times the whole chain.
+//
+// The sheets (draw_sheets), front: every face in its appearance's colour or texture (through the
+// material coordinates), cut lines along the piece outlines and around the tabs and fold guides,
+// valley and mountain folds (as seen from the front) and the hinges of tabs and fold guides as
+// folds, guides shaded green with their numbers on the side they are shaded on, transferred looks
+// on the other side; back: every face in its component's back colour, the piece label
+// (P<id + 1> and the component) at the centre of its largest face.
+
+#include <string>
+#include <vector>
+
+#include "papercraft/fab/assembly_order.hpp"
+#include "papercraft/fab/guides.hpp"
+#include "papercraft/fab/layout.hpp"
+#include "papercraft/fab/sheet_drawing.hpp"
+#include "papercraft/fab/unfold.hpp"
+#include "papercraft/model/scene.hpp"
+
+namespace papercraft::fab {
+
+struct FabricationSettings {
+  SheetSpec sheet;      // the user's paper, margins and spacing
+  double scale = 1.0;   // printed size over model size
+  GuideOptions guides;
+  double label_height_mm = 3.0;
+};
+
+struct FabricationTimes {
+  double unfold = 0.0, layout = 0.0, guides = 0.0, sheets = 0.0, order = 0.0;
+};
+
+struct Fabrication {
+  /// The spec the pieces were laid out with: the user's plus room for the guides
+  /// (layout_margin_mm more margin, twice that more spacing).
+  SheetSpec layout_spec;
+  Unfolding unfolding;
+  SheetLayout layout;
+  Guides guides;
+  std::vector<SheetDrawing> sheets;
+  AssemblyOrder order;
+  FabricationTimes seconds;
+};
+
+/// The printable area pieces are unfolded for and the spec they are laid out with, for `settings`:
+/// InputError naming the user's value (--paper, --margin-mm, --spacing-mm) if the margins leave
+/// nothing, or nothing once the guides' room is added.
+SheetSpec guided_sheet_spec(const FabricationSettings& settings);
+
+/// Unfolds, lays out, guides, draws and orders `scene` (with its supports as components).
+/// Runs check_unfolding, check_layout and check_guides (InvariantError if one fails).
+/// InputError from the unfolding (a face too large at this scale names itself and the largest
+/// scale that fits) or a bad setting.
+Fabrication fabricate_supported_scene(const model::Scene& scene, const std::vector<std::string>& ground_components,
+                                      const std::vector<AssemblySupport>& supports, const FabricationSettings& settings);
+
+/// The drawings of every sheet of a layout (names sheet_name(k)).
+std::vector<SheetDrawing> draw_sheets(const model::Scene& scene, const Unfolding& unfolding, const SheetLayout& layout,
+                                      const Guides& guides, double label_height_mm = 3.0);
+
+/// "sheet-01", "sheet-02", ... (0-based index in).
+std::string sheet_name(int sheet);
+
+}  // namespace papercraft::fab

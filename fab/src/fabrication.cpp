@@ -1,0 +1,285 @@
+// Unfolding, layout, guides, sheet drawings and assembly order of a supported scene; see
+// fabrication.hpp.
+#include "papercraft/fab/fabrication.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "papercraft/common/errors.hpp"
+#include "papercraft/common/files.hpp"
+
+namespace papercraft::fab {
+namespace {
+
+using Eigen::Vector2d;
+using Polygon = std::vector<Vector2d>;
+
+double cross(const Vector2d& a, const Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+double area(const Polygon& p) {
+  double a = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) a += cross(p[i], p[(i + 1) % p.size()]);
+  return 0.5 * a;
+}
+
+Vector2d centroid(const Polygon& p) {
+  const double a = area(p);
+  if (std::abs(a) < 1e-12) {
+    Vector2d c = Vector2d::Zero();
+    for (const Vector2d& q : p) c += q / static_cast<double>(p.size());
+    return c;
+  }
+  Vector2d c = Vector2d::Zero();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vector2d& x = p[i];
+    const Vector2d& y = p[(i + 1) % p.size()];
+    c += (x + y) * cross(x, y);
+  }
+  return c / (6.0 * a);
+}
+
+SheetColour colour(const Eigen::Vector3d& c) {
+  auto clamp = [](double v) { return std::clamp(v, 0.0, 1.0); };
+  return {clamp(c.x()), clamp(c.y()), clamp(c.z()), 1.0};
+}
+
+// The hinge intervals of the Outward guides along one outline segment a -> b, as parameters.
+struct Interval {
+  double t0, t1;
+  double angle;
+};
+
+std::vector<Interval> hinges_on(const Vector2d& a, const Vector2d& b, const std::vector<const Guide*>& outward,
+                                const Placement& place) {
+  std::vector<Interval> out;
+  const Vector2d d = b - a;
+  const double len2 = d.squaredNorm();
+  if (len2 <= 0.0) return out;
+  const double tol = 1e-6 * std::sqrt(len2) + 1e-9;
+  for (const Guide* g : outward) {
+    const Vector2d h0 = place.apply(g->hinge_from), h1 = place.apply(g->hinge_to);
+    if (std::abs(cross(d, h0 - a)) / std::sqrt(len2) > tol || std::abs(cross(d, h1 - a)) / std::sqrt(len2) > tol) continue;
+    double t0 = (h0 - a).dot(d) / len2, t1 = (h1 - a).dot(d) / len2;
+    if (t0 > t1) std::swap(t0, t1);
+    if (t1 < -1e-9 || t0 > 1.0 + 1e-9) continue;
+    out.push_back({std::max(0.0, t0), std::min(1.0, t1), g->hinge_angle_rad});
+  }
+  std::sort(out.begin(), out.end(), [](const Interval& x, const Interval& y) { return x.t0 < y.t0; });
+  return out;
+}
+
+SheetLine fold_style(double angle) { return angle > 0.0 ? SheetLine::Valley : SheetLine::Mountain; }
+
+}  // namespace
+
+std::string sheet_name(int sheet) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "sheet-%02d", sheet + 1);
+  return buffer;
+}
+
+SheetSpec guided_sheet_spec(const FabricationSettings& settings) {
+  settings.guides.validate();
+  settings.sheet.validate();
+  (void)settings.sheet.printable();  // names the user's margin if it leaves nothing
+  SheetSpec spec = settings.sheet;
+  const double room = layout_margin_mm(settings.guides);
+  spec.margin_mm += room;
+  spec.spacing_mm += 2.0 * room;
+  if (!(2.0 * spec.margin_mm < spec.paper.width_mm && 2.0 * spec.margin_mm < spec.paper.height_mm)) {
+    throw InputError("--margin-mm " + format_double(settings.sheet.margin_mm),
+                     "with the " + format_double(room) + " mm the tabs and fold guides need beyond the margins, nothing is left of the " +
+                         settings.sheet.paper.name + " sheet (" + format_double(settings.sheet.paper.width_mm) + " x " +
+                         format_double(settings.sheet.paper.height_mm) + " mm)");
+  }
+  return spec;
+}
+
+std::vector<SheetDrawing> draw_sheets(const model::Scene& scene, const Unfolding& unfolding, const SheetLayout& layout,
+                                      const Guides& guides, double label_height_mm) {
+  std::vector<SheetDrawing> sheets(static_cast<std::size_t>(layout.sheet_count));
+  for (int s = 0; s < layout.sheet_count; ++s) {
+    SheetDrawing& d = sheets[static_cast<std::size_t>(s)];
+    d.name = sheet_name(s);
+    d.width_mm = layout.spec.paper.width_mm;
+    d.height_mm = layout.spec.paper.height_mm;
+  }
+  std::vector<std::vector<const Guide*>> by_piece(unfolding.pieces.size());
+  for (const Guide& g : guides.guides) by_piece[static_cast<std::size_t>(g.piece)].push_back(&g);
+  for (const Piece& piece : unfolding.pieces) {
+    const Placement& place = layout.placements[static_cast<std::size_t>(piece.id)];
+    SheetDrawing& d = sheets[static_cast<std::size_t>(place.sheet)];
+    auto placed = [&](const Polygon& p) {
+      Polygon out;
+      for (const Vector2d& q : p) out.push_back(place.apply(q));
+      return out;
+    };
+    const model::SceneComponent* sc =
+        piece.component >= 0 ? &scene.components()[static_cast<std::size_t>(piece.component)] : nullptr;
+    // Faces: front in their look, back in the component's back colour.
+    int largest = 0;
+    double largest_area = -1.0;
+    for (std::size_t k = 0; k < piece.faces.size(); ++k) {
+      const Polygon poly = placed(piece.face_polygon(static_cast<int>(k)));
+      if (area(poly) > largest_area) largest_area = area(poly), largest = static_cast<int>(k);
+      SheetPolygon front;
+      front.points = poly;
+      SheetPolygon back;
+      back.points = poly;
+      if (sc != nullptr) {
+        front.colour = colour(sc->color);
+        back.colour = colour(sc->back_color);
+        const model::Face& face = sc->component.face(piece.faces[k].source);
+        if (face.appearance >= 0 && static_cast<std::size_t>(face.appearance) < scene.appearances.size()) {
+          const model::Appearance& a = scene.appearances[static_cast<std::size_t>(face.appearance)];
+          front.colour = colour(a.color);
+          if (!a.texture_path.empty() && sc->component.has_sheet()) {
+            front.fill = SheetFill::Texture;
+            front.texture = a.texture_path;
+            for (model::VertexId v : face.vertices) front.uvs.push_back(a.texture_coordinates(sc->component.material(v)));
+          }
+        }
+      }
+      d.front.polygons.push_back(std::move(front));
+      d.back.polygons.push_back(std::move(back));
+    }
+    std::vector<const Guide*> outward;
+    for (const Guide* g : by_piece[static_cast<std::size_t>(piece.id)]) {
+      if (g->role == GuideRole::Outward) outward.push_back(g);
+    }
+    // Guides: green with the number on the shaded side, the transferred look on the other.
+    for (const Guide* g : by_piece[static_cast<std::size_t>(piece.id)]) {
+      const Polygon poly = placed(g->outline_mm);
+      SheetSideDrawing& shaded = d.side(g->shaded);
+      SheetSideDrawing& other = d.side(g->shaded == SheetSide::Front ? SheetSide::Back : SheetSide::Front);
+      SheetPolygon green;
+      green.points = poly;
+      green.fill = SheetFill::Guide;
+      shaded.polygons.push_back(green);
+      shaded.polylines.push_back({poly, true, SheetLine::GuideOutline, 0.0});
+      SheetText number;
+      number.text = std::to_string(g->number);
+      number.position = centroid(poly);
+      // Small guides get smaller numbers: at most a third of the guide's size.
+      number.height_mm = std::clamp(std::sqrt(std::max(area(poly), 0.0)) / 3.0, 0.8, label_height_mm);
+      shaded.texts.push_back(number);
+      if (g->transferred) {
+        SheetPolygon look;
+        look.points = poly;
+        look.colour = g->transfer.colour;
+        if (!g->transfer.texture.empty()) {
+          look.fill = SheetFill::Texture;
+          look.texture = g->transfer.texture;
+          look.uvs = g->transfer.uvs;
+        }
+        other.polygons.push_back(look);
+      }
+      if (g->role == GuideRole::Outward) {
+        // Cut around it, except along its hinge.
+        const Vector2d h0 = place.apply(g->hinge_from), h1 = place.apply(g->hinge_to);
+        const double tol = 1e-6 * (h1 - h0).norm() + 1e-9;
+        auto on_hinge = [&](const Vector2d& p) {
+          const Vector2d d2 = h1 - h0;
+          const double t = (p - h0).dot(d2) / d2.squaredNorm();
+          return std::abs(cross(d2, p - h0)) / d2.norm() <= tol && t >= -1e-9 && t <= 1.0 + 1e-9;
+        };
+        for (std::size_t k = 0; k < poly.size(); ++k) {
+          const Vector2d& a = poly[k];
+          const Vector2d& b = poly[(k + 1) % poly.size()];
+          if (on_hinge(a) && on_hinge(b)) continue;
+          d.front.polylines.push_back({{a, b}, false, SheetLine::Cut, 0.0});
+        }
+      }
+    }
+    // The outline: cut, except where a tab or fold guide is hinged (folded there instead).
+    for (const std::vector<int>& loop : piece.outline) {
+      Polygon run;
+      bool broken = false;
+      const std::size_t n = loop.size();
+      for (std::size_t k = 0; k < n; ++k) {
+        const Vector2d a = place.apply(piece.vertices[static_cast<std::size_t>(loop[k])].position_mm);
+        const Vector2d b = place.apply(piece.vertices[static_cast<std::size_t>(loop[(k + 1) % n])].position_mm);
+        if (run.empty()) run.push_back(a);
+        double t = 0.0;
+        for (const Interval& h : hinges_on(a, b, outward, place)) {
+          if (h.t0 > t) run.push_back(a + h.t0 * (b - a));
+          if (run.size() >= 2) d.front.polylines.push_back({run, false, SheetLine::Cut, 0.0});
+          d.front.polylines.push_back({{a + h.t0 * (b - a), a + h.t1 * (b - a)}, false, fold_style(h.angle), 0.0});
+          run = {a + h.t1 * (b - a)};
+          t = std::max(t, h.t1);
+          broken = true;
+        }
+        if (t < 1.0) run.push_back(b);
+      }
+      if (!broken && run.size() > 2) {
+        run.pop_back();  // back at the start
+        d.front.polylines.push_back({run, true, SheetLine::Cut, 0.0});
+      } else if (run.size() >= 2) {
+        d.front.polylines.push_back({run, false, SheetLine::Cut, 0.0});
+      }
+    }
+    // Folds (creases stay flat and are not drawn).
+    for (const FoldEdge& f : piece.folds) {
+      if (f.angle_rad == 0.0) continue;
+      const PieceFace& face = piece.faces[static_cast<std::size_t>(f.face_a)];
+      const std::size_t m = face.corners.size();
+      const Vector2d a = place.apply(piece.vertices[static_cast<std::size_t>(face.corners[static_cast<std::size_t>(f.slot_a)])].position_mm);
+      const Vector2d b = place.apply(piece.vertices[static_cast<std::size_t>(face.corners[(static_cast<std::size_t>(f.slot_a) + 1) % m])].position_mm);
+      d.front.polylines.push_back({{a, b}, false, fold_style(f.angle_rad), 0.0});
+    }
+    // The label on the back, at the centre of the largest face.
+    SheetText label;
+    label.text = piece_label(piece.id) + (piece.source.empty() ? "" : " " + piece.source);
+    label.position = centroid(placed(piece.face_polygon(largest)));
+    const double size = std::sqrt(std::max(largest_area, 0.0));
+    label.height_mm = std::clamp(size / 6.0, 0.8, label_height_mm);
+    d.back.texts.push_back(label);
+  }
+  return sheets;
+}
+
+Fabrication fabricate_supported_scene(const model::Scene& scene, const std::vector<std::string>& ground_components,
+                                      const std::vector<AssemblySupport>& supports, const FabricationSettings& settings) {
+  using clock = std::chrono::steady_clock;
+  auto since = [](clock::time_point t) { return std::chrono::duration<double>(clock::now() - t).count(); };
+  if (!(settings.scale > 0.0) || !std::isfinite(settings.scale)) {
+    throw InputError("--scale", "must be positive, not " + format_double(settings.scale));
+  }
+  Fabrication out;
+  out.layout_spec = guided_sheet_spec(settings);
+  auto t = clock::now();
+  UnfoldOptions uo;
+  uo.scale = settings.scale;
+  uo.printable = out.layout_spec.printable();
+  out.unfolding = unfold_scene(scene, uo);
+  out.seconds.unfold = since(t);
+  t = clock::now();
+  out.layout = layout_pieces(out.unfolding, out.layout_spec);
+  out.seconds.layout = since(t);
+  if (const std::string problem = check_unfolding(out.unfolding); !problem.empty()) {
+    throw InvariantError("unfolding check failed: " + problem);
+  }
+  if (const std::string problem = check_layout(out.unfolding, out.layout); !problem.empty()) {
+    throw InvariantError("layout check failed: " + problem);
+  }
+  t = clock::now();
+  out.guides = add_guides(scene, out.unfolding, settings.guides);
+  out.seconds.guides = since(t);
+  if (const std::string problem = check_guides(out.unfolding, out.guides); !problem.empty()) {
+    throw InvariantError("guide check failed: " + problem);
+  }
+  t = clock::now();
+  // Printed on the user's paper: the layout's spec differs only in margins and spacing.
+  SheetLayout printed = out.layout;
+  printed.spec = settings.sheet;
+  out.sheets = draw_sheets(scene, out.unfolding, printed, out.guides, settings.label_height_mm);
+  out.seconds.sheets = since(t);
+  t = clock::now();
+  out.order = assembly_order(scene, out.unfolding, out.layout, out.guides, ground_components, supports);
+  out.seconds.order = since(t);
+  return out;
+}
+
+}  // namespace papercraft::fab
