@@ -1,5 +1,6 @@
 // §4.2 assembly: pins, tapes, groups, moves, scale, duplicates, colours and textures, and their
 // scene-file form (replayed bit for bit; saving writes the moves into the logs).
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -226,6 +227,50 @@ const char* kAssembled = R"({
     {"op": "duplicate", "source": "flap", "as": "flap_copy"}
   ]
 })";
+
+// §4.2's temporary pins and tapes as pivots, and translations within a face's plane or along an
+// edge, as scene-file assembly entries; positions worked out by hand.
+TEST(Assembly, TemporaryPivotsRotateAndTranslateAsWorkedOutByHand) {
+  const std::string head = R"({"format": "papercraft3d-scene", "version": 1, "components": [
+    {"name": "a", "log": [{"op": "create_sheet", "shape": "rectangle", "width_m": 0.2, "height_m": 0.1}]},
+    {"name": "b", "log": [{"op": "create_sheet", "shape": "rectangle", "width_m": 0.1, "height_m": 0.1},
+                          {"op": "transform", "translate": [0.3, 0.0, 0.0]}]}],
+    "assembly": [)";
+  auto b_point = [&](const std::string& entry, double u, double v) {
+    const Scene s = parse_scene(head + entry + "]}", "pivots.json");
+    return world(s, "b", u, v);
+  };
+  // A temporary tape: b turns 90 degrees about its own right edge (x = 0.4, along y). Its left
+  // edge, 0.1 from that line, ends 0.1 above or below it.
+  const Vector3d turned = b_point(R"({"op": "rotate", "target": "b", "about_edge": {"component": "b", "edge": [0.1, 0.05]},
+                                      "angle_deg": 90})", 0.0, 0.0);
+  EXPECT_NEAR(turned.x(), 0.4, 1e-12);
+  EXPECT_NEAR(turned.y(), 0.0, 1e-12);
+  EXPECT_NEAR(std::abs(turned.z()), 0.1, 1e-12);
+  EXPECT_NEAR(world(parse_scene(head + R"({"op": "rotate", "target": "b", "about_edge": {"component": "b", "edge": [0.1, 0.05]},
+                                           "angle_deg": 90}]})", "pivots.json"), "b", 0.1, 0.0).x(), 0.4, 1e-12)
+      << "the hinge stays put";
+  // A temporary pin on a's face at (0.1, 0.05): the axis is a's normal through that point, so b's
+  // corner (0.3, 0, 0) turns 90 degrees in the ground plane about (0.1, 0.05), staying at distance
+  // sqrt(0.2^2 + 0.05^2) and at z = 0.
+  const Vector3d pinned = b_point(R"({"op": "rotate", "target": "b", "about_pin": {"component": "a", "point": [0.1, 0.05]},
+                                      "angle_deg": 90})", 0.0, 0.0);
+  EXPECT_NEAR(pinned.z(), 0.0, 1e-12);
+  const Vector3d r = pinned - Vector3d(0.1, 0.05, 0.0);
+  EXPECT_NEAR(r.norm(), std::hypot(0.2, 0.05), 1e-12);
+  EXPECT_NEAR(r.dot(Vector3d(0.2, -0.05, 0.0)), 0.0, 1e-12) << "a quarter turn";
+  // Within a's plane by (0.01, 0.02) in its face frame: b moves 0.0224 without leaving z = 0.
+  const Vector3d slid = b_point(R"({"op": "translate", "target": "b", "in_face": {"component": "a", "point": [0.1, 0.05]},
+                                    "offset_m": [0.01, 0.02]})", 0.0, 0.0);
+  EXPECT_NEAR(slid.z(), 0.0, 1e-12);
+  EXPECT_NEAR((slid - Vector3d(0.3, 0.0, 0.0)).norm(), std::hypot(0.01, 0.02), 1e-12);
+  // Along a's lower edge (y = 0, along x) by 0.03.
+  const Vector3d along = b_point(R"({"op": "translate", "target": "b", "along_edge": {"component": "a", "edge": [0.1, 0.0]},
+                                     "distance_m": 0.03})", 0.0, 0.0);
+  EXPECT_NEAR(std::abs(along.x() - 0.3), 0.03, 1e-12);
+  EXPECT_NEAR(along.y(), 0.0, 1e-12);
+  EXPECT_NEAR(along.z(), 0.0, 1e-12);
+}
 
 TEST(Assembly, SceneFilesReplayAssemblyAndSaveItIntoTheLogs) {
   const auto dir = std::filesystem::temp_directory_path() / "papercraft_assembly_scene";

@@ -325,6 +325,17 @@ TEST(Tools, BadGesturesAreRefusedAndChangeNothing) {
   both.p0_start = PointSpec::material(0.2, 0.05);
   both.p1_end = PointSpec::material(0.1, 0.05);
   EXPECT_INPUT_ERROR(apply(c, both), "exactly one of p0_end");
+  // A bend of zero width (l_fold undefined), a symmetric bend of one strip per half, fingers
+  // that end on one point.
+  Bend flat = right_edge_bend(8, Bend::Mode::Energy);
+  flat.p1_end = flat.p0_start;
+  EXPECT_INPUT_ERROR(apply(c, flat), "coincide");
+  SymmetricFold one_strip = pinch(true);
+  one_strip.strips = 1;
+  EXPECT_INPUT_ERROR(apply(c, one_strip), "2 to 128 strips per half, not 1");
+  SymmetricFold together = pinch(false);
+  together.p1_end = together.p0_end;
+  EXPECT_INPUT_ERROR(apply(c, together), "end on one point");
   EXPECT_TRUE(Component::same_state(before, c));
 }
 
