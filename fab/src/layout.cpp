@@ -259,38 +259,6 @@ struct Mask {
   }
 };
 
-// Does the axis-aligned box [x0, x1] x [y0, y1] meet the convex polygon (counter-clockwise)?
-// Separating axes in doubles, with a small slack so that it errs towards "meets".
-bool box_meets_convex(double x0, double y0, double x1, double y1,
-                      const std::vector<Vector2d>& poly) {
-  const double slack = 1e-9;
-  double px0 = std::numeric_limits<double>::infinity(), px1 = -px0, py0 = px0, py1 = -px0;
-  for (const Vector2d& q : poly) {
-    px0 = std::min(px0, q.x());
-    px1 = std::max(px1, q.x());
-    py0 = std::min(py0, q.y());
-    py1 = std::max(py1, q.y());
-  }
-  if (px1 < x0 - slack || px0 > x1 + slack || py1 < y0 - slack || py0 > y1 + slack) return false;
-  const Vector2d corners[4] = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
-  for (std::size_t i = 0; i < poly.size(); ++i) {
-    const Vector2d a = poly[i], b = poly[(i + 1) % poly.size()];
-    const Vector2d d = b - a;
-    const double len = d.norm();
-    if (len == 0.0) continue;
-    bool all_outside = true;
-    for (const Vector2d& c : corners) {
-      // Left of a->b is inside; outside by more than the slack for every corner separates.
-      if ((d.x() * (c.y() - a.y()) - d.y() * (c.x() - a.x())) / len > -slack) {
-        all_outside = false;
-        break;
-      }
-    }
-    if (all_outside) return false;
-  }
-  return true;
-}
-
 struct RasterShape {
   Candidate c;  // orientation and rotated box
   Mask mask;
@@ -316,28 +284,45 @@ RasterShape raster_shape(const Piece& p, const Candidate& c, double cell, double
   m.bits.assign(static_cast<std::size_t>(m.h * m.words), 0);
   for (const PieceFace& f : p.faces) {
     std::vector<Vector2d> poly;
-    double fx0 = std::numeric_limits<double>::infinity(), fx1 = -fx0, fy0 = fx0, fy1 = -fx0;
+    double fy0 = std::numeric_limits<double>::infinity(), fy1 = -fy0;
     for (int k : f.corners) {
       poly.push_back(v[static_cast<std::size_t>(k)]);
-      fx0 = std::min(fx0, poly.back().x());
-      fx1 = std::max(fx1, poly.back().x());
       fy0 = std::min(fy0, poly.back().y());
       fy1 = std::max(fy1, poly.back().y());
     }
-    const int ix0 = std::max(0, static_cast<int>(std::floor((fx0 - grow) / cell)) + r.pad - 1);
-    const int ix1 =
-        std::min(m.w - 1, static_cast<int>(std::floor((fx1 + grow) / cell)) + r.pad + 1);
     const int iy0 = std::max(0, static_cast<int>(std::floor((fy0 - grow) / cell)) + r.pad - 1);
     const int iy1 =
         std::min(m.h - 1, static_cast<int>(std::floor((fy1 + grow) / cell)) + r.pad + 1);
+    const double slack = 1e-9;
     for (int y = iy0; y <= iy1; ++y) {
-      for (int x = ix0; x <= ix1; ++x) {
-        if (m.get(x, y)) continue;
-        const double bx0 = (x - r.pad) * cell, by0 = (y - r.pad) * cell;
-        if (box_meets_convex(bx0 - grow, by0 - grow, bx0 + cell + grow, by0 + cell + grow, poly)) {
-          m.set(x, y);
+      // The grown cells of row y span [Y0, Y1]; a grown cell meets the face exactly when its
+      // x-range meets the face's x-range inside that strip (the strip's part of a convex face
+      // is convex).
+      const double Y0 = (y - r.pad) * cell - grow - slack,
+                   Y1 = (y - r.pad + 1) * cell + grow + slack;
+      double xa = std::numeric_limits<double>::infinity(), xb = -xa;
+      for (std::size_t e = 0; e < poly.size(); ++e) {
+        const Vector2d a = poly[e], b = poly[(e + 1) % poly.size()];
+        if (std::max(a.y(), b.y()) < Y0 || std::min(a.y(), b.y()) > Y1) continue;
+        if (a.y() == b.y()) {
+          xa = std::min({xa, a.x(), b.x()});
+          xb = std::max({xb, a.x(), b.x()});
+          continue;
         }
+        double t0 = (Y0 - a.y()) / (b.y() - a.y()), t1 = (Y1 - a.y()) / (b.y() - a.y());
+        if (t0 > t1) std::swap(t0, t1);
+        t0 = std::max(t0, 0.0);
+        t1 = std::min(t1, 1.0);
+        if (t0 > t1) continue;
+        const double x0 = a.x() + t0 * (b.x() - a.x()), x1 = a.x() + t1 * (b.x() - a.x());
+        xa = std::min({xa, x0, x1});
+        xb = std::max({xb, x0, x1});
       }
+      if (xa > xb) continue;
+      const int lo = std::max(0, static_cast<int>(std::floor((xa - grow - slack) / cell)) + r.pad);
+      const int hi =
+          std::min(m.w - 1, static_cast<int>(std::floor((xb + grow + slack) / cell)) + r.pad);
+      for (int x = lo; x <= hi; ++x) m.set(x, y);
     }
   }
   // Every cell whose centre lies in the piece is covered by it; a conservative count of those.
