@@ -261,6 +261,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"glued", "sticking"}));
   simulate_cmd->add_flag("--glue-seams", simulate.glue_seams, "Also glue edges of a component that meet without a fold "
                                                                 "(e.g. a box's corners), as if taped");
+  simulate_cmd->add_flag("--nonlinear", simulate.nonlinear, "Also solve with large rotations (co-rotational Newton): "
+                                                              "a nonlinear displacement field and largest sag");
   simulate_cmd->add_option("--young-modulus", simulate.young_modulus_pa, "Override the paper type's bending modulus, Pa");
   simulate_cmd->add_option("--poisson", simulate.poisson_ratio, "Override Poisson's ratio");
   simulate_cmd->add_option("--thickness", simulate.thickness_m, "Override the paper thickness, metres (the grammage stays)");

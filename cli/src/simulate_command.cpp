@@ -81,6 +81,9 @@ viz::FieldMesh field_mesh(const fab::SimulationResult& r) {
     }
   }
   m.point_vectors = {u, rot};
+  if (r.has_nonlinear && r.nonlinear.displacements_m.size() == u.values.size()) {
+    m.point_vectors.push_back({"displacement_nonlinear_m", r.nonlinear.displacements_m});
+  }
   m.point_scalars = {mag, sag, held};
   m.cell_scalars = {top, bottom, worst, component, support, face};
   m.cell_vectors = {membrane, moment};
@@ -89,12 +92,14 @@ viz::FieldMesh field_mesh(const fab::SimulationResult& r) {
 
 json extreme_json(const fab::SimulationResult& r, const fab::SimulationResult::Extreme& e) {
   if (e.node < 0) return nullptr;
+  const bool nonlinear = &e == &r.nonlinear_largest_displacement || &e == &r.nonlinear_largest_sag;
+  const std::vector<Eigen::Vector3d>& U = nonlinear ? r.nonlinear.displacements_m : r.statics.displacements_m;
   return {{"value_m", e.value_m},
           {"component", r.parts.at(static_cast<std::size_t>(e.part)).component},
           {"face_id", e.face_id},
           {"position_m", vec(e.position)},
           {"node", e.node},
-          {"displacement_m", vec(r.statics.displacements_m[static_cast<std::size_t>(e.node)])}};
+          {"displacement_m", vec(U[static_cast<std::size_t>(e.node)])}};
 }
 
 // Per model: how often the shell model and D(m) agree on which samples sag more than d_m.
@@ -146,6 +151,7 @@ int run_simulate(const SimulateCommandOptions& options) {
   so.buckling_mesh_factor = options.buckling_mesh_factor;
   so.ground = fab::parse_ground_hold(options.ground);
   so.glue_component_seams = options.glue_seams;
+  so.nonlinear = options.nonlinear;
   so.young_modulus_pa = options.young_modulus_pa;
   so.poisson_ratio = options.poisson_ratio;
   so.thickness_m = options.thickness_m;
@@ -293,6 +299,7 @@ int run_simulate(const SimulateCommandOptions& options) {
                    {"ground", fab::to_string(so.ground)},
                    {"tie_tolerance_m", so.tie_tolerance_m},
                    {"glue_component_seams", so.glue_component_seams},
+                   {"nonlinear", so.nonlinear},
                    {"d_m_m", placement.d_m_m},
                    {"gravity_m_s2", 9.80665}}},
       {"placement", {{"supports", sim.supports.size()}, {"all_stable", options.as_is ? json(nullptr) : json(result.all_stable())}}},
@@ -315,8 +322,17 @@ int run_simulate(const SimulateCommandOptions& options) {
       {"components", parts},
       {"supports", supports},
       {"deformation", deformation_summary(rows, fab, placement.d_m_m)}};
+  if (sim.has_nonlinear) {
+    summary["nonlinear"] = {{"status", fem::to_string(sim.nonlinear.status)},
+                            {"reason", sim.nonlinear.reason},
+                            {"load_factor", sim.nonlinear.load_factor},
+                            {"load_steps", sim.nonlinear.steps.size()},
+                            {"newton_iterations", sim.nonlinear.total_newton_iterations},
+                            {"largest_displacement", extreme_json(sim, sim.nonlinear_largest_displacement)},
+                            {"largest_sag", extreme_json(sim, sim.nonlinear_largest_sag)}};
+  }
   if (options.times) {
-    summary["seconds"] = {{"placement", placement_seconds},
+    summary["seconds"] = {{"nonlinear", sim.nonlinear_seconds},{"placement", placement_seconds},
                           {"mesh", sim.mesh_seconds},
                           {"static", sim.static_seconds},
                           {"static_factor", sim.statics.stats.factor_s},

@@ -28,6 +28,7 @@ struct SimulateCommandOptions {
   double buckling_mesh_factor = 0.25;
   std::string ground = "glued";
   bool glue_seams = false;
+  bool nonlinear = false;  ///< also the geometrically nonlinear solution
   std::optional<double> young_modulus_pa, poisson_ratio, thickness_m;
   // Outputs.
   bool render = true;

@@ -651,16 +651,30 @@ SimulationResult simulate_scene(const model::Scene& scene, const sim::PaperType&
     }
     return e;
   };
-  int big = -1, sag = -1;
-  double big_v = 0.0, sag_v = 0.0;
-  for (int n = 0; n < out.model.node_count(); ++n) {
-    if (out.model.is_reference_node(n)) continue;
-    const Vector3d& u = out.statics.displacements_m[static_cast<std::size_t>(n)];
-    if (u.norm() > big_v) big_v = u.norm(), big = n;
-    if (-u.z() > sag_v) sag_v = -u.z(), sag = n;
+  auto extremes = [&](const std::vector<Vector3d>& U, SimulationResult::Extreme* largest, SimulationResult::Extreme* sagging) {
+    int big = -1, sag = -1;
+    double big_v = 0.0, sag_v = 0.0;
+    for (int n = 0; n < out.model.node_count(); ++n) {
+      if (out.model.is_reference_node(n)) continue;
+      const Vector3d& u = U[static_cast<std::size_t>(n)];
+      if (u.norm() > big_v) big_v = u.norm(), big = n;
+      if (-u.z() > sag_v) sag_v = -u.z(), sag = n;
+    }
+    *largest = locate(big, big_v);
+    *sagging = locate(sag, sag_v);
+  };
+  extremes(out.statics.displacements_m, &out.largest_displacement, &out.largest_sag);
+  if (options.nonlinear) {
+    const auto t0 = std::chrono::steady_clock::now();
+    fem::NonlinearStaticOptions no;
+    no.solver.show_progress = options.show_progress;
+    out.nonlinear = fem::solve_nonlinear_static(out.model, no);
+    out.has_nonlinear = true;
+    if (out.nonlinear.displacements_m.size() == static_cast<std::size_t>(out.model.node_count())) {
+      extremes(out.nonlinear.displacements_m, &out.nonlinear_largest_displacement, &out.nonlinear_largest_sag);
+    }
+    out.nonlinear_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
-  out.largest_displacement = locate(big, big_v);
-  out.largest_sag = locate(sag, sag_v);
 
   // Each prism support: the load the scene puts on it, and its own buckling load.
   const auto t1 = std::chrono::steady_clock::now();
@@ -737,7 +751,8 @@ namespace {
 
 // The displacement of the shell model at a point of face `face_id` of a part (barycentric in the
 // closest triangle of that face).
-Vector3d displacement_at(const SimulationResult& sim, const SimPart& part, long face_id, const Vector3d& q) {
+Vector3d displacement_at(const SimulationResult& sim, const std::vector<Vector3d>& U, const SimPart& part, long face_id,
+                         const Vector3d& q) {
   const fem::SurfaceMesh& m = part.mesh;
   double best = INFINITY;
   Vector3d u = Vector3d::Zero();
@@ -761,7 +776,6 @@ Vector3d displacement_at(const SimulationResult& sim, const SimPart& part, long 
     const double miss = (l0 * a + l1 * b + l2 * c - q).norm() + outside * 1e-12;
     if (miss < best) {
       best = miss;
-      const auto& U = sim.statics.displacements_m;
       u = l0 * U[static_cast<std::size_t>(first + tri[0])] + l1 * U[static_cast<std::size_t>(first + tri[1])] +
           l2 * U[static_cast<std::size_t>(first + tri[2])];
     }
@@ -851,9 +865,12 @@ std::vector<DeformationRow> compare_deformation(const SimulationResult& sim, con
         if ((f.polygon[k] - points[i]).norm() < 1e-9) r.vertex_id = static_cast<long>(c.face(f.face).vertices[k].index());
       }
       if (const SimPart* part = sim.part_of_component(f.component)) {
-        const Vector3d u = displacement_at(sim, *part, r.face_id, points[i]);
+        const Vector3d u = displacement_at(sim, sim.statics.displacements_m, *part, r.face_id, points[i]);
         r.shell_sag_m = -u.z();
         r.shell_displacement_m = u.norm();
+        if (sim.has_nonlinear && sim.nonlinear.displacements_m.size() == sim.statics.displacements_m.size()) {
+          r.shell_sag_nonlinear_m = -displacement_at(sim, sim.nonlinear.displacements_m, *part, r.face_id, points[i]).z();
+        }
       }
       // Eq. 5: the nearest c(m ∩ x) (both ends of a curvature support), Eq. 6 at that distance.
       r.support_distance_m = INFINITY;
@@ -879,13 +896,13 @@ std::vector<DeformationRow> compare_deformation(const SimulationResult& sim, con
 std::string deformation_csv(const std::vector<DeformationRow>& rows) {
   std::ostringstream out;
   out << "model,component,sample,vertex_id,face_id,x_m,y_m,z_m,tilt_deg,shell_sag_m,shell_displacement_m,"
-         "support_distance_m,nearest_support,l_m,eq4_sag_m,d_d_supports,d_d_fold,d_d,clamp_distance_m,eq4_clamp_sag_m\n";
+         "support_distance_m,nearest_support,l_m,eq4_sag_m,d_d_supports,d_d_fold,d_d,clamp_distance_m,eq4_clamp_sag_m,shell_sag_nonlinear_m\n";
   for (const DeformationRow& r : rows) {
     out << csv_text(r.model_name) << ',' << csv_text(r.component) << ',' << r.sample << ',' << r.vertex_id << ',' << r.face_id
         << ',' << number(r.position.x()) << ',' << number(r.position.y()) << ',' << number(r.position.z()) << ','
         << number(r.tilt_deg) << ',' << number(r.shell_sag_m) << ',' << number(r.shell_displacement_m) << ','
         << number(r.support_distance_m) << ',' << r.nearest_support << ',' << number(r.l_m) << ',' << number(r.eq4_sag_m)
-        << ',' << number(r.d_d_supports) << ',' << number(r.d_d_fold) << ',' << number(r.d_d) << ',' << number(r.clamp_distance_m) << ',' << number(r.eq4_clamp_sag_m) << '\n';
+        << ',' << number(r.d_d_supports) << ',' << number(r.d_d_fold) << ',' << number(r.d_d) << ',' << number(r.clamp_distance_m) << ',' << number(r.eq4_clamp_sag_m) << ',' << number(r.shell_sag_nonlinear_m) << '\n';
   }
   return out.str();
 }

@@ -19,6 +19,7 @@
 #include "papercraft/model/scene_io.hpp"
 #include "papercraft/sim/cantilever.hpp"
 #include "papercraft/sim/column.hpp"
+#include "papercraft/sim/elastica.hpp"
 #include "papercraft/sim/paper_type.hpp"
 
 namespace {
@@ -187,9 +188,37 @@ TEST(FabSimulate, ComparisonRowsAreCompleteAndConsistentWithEqs4To6) {
   std::size_t lines = 0;
   while (std::getline(in, line_text)) {
     ++lines;
-    EXPECT_EQ(std::count(line_text.begin(), line_text.end(), ','), 19) << line_text;
+    EXPECT_EQ(std::count(line_text.begin(), line_text.end(), ','), 20) << line_text;
   }
   EXPECT_EQ(lines, c->rows.size() + 1);
+}
+
+TEST(FabSimulate, NonlinearSagOfTheStripMatchesTheHeavyElastica) {
+  // The same strip at κ = 0.88 with large rotations (co-rotational Newton) against the heavy
+  // elastica clamped at +10° (sim/elastica): the tip's vertical drop. Rising, the strip turns
+  // towards the horizontal and carries more normal load than linear theory's w cos φ, so its
+  // nonlinear sag is a little above the linear one (1.0035 measured), not below. Against the
+  // elastica (a beam, S_b = E t³/12) the 20 mm wide shell is stiffer, between the beam and the
+  // plate bound 1 − ν² = 0.955, and more so than in the linear solution (0.982): the larger the
+  // curvature, the more the width suppresses anticlastic bending (Searle's parameter b²/(R t) ≈ 30
+  // here). Measured 0.965.
+  const double length = 0.06, tilt = 10.0 * kPi / 180.0;
+  fab::SimulateOptions o = quiet(0.004);
+  o.nonlinear = true;
+  auto c = compare_as_is(glued_strip(0.02, 0.02, length, 10.0), o);
+  ASSERT_TRUE(c->sim.has_nonlinear);
+  ASSERT_EQ(c->sim.nonlinear.status, sim::fem::AnalysisStatus::kSuccess) << c->sim.nonlinear.reason;
+  const sim::SheetStiffness sheet = c->paper.sheet();
+  const sim::ElasticaSolution elastica = sim::solve_heavy_elastica(sim::load_parameter(length, sheet), tilt);
+  ASSERT_TRUE(elastica.usable());
+  const double nonlinear = c->sim.nonlinear_largest_sag.value_m / (elastica.vertical_deflection * length);
+  const double linear = c->sim.largest_sag.value_m / sim::linear_tip_deflection_m(length, sheet, tilt);
+  RecordProperty("nonlinear_over_elastica", format_double(nonlinear));
+  RecordProperty("nonlinear_over_linear", format_double(c->sim.nonlinear_largest_sag.value_m / c->sim.largest_sag.value_m));
+  EXPECT_GT(nonlinear, 0.955 - 0.005) << nonlinear;
+  EXPECT_LT(nonlinear, linear) << nonlinear << " " << linear;
+  EXPECT_GT(c->sim.nonlinear_largest_sag.value_m, c->sim.largest_sag.value_m);
+  for (const fab::DeformationRow& r : c->rows) ASSERT_TRUE(std::isfinite(r.shell_sag_nonlinear_m)) << r.sample;
 }
 
 TEST(FabSimulate, PinnedTableStandsOnItsLegs) {

@@ -61,6 +61,10 @@ struct SimulateOptions {
   /// space without a fold or tape between them, as a box folded from a cross has at its corners).
   /// Off: the components as they are built (support tubes' seams are always glued).
   bool glue_component_seams = false;
+  /// Also the geometrically nonlinear static solution (co-rotational, docs/fem.md §2): the linear
+  /// one stays what the comparison with Eq. 4 (also linear) uses; the nonlinear one says how far a
+  /// floppy part really sags. Its outcome is a status (a limit point ends it), not an error.
+  bool nonlinear = false;
   /// Material overrides (what-if studies); unset: the paper type's values.
   std::optional<double> young_modulus_pa, poisson_ratio, thickness_m;
   bool show_progress = true;
@@ -141,6 +145,12 @@ struct SimulationResult {
     Eigen::Vector3d position = Eigen::Vector3d::Zero();
   };
   Extreme largest_displacement, largest_sag;
+  /// With SimulateOptions::nonlinear: the result (displacements at the load factor reached) and
+  /// its extremes.
+  bool has_nonlinear = false;
+  sim::fem::NonlinearStaticResult nonlinear;
+  Extreme nonlinear_largest_displacement, nonlinear_largest_sag;
+  double nonlinear_seconds = 0.0;
   double mesh_seconds = 0.0, static_seconds = 0.0, buckling_seconds = 0.0, total_seconds = 0.0;
   const SimPart* part_of_component(int scene_component) const;
 };
@@ -165,6 +175,7 @@ struct DeformationRow {
   double tilt_deg = 0.0;         ///< of that face
   double shell_sag_m = 0.0;      ///< −u_z (downward positive) of the shell model at the point
   double shell_displacement_m = 0.0;  ///< |u|
+  double shell_sag_nonlinear_m = std::numeric_limits<double>::quiet_NaN();  ///< −u_z, nonlinear (NaN if not run)
   double support_distance_m = 0.0;    ///< to the nearest c(m ∩ x) (Eq. 5's distance), infinite if none
   int nearest_support = -1;      ///< candidate id
   double l_m = 0.0;              ///< l_m(v) (Eq. 4 solved at d_m, capped by Greenhill)
