@@ -1,6 +1,7 @@
 # fab/ benchmarks.
 include(${CMAKE_CURRENT_SOURCE_DIR}/visibility.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/supports.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/fabricate.cmake OPTIONAL)
 # --- unfolding and layout benchmark (issue 6, §6.3) ---
 # build/bin/bench_unfold: a Debian mesh (CGAL's elephant, libcgal-demo) and the jungle scene.
 add_executable(bench_unfold bench_unfold.cpp)

@@ -315,7 +315,7 @@ void write_fabrication(const FabricateOptions& options, const Loaded& loaded, co
   out.add_text("assembly.json", fab::assembly_to_json(f.order));
   for (const char* name : {"layout.json", "guides.json", "assembly.md", "assembly.json"}) files.push_back(name);
   const auto write_start = std::chrono::steady_clock::now();
-  const fab::SheetOutputFiles written = fab::write_sheets(f.sheets, out);
+  const fab::SheetOutputFiles written = fab::write_sheets_in_parallel(f.sheets, out);
   const double write_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - write_start).count();
   for (const auto* list : {&written.png, &written.svg}) {
     for (const std::string& name : *list) files.push_back(name);

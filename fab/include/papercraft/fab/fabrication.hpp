@@ -16,8 +16,10 @@
 
 #include "papercraft/fab/assembly_order.hpp"
 #include "papercraft/fab/guides.hpp"
+#include "papercraft/common/files.hpp"
 #include "papercraft/fab/layout.hpp"
 #include "papercraft/fab/sheet_drawing.hpp"
+#include "papercraft/fab/sheet_output.hpp"
 #include "papercraft/fab/unfold.hpp"
 #include "papercraft/model/scene.hpp"
 
@@ -61,6 +63,12 @@ Fabrication fabricate_supported_scene(const model::Scene& scene, const std::vect
 /// The drawings of every sheet of a layout (names sheet_name(k)).
 std::vector<SheetDrawing> draw_sheets(const model::Scene& scene, const Unfolding& unfolding, const SheetLayout& layout,
                                       const Guides& guides, double label_height_mm = 3.0);
+
+/// write_sheets (sheet_output.hpp) with the 300 dpi PNGs rasterised on `threads` threads (0: one per
+/// core) while the PDF and SVGs are drawn: the same files, byte for byte, staged into `out`. The PNGs
+/// are most of the time of a fabrication (Letter at 300 dpi is 8.4 Mpixels a side).
+SheetOutputFiles write_sheets_in_parallel(const std::vector<SheetDrawing>& sheets, OutputSet& out,
+                                          const SheetOutputOptions& options = {}, int threads = 0);
 
 /// "sheet-01", "sheet-02", ... (0-based index in).
 std::string sheet_name(int sheet);

@@ -1,0 +1,141 @@
+// Issue 6's end-to-end budget: "The jungle scene fabricates end to end (supports, guides,
+// unfolding, sheets, order) in under 5 s here." One iteration does what `papercraft fabricate
+// data/scenes/jungle.json --scale 0.25 --no-render -o DIR` does after reading the scene: the
+// fabrication view and the support search at the printed size (physical scale 0.25: the jungle's
+// 82 cm floor is one face, and 0.25 is the largest round scale at which it fits a letter sheet
+// with the guides' room), the supports as components, unfolding, layout, guides, the sheet
+// drawings, the assembly order, and every file written (layout, guides and order JSON/Markdown,
+// both sides of every sheet as PNG at 300 dpi, SVG and one PDF) into a temporary directory.
+// Args: PNGs on (1) or off (0: the vector files only, to show their share); PNG threads (0: one per
+// core, as `papercraft fabricate` writes them; 1: one after another).
+// Run: build/bin/bench_fabricate.
+
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <filesystem>
+#include <memory>
+
+#include "papercraft/common/files.hpp"
+#include "papercraft/fab/assembly_order.hpp"
+#include "papercraft/fab/fab_scene.hpp"
+#include "papercraft/fab/fabrication.hpp"
+#include "papercraft/fab/sheet_output.hpp"
+#include "papercraft/fab/support_components.hpp"
+#include "papercraft/fab/supports.hpp"
+#include "papercraft/model/scene_io.hpp"
+#include "papercraft/sim/paper_type.hpp"
+
+namespace {
+
+using namespace papercraft;
+using clock_type = std::chrono::steady_clock;
+
+constexpr double kScale = 0.25;
+
+struct Loaded {
+  model::Scene scene;
+  sim::PaperType paper;
+  double load_s = 0.0;
+};
+
+const Loaded& jungle() {
+  static const std::unique_ptr<Loaded> j = [] {
+    auto out = std::make_unique<Loaded>();
+    const auto t = clock_type::now();
+    const std::filesystem::path path = std::filesystem::path(PAPERCRAFT_SOURCE_DIR) / "data/scenes/jungle.json";
+    out->scene = model::load_scene(path);
+    out->scene.settings.physical_scale = kScale;  // fabricate --scale 0.25
+    out->paper = sim::resolve_scene_paper_type(out->scene.settings.paper_type, path);
+    out->load_s = std::chrono::duration<double>(clock_type::now() - t).count();
+    return out;
+  }();
+  return *j;
+}
+
+double seconds_since(clock_type::time_point t) { return std::chrono::duration<double>(clock_type::now() - t).count(); }
+
+void BM_JungleFabricateEndToEnd(benchmark::State& state) {
+  const Loaded& j = jungle();
+  const bool png = state.range(0) != 0;
+  const int threads = static_cast<int>(state.range(1));
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "papercraft_bench_fabricate";
+  double supports_s = 0.0, fabricate_s = 0.0, write_s = 0.0;
+  double unfold_s = 0.0, layout_s = 0.0, guides_s = 0.0, sheets_s = 0.0, order_s = 0.0;
+  std::size_t pieces = 0, sheet_count = 0, pairs = 0, steps = 0, placed = 0;
+  for (auto _ : state) {
+    auto t = clock_type::now();
+    const fab::FabScene fab = fab::build_fab_scene(j.scene, j.paper.grammage_kg_m2.value);
+    const fab::SupportOptions options = fab::apply_scene_settings(j.scene.settings.supports);
+    fab::SupportResult result;
+    {
+      const fab::SupportProblem problem(fab, j.paper, options);
+      result = problem.solve();
+    }
+    model::Scene supported = j.scene;
+    const std::vector<fab::AddedSupport> added = fab::add_supports_to_scene(supported, fab, result, j.paper.thickness_m.value);
+    supports_s += seconds_since(t);
+
+    t = clock_type::now();
+    std::vector<std::string> ground;
+    for (std::size_t i = 0; i < j.scene.components().size(); ++i) {
+      if (fab.ground_component[i]) ground.push_back(j.scene.components()[i].name);
+    }
+    std::vector<fab::AssemblySupport> supports;
+    for (const fab::AddedSupport& a : added) {
+      if (!a.component.empty()) {
+        supports.push_back({a.component, result.candidates[static_cast<std::size_t>(a.candidate)].kind == fab::Candidate::Kind::Curvature});
+      }
+    }
+    fab::FabricationSettings settings;
+    settings.scale = kScale;
+    const fab::Fabrication f = fab::fabricate_supported_scene(supported, ground, supports, settings);
+    fabricate_s += seconds_since(t);
+
+    t = clock_type::now();
+    {
+      OutputSet out(dir);
+      out.add_text("layout.json", fab::layout_to_json(f.unfolding, f.layout, "jungle.json"));
+      out.add_text("guides.json", fab::guides_to_json(f.unfolding, f.guides));
+      out.add_text("assembly.md", fab::assembly_to_markdown(f.order, "jungle"));
+      out.add_text("assembly.json", fab::assembly_to_json(f.order));
+      fab::SheetOutputOptions so;
+      so.png = png;
+      fab::write_sheets_in_parallel(f.sheets, out, so, threads);
+      out.commit();
+    }
+    write_s += seconds_since(t);
+    unfold_s += f.seconds.unfold;
+    layout_s += f.seconds.layout;
+    guides_s += f.seconds.guides;
+    sheets_s += f.seconds.sheets;
+    order_s += f.seconds.order;
+    pieces = f.unfolding.pieces.size();
+    sheet_count = static_cast<std::size_t>(f.layout.sheet_count);
+    pairs = static_cast<std::size_t>(f.guides.pair_count());
+    steps = f.order.steps.size();
+    placed = 0;
+    for (const fab::ModelSupports& m : result.models) placed += m.chosen.size();
+  }
+  std::filesystem::remove_all(dir);
+  const double n = static_cast<double>(state.iterations());
+  state.counters["load_s"] = j.load_s;  // reading and replaying the scene, once (not in the time)
+  state.counters["supports_s"] = supports_s / n;
+  state.counters["unfold_s"] = unfold_s / n;
+  state.counters["layout_s"] = layout_s / n;
+  state.counters["guides_s"] = guides_s / n;
+  state.counters["draw_s"] = sheets_s / n;
+  state.counters["order_s"] = order_s / n;
+  state.counters["fabricate_s"] = fabricate_s / n;  // unfold + layout + guides + draw + order + checks
+  state.counters["write_s"] = write_s / n;
+  state.counters["supports"] = static_cast<double>(placed);
+  state.counters["pieces"] = static_cast<double>(pieces);
+  state.counters["sheets"] = static_cast<double>(sheet_count);
+  state.counters["guide_pairs"] = static_cast<double>(pairs);
+  state.counters["steps"] = static_cast<double>(steps);
+}
+BENCHMARK(BM_JungleFabricateEndToEnd)->Args({1, 0})->Args({1, 1})->Args({0, 1})->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
