@@ -271,6 +271,7 @@ int main(int argc, char** argv) {
   simulate_cmd->add_option("--width", simulate.width_px, "Render width in pixels (default: each view's)");
   simulate_cmd->add_option("--height", simulate.height_px, "Render height in pixels (default: each view's)");
   simulate_cmd->add_option("--warp", simulate.warp, "Draw the surface displaced by this times u (default 0: as built)");
+  simulate_cmd->add_option("--colour-max", simulate.colour_max_mm, "Top of the colour range, mm (default: the largest |u|)");
   simulate_cmd->add_flag("!--no-times", simulate.times, "Write no wall times, so reruns give identical files");
   simulate_cmd->callback([&] { status = cli::run_simulate(simulate); });
   // --- end simulate command ---

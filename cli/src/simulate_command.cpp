@@ -215,6 +215,7 @@ int run_simulate(const SimulateCommandOptions& options) {
     ro.title = "|u| (mm)";
     ro.warp_vector = "displacement_m";
     ro.warp_factor = options.warp;
+    ro.range_max = options.colour_max_mm;
     ro.width_px = options.width_px;
     ro.height_px = options.height_px;
     for (const model::Camera& view : supported.views) {

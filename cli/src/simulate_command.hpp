@@ -35,6 +35,7 @@ struct SimulateCommandOptions {
   std::vector<std::string> render_views;  ///< empty: every key view
   int width_px = 0, height_px = 0;
   double warp = 0.0;                      ///< draw the surface displaced by warp × u (0: as built)
+  double colour_max_mm = 0.0;             ///< top of the colour range, mm (0: the largest |u|)
   bool times = true;                      ///< wall times in simulate.json (the only varying fields)
 };
 

@@ -168,6 +168,9 @@ void FieldRenderOptions::validate() const {
     throw InputError("render display factor", "must be positive, not " + format_double(display_factor));
   }
   if (!std::isfinite(warp_factor)) throw InputError("render warp factor", "must be finite");
+  if (!(range_max >= 0.0) || !std::isfinite(range_max)) {
+    throw InputError("render colour range", "must be a non-negative number, not " + format_double(range_max));
+  }
 }
 
 Image render_field(const FieldMesh& mesh, const model::Camera& view, const FieldRenderOptions& options,
@@ -214,6 +217,7 @@ Image render_field(const FieldMesh& mesh, const model::Camera& view, const Field
     hi = std::max(hi, shown);
   }
   if (!(lo <= hi)) lo = hi = 0.0;
+  if (options.range_max > 0.0) hi = options.range_max;
   if (hi - lo <= 1e-300) hi = lo + 1.0;  // a constant field still gets a valid range
   poly->GetPointData()->SetScalars(values);
 

@@ -56,6 +56,8 @@ struct FieldRenderOptions {
   /// Shown values are scalar × display_factor (e.g. 1000 for millimetres), titled so.
   double display_factor = 1.0;
   std::string title;            ///< colour bar title, e.g. "|u| (mm)"
+  /// Top of the colour range in shown units (values above are drawn red); 0: the field's largest.
+  double range_max = 0.0;
   /// The surface drawn displaced by this point vector field times warp_factor (0: undeformed).
   std::string warp_vector;
   double warp_factor = 0.0;
