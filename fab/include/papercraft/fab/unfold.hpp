@@ -95,7 +95,7 @@ struct Piece {
   std::vector<PieceVertex> vertices;
   std::vector<PieceFace> faces;    // ordered by source face id
   std::vector<FoldEdge> folds;     // ordered by source edge id
-  std::vector<CutEdge> cut_edges;  // ordered by (source edge id, face)
+  std::vector<CutEdge> cut_edges;  // by source edge id (its first face first if both are here)
   /// Boundary loops (the cut line), as indices into `vertices`: the outer loop first
   /// (counter-clockwise), then holes (clockwise). Every edge that is not a fold is on a loop.
   std::vector<std::vector<int>> outline;
