@@ -8,6 +8,7 @@
 #include <numeric>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "papercraft/common/errors.hpp"
 #include "papercraft/common/files.hpp"
@@ -83,7 +84,6 @@ class Builder {
   // Join flat cuts, fold record by record, tape the cuts that close when folded.
   void build(int component, int model) {
     const std::string& name = scene_.components()[static_cast<std::size_t>(component)].name;
-    const model::Component& c = scene_.components()[static_cast<std::size_t>(component)].component;
     const std::vector<int>& pieces = pieces_of_[static_cast<std::size_t>(component)];
     if (pieces.empty()) return;
     // Cut edges inside the component, by whether they lie flat; each pair once (its Inward guide).
@@ -111,16 +111,22 @@ class Builder {
       s.sheets = sheets_of(flat_pieces);
       s.guides = flat;
     }
-    // Fold steps in the order of the records that set the fold angles.
-    const std::vector<std::uint32_t> record = fold_records(c);
-    std::map<std::uint32_t, std::vector<std::pair<int, const FoldEdge*>>> by_record;
+    // Fold steps in the order of the records that set the fold angles: an origin's records (a
+    // duplicate's or split-off component's history before it existed) first, then its own.
+    const std::vector<FoldRecord> record = scene_fold_records(scene_, component);
+    using Key = std::tuple<int, int, std::uint32_t>;  // (own, history component, record)
+    std::map<Key, std::vector<std::pair<int, const FoldEdge*>>> by_record;
     for (int p : pieces) {
       for (const FoldEdge& f : unfolding_.pieces[static_cast<std::size_t>(p)].folds) {
         if (f.angle_rad == 0.0) continue;  // creases stay flat
-        by_record[record[f.source.index()]].push_back({p, &f});
+        const FoldRecord& r = record[f.source.index()];
+        const int own = r.component < 0 ? 2 : r.component == component ? 1 : 0;
+        by_record[{own, r.component, r.record}].push_back({p, &f});
       }
     }
-    for (const auto& [r, folds] : by_record) {
+    for (const auto& [key, folds] : by_record) {
+      const int history = std::get<1>(key);
+      const std::uint32_t r = std::get<2>(key);
       std::vector<int> fold_pieces;
       std::set<std::uint32_t> edges;
       int valleys = 0, mountains = 0;
@@ -138,20 +144,28 @@ class Builder {
           fold_guides.push_back(g.number);
         }
       }
-      const bool known = r != model::kNoOperation && r < c.records().size();
-      const std::string op = known ? model::operation_name(c.records()[r].operation) : "shape";
+      const model::Component* hc = history >= 0 ? &scene_.components()[static_cast<std::size_t>(history)].component : nullptr;
+      const bool known = hc != nullptr && r < hc->records().size();
+      const std::string op = known ? model::operation_name(hc->records()[r].operation) : "shape";
       auto count = [](int k, const char* what) {
         return k == 0 ? std::string() : std::to_string(k) + " " + what + " fold" + (k == 1 ? "" : "s");
       };
       const std::string kinds = valleys > 0 && mountains > 0 ? count(valleys, "valley") + " and " + count(mountains, "mountain")
                                                              : count(valleys, "valley") + count(mountains, "mountain");
-      std::string text = "Fold **" + name + "** as its " + (known ? "operation " + std::to_string(r + 1) + " (" + op + ")" : "shape") +
-                         " did: " + kinds + " on " + where(fold_pieces);
+      std::string as;
+      if (!known) {
+        as = "its shape";
+      } else if (history == component) {
+        as = "its operation " + std::to_string(r + 1) + " (" + op + ")";
+      } else {
+        as = "operation " + std::to_string(r + 1) + " (" + op + ") of **" + scene_.components()[static_cast<std::size_t>(history)].name + "**";
+      }
+      std::string text = "Fold **" + name + "** as " + as + " did: " + kinds + " on " + where(fold_pieces);
       if (!fold_guides.empty()) {
         text += fold_guides.size() == 1 ? "; set the angle with fold guide " + numbers(fold_guides) + ", then cut it off"
                                         : "; set the angles with fold guides " + numbers(fold_guides) + ", then cut them off";
       }
-      if (known && is_bend_record(c, r)) text += "; curve the strips evenly (a curvature support holds them at the end)";
+      if (known && is_bend_record(*hc, r)) text += "; curve the strips smoothly, one strip after the other (a bend)";
       AssemblyStep& s = add(AssemblyStep::Kind::Fold, name, text + ".");
       s.model = model;
       s.pieces = fold_pieces;
@@ -159,6 +173,7 @@ class Builder {
       s.guides = fold_guides;
       s.record = r;
       s.operation = op;
+      s.record_component = known ? scene_.components()[static_cast<std::size_t>(history)].name : "";
     }
     if (!folded.empty()) {
       folded_pieces = unique_sorted(folded_pieces);
@@ -430,6 +445,7 @@ std::string assembly_to_json(const AssemblyOrder& order) {
     if (s.kind == AssemblyStep::Kind::Fold) {
       j["record"] = s.record == model::kNoOperation ? json(nullptr) : json(s.record);
       j["operation"] = s.operation;
+      j["record_of"] = s.record_component.empty() ? json(nullptr) : json(s.record_component);
     }
     if (!s.scene_pins.empty()) j["scene_pins"] = s.scene_pins;
     if (!s.scene_tapes.empty()) j["scene_tapes"] = s.scene_tapes;

@@ -525,7 +525,7 @@ struct Context {
   void folds() {
     // Per component: incident live edges per vertex, and the fold records.
     std::map<int, std::vector<std::vector<model::EdgeId>>> incident;
-    std::map<int, std::vector<std::uint32_t>> records;
+    std::map<int, std::vector<FoldRecord>> records;
     auto incident_of = [&](int comp) -> const std::vector<std::vector<model::EdgeId>>& {
       auto it = incident.find(comp);
       if (it != incident.end()) return it->second;
@@ -541,8 +541,8 @@ struct Context {
       if (p.component < 0) continue;
       const model::Component& c = component(p.component);
       const auto& inc = incident_of(p.component);
-      if (!records.count(p.component)) records[p.component] = fold_records(c);
-      const std::vector<std::uint32_t>& rec = records[p.component];
+      if (!records.count(p.component)) records[p.component] = scene_fold_records(scene, p.component);
+      const std::vector<FoldRecord>& rec = records[p.component];
       for (const FoldEdge& fold : p.folds) {
         if (std::abs(fold.angle_rad) < options.min_fold_angle_deg * kPi / 180.0) continue;
         const model::Edge& edge = c.edge(fold.source);
@@ -552,8 +552,8 @@ struct Context {
                              [&](model::EdgeId e) { return is_boundary(c.edge(e)); });
         };
         if (!open(edge.vertices[0]) || !open(edge.vertices[1])) continue;  // locally closed: no guide needed
-        const std::uint32_t r = rec[fold.source.index()];
-        if (!options.bend_fold_guides && r != model::kNoOperation && is_bend_record(c, r)) continue;
+        const FoldRecord& r = rec[fold.source.index()];
+        if (!options.bend_fold_guides && r.component >= 0 && is_bend_record(component(r.component), r.record)) continue;
         std::string why;
         bool made = false;
         for (model::VertexId v : edge.vertices) {
@@ -739,6 +739,40 @@ std::vector<std::uint32_t> fold_records(const model::Component& component) {
     }
   }
   return record;
+}
+
+std::vector<FoldRecord> scene_fold_records(const model::Scene& scene, int component) {
+  const model::SceneComponent& sc = scene.components().at(static_cast<std::size_t>(component));
+  const model::Component& c = sc.component;
+  const std::vector<std::uint32_t> own = fold_records(c);
+  std::vector<FoldRecord> out(own.size());
+  std::vector<FoldRecord> inherited;
+  int origin = -1;
+  if (sc.origin && scene.has_component(sc.origin->component)) {
+    origin = static_cast<int>(&scene.component(sc.origin->component) - scene.components().data());
+    if (origin != component) inherited = scene_fold_records(scene, origin);
+  }
+  const model::Component* oc = origin >= 0 ? &scene.components()[static_cast<std::size_t>(origin)].component : nullptr;
+  for (std::size_t e = 0; e < own.size(); ++e) {
+    if (own[e] != model::kNoOperation) {
+      out[e] = {component, own[e]};
+      continue;
+    }
+    if (inherited.empty() || !c.is_live(model::EdgeId(static_cast<std::uint32_t>(e)))) continue;
+    // The same id in a duplicate; the recorded source edge in a split-off component.
+    std::size_t source = e;
+    if (sc.origin->kind == model::ComponentOrigin::Kind::Cut) {
+      if (e >= sc.edge_origin.size() || !sc.edge_origin[e].valid()) continue;
+      source = sc.edge_origin[e].index();
+    }
+    if (source >= inherited.size() || source >= oc->edge_slots()) continue;
+    if (oc->edge(model::EdgeId(static_cast<std::uint32_t>(source))).fold_angle_rad !=
+        c.edge(model::EdgeId(static_cast<std::uint32_t>(e))).fold_angle_rad) {
+      continue;
+    }
+    out[e] = inherited[source];
+  }
+  return out;
 }
 
 bool is_bend_record(const model::Component& component, std::uint32_t record) {

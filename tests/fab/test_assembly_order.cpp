@@ -127,19 +127,26 @@ void expect_order_rules(const char* file) {
       current = s.model;
     }
   }
-  // Fold steps of a component follow its history: record numbers increase.
-  std::map<std::string, std::int64_t> last_record;
+  // Fold steps of a component follow its history: its origin's records first (a duplicate's), then
+  // its own, record numbers increasing in each.
+  std::map<std::string, std::pair<int, std::int64_t>> last_record;
   std::map<std::string, int> last_build;  // last build step (join, fold, tape) of each component
+  std::size_t inherited = 0;
   for (const AssemblyStep& s : steps) {
     if (s.kind == Kind::Fold) {
+      const int own = s.record_component == s.component ? 1 : s.record_component.empty() ? 2 : 0;
+      inherited += own == 0;
+      const std::pair<int, std::int64_t> key{own, static_cast<std::int64_t>(s.record)};
       const auto it = last_record.find(s.component);
       if (it != last_record.end()) {
-        EXPECT_GT(static_cast<std::int64_t>(s.record), it->second) << s.component;
+        EXPECT_GT(key, it->second) << s.component << " step " << s.number;
       }
-      last_record[s.component] = s.record;
+      last_record[s.component] = key;
     }
     if (s.kind == Kind::JoinPieces || s.kind == Kind::Fold || s.kind == Kind::TapeFolded) last_build[s.component] = s.number;
   }
+  // The example scenes duplicate components (trees, palms, ferns): their folds come from the originals.
+  EXPECT_GT(inherited, 0u);
   // Pins and tapes between components after both are built; a model is mounted after its joins.
   std::set<int> pins_done, tapes_done;
   for (const AssemblyStep& s : steps) {

@@ -399,3 +399,49 @@ TEST(Guides, BadOptionsAreRejected) {
 
 }  // namespace
 }  // namespace papercraft::fab::testing
+
+namespace papercraft::fab::testing {
+namespace {
+
+TEST(Guides, BendStripsAreLeftToCurvatureSupportsUnlessAsked) {
+  // The jungle's palm leaf is a sheet bent into 6 strips (one bend record).
+  const model::Scene jungle = model::load_scene(std::string(PAPERCRAFT_SOURCE_DIR) + "/data/scenes/jungle.json");
+  model::Scene scene;
+  scene.appearances = jungle.appearances;
+  scene.add_component("leaf").component = jungle.component("palm_leaf").component;
+  const Component& c = scene.component("leaf").component;
+  const std::vector<std::uint32_t> records = fold_records(c);
+  std::size_t folds = 0;
+  for (model::EdgeId e : c.live_edges()) {
+    if (c.edge(e).kind != model::EdgeKind::Fold) continue;
+    ++folds;
+    ASSERT_NE(records[e.index()], model::kNoOperation) << model::to_string(e);
+    EXPECT_TRUE(is_bend_record(c, records[e.index()])) << model::to_string(e) << " record " << records[e.index()];
+  }
+  EXPECT_GE(folds, 5u);
+  const Unfolding u = unfold_scene(scene, options(0.25));
+  EXPECT_EQ(add_guides(scene, u).stats.fold_pairs + add_guides(scene, u).skipped_folds.size(), 0u);
+  GuideOptions with_bends;
+  with_bends.bend_fold_guides = true;
+  const Guides g = add_guides(scene, u, with_bends);
+  EXPECT_GT(g.stats.fold_pairs + g.skipped_folds.size(), 0u);
+  expect_pairs_and_cut_edges(u, g);
+  // In the whole jungle the leaves are duplicates (palm_leaf_2, ...): their strips inherit the
+  // original's bend record, so no fold of a palm leaf gets a guide or a skip.
+  const Unfolding uj = unfold_scene(jungle, options(0.25));
+  const Guides gj = add_guides(jungle, uj);
+  std::size_t leaf_pieces = 0;
+  for (const Piece& p : uj.pieces) leaf_pieces += p.source.rfind("palm_leaf", 0) == 0;
+  EXPECT_GE(leaf_pieces, 6u);
+  for (const SkippedFold& f : gj.skipped_folds) {
+    EXPECT_NE(uj.pieces[static_cast<std::size_t>(f.piece)].source.rfind("palm_leaf", 0), 0u) << f.reason;
+  }
+  for (const Guide& x : gj.guides) {
+    if (x.kind == GuideKind::Fold) {
+      EXPECT_NE(uj.pieces[static_cast<std::size_t>(x.piece)].source.rfind("palm_leaf", 0), 0u);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace papercraft::fab::testing

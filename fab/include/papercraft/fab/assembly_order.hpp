@@ -13,7 +13,7 @@
 // what is pinned among them; build each support (tape its pieces together, fold it, tape what its
 // folding closes) and glue it onto the ground; then models (components joined by pins and tapes)
 // from the smallest to the largest area: each component built in the same way, its fold steps in
-// the order of its history records (fold_records), then the pins and tapes joining it to the
+// the order of its history records (scene_fold_records: a duplicate's come from its original), then the pins and tapes joining it to the
 // components of its model already built; the model glued onto its supports and the ground; last the
 // curvature supports, each built and glued between the strips of its bend. Every guide number
 // appears in exactly one step.
@@ -57,6 +57,9 @@ struct AssemblyStep {
   std::vector<int> guides;   // guide pair numbers
   std::uint32_t record = 0;  // Fold: the history record (model::kNoOperation: none)
   std::string operation;     // Fold: its operation name ("fold", "bend", ...)
+  /// Fold: the component whose history the record is in (the component itself, or the one it was
+  /// duplicated from or cut off; scene_fold_records), "" when no record set the angles.
+  std::string record_component;
   std::vector<int> scene_pins, scene_tapes;  // relations this step glues (indices in the scene)
 };
 

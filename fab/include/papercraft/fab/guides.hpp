@@ -138,6 +138,17 @@ struct Guides {
 /// strips of bends; the assembly order (assembly_order.hpp) orders fold steps by it.
 std::vector<std::uint32_t> fold_records(const model::Component& component);
 
+/// fold_records through a scene: a component duplicated from another (ComponentOrigin::Duplicate,
+/// which keeps the element ids) or split off by a cut (through SceneComponent::edge_origin) has
+/// edges whose angles were set in its origin's history. Per edge id of `component`: the scene
+/// component whose history record set the angle (-1 for none) and that record. An origin's record
+/// counts only while the edge still has the angle it gave (the origin may have changed after).
+struct FoldRecord {
+  int component = -1;
+  std::uint32_t record = model::kNoOperation;
+};
+std::vector<FoldRecord> scene_fold_records(const model::Scene& scene, int component);
+
 /// True if history record `record` of `component` made or reshaped the strips of a bend (a bend,
 /// a curved symmetric fold, or a peak move of one).
 bool is_bend_record(const model::Component& component, std::uint32_t record);
