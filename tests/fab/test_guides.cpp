@@ -12,6 +12,7 @@
 
 #include "papercraft/common/errors.hpp"
 #include "papercraft/fab/fab_scene.hpp"
+#include "papercraft/fab/fabrication.hpp"
 #include "papercraft/fab/guides.hpp"
 #include "papercraft/fab/layout.hpp"
 #include "papercraft/fab/support_components.hpp"
@@ -441,6 +442,93 @@ TEST(Guides, BendStripsAreLeftToCurvatureSupportsUnlessAsked) {
       EXPECT_NE(uj.pieces[static_cast<std::size_t>(x.piece)].source.rfind("palm_leaf", 0), 0u);
     }
   }
+}
+
+}  // namespace
+}  // namespace papercraft::fab::testing
+
+namespace papercraft::fab::testing {
+namespace {
+
+// The drawing of the sheets: guides shaded on their side with their numbers, tabs cut around but
+// folded along their hinges, the look under a strip on its tab's other side, labels on the back.
+TEST(Sheets, GuidesTabsAndLabelsAreDrawnOnTheirSides) {
+  model::Scene scene;
+  model::Appearance red;
+  red.name = "red";
+  red.color = Eigen::Vector3d(0.9, 0.1, 0.1);
+  scene.add_appearance(red);
+  model::SceneComponent& sc = scene.add_component("strip");
+  model::apply(sc.component, rectangle(0.6, 0.04));
+  for (int k = 1; k < 6; ++k) {
+    model::Crease op;
+    op.p0 = model::PointSpec::material(0.1 * k, 0.0);
+    op.p1 = model::PointSpec::material(0.1 * k, 0.04);
+    model::apply(sc.component, op);
+  }
+  scene.paint("strip", std::nullopt, "red");
+  FabricationSettings settings;
+  const Fabrication f = fabricate_supported_scene(scene, {}, {}, settings);
+  ASSERT_GT(f.guides.stats.cut_edge_pairs, 0u);
+  ASSERT_EQ(f.sheets.size(), static_cast<std::size_t>(f.layout.sheet_count));
+  std::size_t green[2] = {0, 0}, numbers[2] = {0, 0}, labels = 0;
+  for (const SheetDrawing& d : f.sheets) {
+    EXPECT_EQ(d.width_mm, 215.9);
+    for (int side = 0; side < 2; ++side) {
+      const SheetSideDrawing& s = side == 0 ? d.front : d.back;
+      for (const SheetPolygon& p : s.polygons) {
+        green[side] += p.fill == SheetFill::Guide;
+      }
+      for (const SheetText& t : s.texts) {
+        (t.text[0] == 'P' ? labels : numbers[side]) += 1;
+      }
+    }
+  }
+  std::size_t shaded[2] = {0, 0};
+  for (const Guide& g : f.guides.guides) ++shaded[g.shaded == SheetSide::Front ? 0 : 1];
+  EXPECT_EQ(green[0], shaded[0]);
+  EXPECT_EQ(green[1], shaded[1]);
+  EXPECT_EQ(numbers[0], shaded[0]);
+  EXPECT_EQ(numbers[1], shaded[1]);
+  EXPECT_EQ(labels, f.unfolding.pieces.size());
+  // Each tab carries the red of the face under its strip on its front (it is shaded on its back).
+  std::size_t red_tabs = 0;
+  for (const Guide& g : f.guides.guides) {
+    if (g.role != GuideRole::Outward) continue;
+    const Placement& place = f.layout.placements[static_cast<std::size_t>(g.piece)];
+    for (const SheetPolygon& p : f.sheets[static_cast<std::size_t>(place.sheet)].front.polygons) {
+      if (p.fill != SheetFill::Colour || !(p.colour == SheetColour{0.9, 0.1, 0.1, 1.0}) || p.points.size() != g.outline_mm.size()) continue;
+      bool same = true;
+      for (std::size_t k = 0; k < p.points.size(); ++k) same = same && (p.points[k] - place.apply(g.outline_mm[k])).norm() < 1e-9;
+      red_tabs += same;
+    }
+  }
+  EXPECT_EQ(red_tabs, f.guides.stats.cut_edge_pairs);
+  // No cut line runs along a tab's hinge; a fold line does.
+  for (const Guide& g : f.guides.guides) {
+    if (g.role != GuideRole::Outward) continue;
+    const Placement& place = f.layout.placements[static_cast<std::size_t>(g.piece)];
+    const SheetDrawing& d = f.sheets[static_cast<std::size_t>(place.sheet)];
+    const Vector2d mid = place.apply(0.5 * (g.hinge_from + g.hinge_to));
+    auto covers = [&](const SheetPolyline& l) {
+      const std::size_t n = l.points.size();
+      for (std::size_t k = 0; k + 1 < n + (l.closed ? 1 : 0); ++k) {
+        const Vector2d a = l.points[k], b = l.points[(k + 1) % n];
+        const double t = (mid - a).dot(b - a) / (b - a).squaredNorm();
+        if (t >= 0.0 && t <= 1.0 && (a + t * (b - a) - mid).norm() < 1e-6) return true;
+      }
+      return false;
+    };
+    int cuts = 0, folds = 0;
+    for (const SheetPolyline& l : d.front.polylines) {
+      if (!covers(l)) continue;
+      cuts += l.style == SheetLine::Cut;
+      folds += l.style == SheetLine::Valley || l.style == SheetLine::Mountain;
+    }
+    EXPECT_EQ(cuts, 0) << "guide " << g.id;
+    EXPECT_EQ(folds, 1) << "guide " << g.id;
+  }
+  for (const SheetDrawing& d : f.sheets) EXPECT_NO_THROW(validate_sheet(d));
 }
 
 }  // namespace
