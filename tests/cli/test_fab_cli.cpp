@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cctype>
 #include <fstream>
 #include <sstream>
 
@@ -175,7 +176,13 @@ INSTANTIATE_TEST_SUITE_P(
     Flags, FabricateBadInput,
     ::testing::Values(BadFlags{"--kI 0.5 --kD 0.7", "0.5 + 0.7"}, BadFlags{"--s-min -0.01", "-0.01"},
                       BadFlags{"--d-m -1", "-1"}, BadFlags{"--views nowhere", "nowhere"},
-                      BadFlags{"--thicknesses 0.01,-0.002", "-0.002"}, BadFlags{"--spacing 0", "spacing"}));
+                      BadFlags{"--thicknesses 0.01,-0.002", "-0.002"}, BadFlags{"--spacing 0", "spacing"}),
+    [](const ::testing::TestParamInfo<BadFlags>& param_info) {
+      // The flag's name, as a test name: "--s-min -0.01" -> "s_min".
+      std::string name;
+      for (const char* p = param_info.param.flags + 2; *p && *p != ' '; ++p) name += std::isalnum(static_cast<unsigned char>(*p)) ? *p : '_';
+      return name;
+    });
 
 TEST(Fabricate, AKeyViewThatSeesNothingIsNamedWithItsFile) {
   const fs::path dir = scratch("fab_sky");
