@@ -71,7 +71,17 @@ std::unique_ptr<Loaded> load(const std::filesystem::path& path, const SupportFla
   auto out = std::make_unique<Loaded>();
   out->scene = model::load_scene(path);
   if (scale) out->scene.settings.physical_scale = *scale;  // fabricate --scale: the printed size
-  out->paper = sim::resolve_scene_paper_type(out->scene.settings.paper_type, path);
+  if (flags.paper_type.empty()) {
+    out->paper = sim::resolve_scene_paper_type(out->scene.settings.paper_type, path);
+  } else {
+    // --paper-type: a name, or a file taken from the working directory (a calibrated type);
+    // the supported scene written out names it by absolute path so it resolves from anywhere.
+    out->paper = sim::resolve_paper_type(flags.paper_type);
+    const bool is_file = flags.paper_type.find('/') != std::string::npos ||
+                         std::filesystem::path(flags.paper_type).extension() == ".json";
+    out->scene.settings.paper_type =
+        is_file ? std::filesystem::absolute(flags.paper_type).lexically_normal().string() : flags.paper_type;
+  }
   try {
     out->fab = fab::build_fab_scene(out->scene, out->paper.grammage_kg_m2.value);
   } catch (const InputError& e) {

@@ -22,6 +22,7 @@ struct SupportFlags {
   std::optional<int> resolution_px;
   bool geodesic_distance = false;
   std::optional<int> max_supports_per_model;
+  std::string paper_type;                    // empty: the scene's settings.paper_type
   int ring_views = 0;                        // extra key views on a ring around the models (§5.4)
   double ring_elevation_deg = 30.0;
 };

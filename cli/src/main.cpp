@@ -172,6 +172,8 @@ int main(int argc, char** argv) {
     cmd->add_option("--resolution", f.resolution_px, "Visibility render size, pixels along the longer side (default 512)");
     cmd->add_flag("--geodesic", f.geodesic_distance, "D with distances along the surface instead of straight lines");
     cmd->add_option("--max-supports", f.max_supports_per_model, "Most supports per model (default 60)");
+    cmd->add_option("--paper-type", f.paper_type, "Paper type by name (data/papers) or file, e.g. one written by "
+                                                  "`papercraft calibrate` (default: the scene's settings.paper_type)");
     cmd->add_option("--ring-views", f.ring_views, "Add N key views on a ring around the models (for the §5.4 study)");
     cmd->add_option("--ring-elevation", f.ring_elevation_deg, "Elevation of the ring views, degrees (default 30)");
   };

@@ -202,6 +202,29 @@ TEST(Fabricate, AKeyViewThatSeesNothingIsNamedWithItsFile) {
   EXPECT_FALSE(fs::exists(dir / "out"));
 }
 
+// A calibrated or other paper type from the command line (issue 4's types, used here).
+TEST(Fabricate, PaperTypeFlagOverridesTheScenesByNameOrFile) {
+  const fs::path dir = scratch("fab_paper");
+  const CommandResult named =
+      run("fabricate " + kScenes + "shelf.json --supports-only --no-render --paper-type photo-paper -o " + (dir / "a").string());
+  ASSERT_EQ(named.status, 0) << named.output;
+  const json a = json::parse(slurp(dir / "a" / "supports.json"));
+  EXPECT_EQ(a["paper"]["name"], "photo-paper");
+  EXPECT_DOUBLE_EQ(a["paper"]["young_modulus_bending_pa"].get<double>(), 1.5e9);  // §5.3: photo paper 1.5 GPa
+  const std::string file = std::string(PAPERCRAFT_SOURCE_DIR) + "/data/papers/photo-paper.json";
+  const CommandResult by_file =
+      run("fabricate " + kScenes + "shelf.json --supports-only --no-render --paper-type " + file + " -o " + (dir / "b").string());
+  ASSERT_EQ(by_file.status, 0) << by_file.output;
+  // The same paper gives the same supports, and the supported scene names it.
+  EXPECT_EQ(json::parse(slurp(dir / "b" / "supports.json"))["models"], a["models"]);
+  EXPECT_NE(slurp(dir / "b" / "shelf_supported.json").find("photo-paper.json"), std::string::npos);
+  const CommandResult bad =
+      run("fabricate " + kScenes + "shelf.json --supports-only --no-render --paper-type nosuch -o " + (dir / "c").string());
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_NE(bad.output.find("'nosuch'"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(dir / "c"));
+}
+
 TEST(Sweep, OneRowPerSettingReusingThePool) {
   const fs::path dir = scratch("sweep");
   const fs::path csv = dir / "kd.csv";
