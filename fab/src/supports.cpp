@@ -437,24 +437,11 @@ struct SupportProblem::Impl {
     return stability(m, supports, options.base);
   }
   double stability(int m, const std::vector<int>& supports, SupportOptions::Base base) const {
-    Vector2d sum = Vector2d::Zero();
-    double area = 0.0;
-    std::vector<Vector2d> corners;
-    for (int id : supports) {
-      const Candidate& c = candidates[static_cast<std::size_t>(id)];
-      if (!carries_ground_load(c)) continue;
-      sum += c.footprint_area_m2 * c.footprint_centroid;
-      area += c.footprint_area_m2;
-      corners.insert(corners.end(), c.footprint.begin(), c.footprint.end());
-    }
-    if (area <= 0.0 && corners.empty()) return INFINITY;
-    Vector2d centre = area > 0.0 ? Vector2d(sum / area) : Vector2d::Zero();
-    if (base == SupportOptions::Base::SupportPolygon) centre = polygon_centroid(convex_hull(corners));
-    return (model_centroid_xy[static_cast<std::size_t>(m)] - centre).norm();
+    return stability_of(m, base_terms(supports), base);
   }
 
-  // Eq. 2 for `supports` plus one more candidate, from the supports' terms computed once: the
-  // hull of (hull of A) ∪ B is the hull of A ∪ B, and the candidate comes last in either sum.
+  // The terms Eq. 2's base is made of: the contacts' area-weighted footprint centroids and the
+  // hull of their corners (the support polygon).
   struct BaseTerms {
     Vector2d sum = Vector2d::Zero();
     double area = 0.0;
@@ -473,33 +460,28 @@ struct SupportProblem::Impl {
     t.hull = convex_hull(corners);
     return t;
   }
+  double stability_of(int m, const BaseTerms& t, SupportOptions::Base base) const {
+    if (t.area <= 0.0 && t.hull.empty()) return INFINITY;
+    Vector2d centre = t.area > 0.0 ? Vector2d(t.sum / t.area) : Vector2d::Zero();
+    if (base == SupportOptions::Base::SupportPolygon) centre = polygon_centroid(t.hull);
+    return (model_centroid_xy[static_cast<std::size_t>(m)] - centre).norm();
+  }
+  // Eq. 2 for the supports of `now` plus one more candidate, without going over them again: the
+  // hull of (hull of A) ∪ B is the hull of A ∪ B, and the candidate comes last in either sum.
   double stability_with(int m, const BaseTerms& now, int id, SupportOptions::Base base) const {
     const Candidate& c = candidates[static_cast<std::size_t>(id)];
-    if (!carries_ground_load(c)) {
-      if (now.area <= 0.0 && now.hull.empty()) return INFINITY;
-      Vector2d centre = now.area > 0.0 ? Vector2d(now.sum / now.area) : Vector2d::Zero();
-      if (base == SupportOptions::Base::SupportPolygon) centre = polygon_centroid(now.hull);
-      return (model_centroid_xy[static_cast<std::size_t>(m)] - centre).norm();
-    }
-    const Vector2d sum = now.sum + c.footprint_area_m2 * c.footprint_centroid;
-    const double area = now.area + c.footprint_area_m2;
-    Vector2d centre = area > 0.0 ? Vector2d(sum / area) : Vector2d::Zero();
-    if (base == SupportOptions::Base::SupportPolygon) {
-      std::vector<Vector2d> corners = now.hull;
-      corners.insert(corners.end(), c.footprint.begin(), c.footprint.end());
-      centre = polygon_centroid(convex_hull(std::move(corners)));
-    }
-    return (model_centroid_xy[static_cast<std::size_t>(m)] - centre).norm();
+    if (!carries_ground_load(c)) return stability_of(m, now, base);
+    BaseTerms with;
+    with.sum = now.sum + c.footprint_area_m2 * c.footprint_centroid;
+    with.area = now.area + c.footprint_area_m2;
+    with.hull = now.hull;
+    with.hull.insert(with.hull.end(), c.footprint.begin(), c.footprint.end());
+    with.hull = convex_hull(std::move(with.hull));
+    return stability_of(m, with, base);
   }
 
   double margin(int m, const std::vector<int>& supports) const {
-    std::vector<Vector2d> corners;
-    for (int id : supports) {
-      const Candidate& c = candidates[static_cast<std::size_t>(id)];
-      if (!carries_ground_load(c)) continue;
-      corners.insert(corners.end(), c.footprint.begin(), c.footprint.end());
-    }
-    return signed_margin(convex_hull(corners), model_centroid_xy[static_cast<std::size_t>(m)]);
+    return signed_margin(base_terms(supports).hull, model_centroid_xy[static_cast<std::size_t>(m)]);
   }
 
   // Each sample's weight goes to its nearest support (ground pieces included): the supports'

@@ -512,9 +512,9 @@ struct VisibilityEngine::Impl {
       throw InputError("visibility", "model " + std::to_string(model) + " out of range (" +
                                          std::to_string(model_count) + " models)");
   }
-  // What visibility_with reads: the views, the generation and the arrays' sizes (it counts
-  // `hidden` and the number of pixels, and indexes no buffer by a pixel). Pixels are ascending
-  // (row-major, as coverage() makes them), so the ends are checked against the view, not each.
+  // A coverage fit for this engine now: its views, generation and arrays' sizes (visibility_with
+  // counts `hidden` and the number of pixels, and indexes no buffer by a pixel). Pixels are
+  // ascending (row-major, as coverage() makes them), so the ends are checked against the view.
   void check_coverage_shape(const Coverage& c) const {
     if (c.views.size() != views.size())
       throw InputError("visibility", "coverage has " + std::to_string(c.views.size()) +
@@ -533,26 +533,6 @@ struct VisibilityEngine::Impl {
                                            " outside view " + std::to_string(v));
     }
   }
-  void check_coverage(const Coverage& c) const {
-    if (c.views.size() != views.size())
-      throw InputError("visibility", "coverage has " + std::to_string(c.views.size()) +
-                                         " views, the engine " + std::to_string(views.size()));
-    if (c.generation != supports.size())
-      throw InputError("visibility", "coverage computed with " + std::to_string(c.generation) +
-                                         " supports added, now " + std::to_string(supports.size()) +
-                                         ": refresh() it first");
-    for (std::size_t v = 0; v < views.size(); ++v) {
-      const auto& p = c.views[v];
-      if (p.hidden.size() != p.pixels.size() || p.depth.size() != p.pixels.size())
-        throw InputError("visibility", "coverage of view " + std::to_string(v) +
-                                           " has arrays of different sizes");
-      for (std::uint32_t px : p.pixels)
-        if (px >= views[v].pixel_count())
-          throw InputError("visibility", "coverage pixel " + std::to_string(px) +
-                                             " outside view " + std::to_string(v));
-    }
-  }
-
   static void set_box(const View& v, Coverage::ViewPixels& p) {
     p.x0 = p.y0 = 0;
     p.x1 = p.y1 = -1;
