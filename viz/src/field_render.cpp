@@ -1,11 +1,12 @@
 #include "papercraft/viz/field_render.hpp"
 
+#include "scene_polydata.hpp"
+
 #include <vtkActor.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkDoubleArray.h>
-#include <vtkImageData.h>
 #include <vtkLightKit.h>
 #include <vtkLookupTable.h>
 #include <vtkMapper.h>
@@ -16,19 +17,15 @@
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
-#include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
 #include <vtkScalarBarActor.h>
 #include <vtkTextProperty.h>
-#include <vtkUnsignedCharArray.h>
 #include <vtkUnstructuredGrid.h>
-#include <vtkWindowToImageFilter.h>
 #include <vtkXMLUnstructuredGridReader.h>
 #include <vtkXMLUnstructuredGridWriter.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
 #include "papercraft/common/errors.hpp"
 #include "papercraft/common/files.hpp"
@@ -283,42 +280,7 @@ Image render_field(const FieldMesh& mesh, const model::Camera& view, const Field
   bar->GetLabelTextProperty()->SetFontSize(std::max(9, height / 48));
   renderer->AddViewProp(bar);
 
-  vtkCamera* camera = renderer->GetActiveCamera();
-  camera->SetPosition(view.eye.x(), view.eye.y(), view.eye.z());
-  camera->SetFocalPoint(view.target.x(), view.target.y(), view.target.z());
-  camera->SetViewUp(view.up.x(), view.up.y(), view.up.z());
-  camera->SetViewAngle(view.vertical_fov_deg);
-  renderer->ResetCameraClippingRange();
-
-  vtkNew<vtkRenderWindow> window;
-  window->SetOffScreenRendering(1);
-  window->SetMultiSamples(0);
-  window->SetSize(width, height);
-  window->AddRenderer(renderer);
-  window->Render();
-
-  vtkNew<vtkWindowToImageFilter> grab;
-  grab->SetInput(window);
-  grab->SetInputBufferTypeToRGB();
-  grab->ReadFrontBufferOff();
-  grab->Update();
-  vtkImageData* pixels = grab->GetOutput();
-  int dims[3];
-  pixels->GetDimensions(dims);
-  auto* data = vtkUnsignedCharArray::SafeDownCast(pixels->GetPointData()->GetScalars());
-  if (!data || dims[0] != width || dims[1] != height || data->GetNumberOfComponents() != 3) {
-    throw InvariantError("VTK returned an unexpected image");
-  }
-  Image image;
-  image.width = width;
-  image.height = height;
-  image.rgb.resize(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 3);
-  const std::size_t row = static_cast<std::size_t>(width) * 3;
-  for (int y = 0; y < height; ++y) {  // VTK's rows run bottom to top
-    std::memcpy(image.rgb.data() + static_cast<std::size_t>(y) * row,
-                data->GetPointer(static_cast<vtkIdType>(static_cast<std::size_t>(height - 1 - y) * row)), row);
-  }
-  return image;
+  return snapshot(renderer, view, width, height);
 }
 
 }  // namespace papercraft::viz

@@ -222,6 +222,10 @@ Image render(const Scene& scene, const Camera& view, const RenderOptions& option
   }
   vtkMapper::SetResolveCoincidentTopologyToPolygonOffset();
 
+  return snapshot(renderer, view, width, height);
+}
+
+Image snapshot(vtkRenderer* renderer, const model::Camera& view, int width, int height) {
   vtkCamera* camera = renderer->GetActiveCamera();
   camera->SetPosition(view.eye.x(), view.eye.y(), view.eye.z());
   camera->SetFocalPoint(view.target.x(), view.target.y(), view.target.z());
