@@ -412,6 +412,15 @@ class RasterSheet {
     const std::uint64_t hi = (s != 0 && q + 1 < words_) ? row[q + 1] << (64 - s) : 0;
     return lo | hi;
   }
+  // How many cells of row y from x on are occupied (x itself is).
+  int occupied_run(int y, int x) const {
+    int run = 0;
+    for (;;) {
+      const int ones = std::countr_one(window(y, x + run));
+      run += ones;
+      if (ones < 64) return run;
+    }
+  }
   // Mask cell (mx, my) lands on sheet cell (ox + mx, oy + my); cells off the sheet are free
   // (the box test keeps the piece itself inside).
   // 0 if the mask fits with its cell (0, 0) on sheet cell (ox, oy); otherwise how far to move
@@ -433,12 +442,13 @@ class RasterSheet {
         }
         const std::uint64_t hit = sb & mb;
         if (hit) {
-          // The mask cell b met an occupied cell c: every shift that still covers c with a set
-          // cell of this row collides too, so move until the run of set cells through b passes.
+          // The mask cell b met an occupied cell c, the first of a run of r occupied cells. The
+          // run of set mask cells through b, [L, b], covers part of [c, c + r) at every shift
+          // below (b - L) + r, so none of those fits: move by that much at once.
           const int b = 64 * k + std::countr_zero(hit);
           int d = 1;
           while (b - d >= 0 && m.get(b - d, my)) ++d;
-          return d;
+          return d - 1 + occupied_run(y, ox + b);
         }
       }
       return 0;
