@@ -5,6 +5,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <future>
+#include <string>
+#include <utility>
 #include <sstream>
 
 #include "papercraft/common/errors.hpp"
@@ -119,14 +122,28 @@ int run_unfold(const UnfoldCommandOptions& o) {
 
   auto t = clock_type::now();
   OutputSet out(o.output_dir);
-  out.add_text("layout.json", fab::layout_to_json(unfolding, layout, o.input.filename().string()));
-  if (!o.no_tabs) out.add_text("guides.json", fab::guides_to_json(unfolding, guides));
+  // The two JSON texts are made on a second thread while the sheets are drawn and written here
+  // (Cairo's PDF is the longest part); both only read the unfolding, layout and guides.
+  std::future<std::pair<std::string, std::string>> json = std::async(std::launch::async, [&] {
+    std::pair<std::string, std::string> texts;
+    texts.first = fab::layout_to_json(unfolding, layout, o.input.filename().string());
+    if (!o.no_tabs) texts.second = fab::guides_to_json(unfolding, guides);
+    return texts;
+  });
   fab::SheetOutputFiles written;
-  if (formats.png || formats.pdf || formats.svg) {
-    const std::vector<fab::SheetDrawing> sheets =
-        fab::draw_sheets(scene, unfolding, layout, guides, settings.label_height_mm);
-    written = fab::write_sheets_in_parallel(sheets, out, formats);
+  try {
+    if (formats.png || formats.pdf || formats.svg) {
+      const std::vector<fab::SheetDrawing> sheets =
+          fab::draw_sheets(scene, unfolding, layout, guides, settings.label_height_mm);
+      written = fab::write_sheets_in_parallel(sheets, out, formats);
+    }
+  } catch (...) {
+    json.wait();  // the thread reads what this frame owns
+    throw;
   }
+  const std::pair<std::string, std::string> texts = json.get();
+  out.add_text("layout.json", texts.first);
+  if (!o.no_tabs) out.add_text("guides.json", texts.second);
   out.commit();
   const double write_seconds = since(t);
   const double seconds = since(start);

@@ -11,6 +11,8 @@
 #include <exception>
 #include <map>
 #include <filesystem>
+#include <future>
+#include <optional>
 #include <thread>
 #include <unistd.h>
 
@@ -199,9 +201,13 @@ std::vector<SheetDrawing> draw_sheets(const model::Scene& scene, const Unfolding
     };
     const model::SceneComponent* sc =
         piece.component >= 0 ? &scene.components()[static_cast<std::size_t>(piece.component)] : nullptr;
-    // Faces: front in their look, back in the component's back colour.
+    // Faces: front in their look, back in the component's back colour. A side whose faces all
+    // have one plain colour is filled as the piece's outline (its holes cut out): the same paper,
+    // with no seams between faces, and a fraction of the points (an elephant's 5,558 triangles
+    // are 133 outlines).
     int largest = 0;
     double largest_area = -1.0;
+    std::vector<SheetPolygon> fronts, backs;
     for (std::size_t k = 0; k < piece.faces.size(); ++k) {
       const Polygon poly = placed(piece.face_polygon(static_cast<int>(k)));
       if (area(poly) > largest_area) largest_area = area(poly), largest = static_cast<int>(k);
@@ -223,9 +229,39 @@ std::vector<SheetDrawing> draw_sheets(const model::Scene& scene, const Unfolding
           }
         }
       }
-      d.front.polygons.push_back(std::move(front));
-      d.back.polygons.push_back(std::move(back));
+      fronts.push_back(std::move(front));
+      backs.push_back(std::move(back));
     }
+    auto plain = [](const std::vector<SheetPolygon>& faces) {
+      return std::all_of(faces.begin(), faces.end(), [&](const SheetPolygon& f) {
+        return f.fill == SheetFill::Colour && f.colour == faces.front().colour;
+      });
+    };
+    for (auto [faces, side] : {std::pair{&fronts, &d.front}, std::pair{&backs, &d.back}}) {
+      if (faces->empty() || piece.outline.empty() || !plain(*faces)) {
+        for (SheetPolygon& f : *faces) side->polygons.push_back(std::move(f));
+        continue;
+      }
+      SheetPolygon whole;
+      whole.colour = faces->front().colour;
+      for (std::size_t l = 0; l < piece.outline.size(); ++l) {
+        Polygon ring;
+        for (int v : piece.outline[l]) ring.push_back(place.apply(piece.vertices[static_cast<std::size_t>(v)].position_mm));
+        if (l == 0) {
+          whole.points = std::move(ring);
+        } else {
+          whole.holes.push_back(std::move(ring));
+        }
+      }
+      side->polygons.push_back(std::move(whole));
+    }
+    // The piece's cut and fold lines, drawn after its guide outlines, grouped by style: a few
+    // strokes per piece rather than one per tab (which is what the PDF's size and time went on).
+    std::vector<SheetPolyline> cuts, valleys, mountains;
+    auto line = [&](Polygon points, bool closed, SheetLine style) {
+      std::vector<SheetPolyline>& to = style == SheetLine::Cut ? cuts : style == SheetLine::Valley ? valleys : mountains;
+      to.push_back({std::move(points), closed, style, 0.0});
+    };
     std::vector<const Guide*> outward;
     for (const Guide* g : by_piece[static_cast<std::size_t>(piece.id)]) {
       if (g->role == GuideRole::Outward) outward.push_back(g);
@@ -266,11 +302,29 @@ std::vector<SheetDrawing> draw_sheets(const model::Scene& scene, const Unfolding
           const double t = (p - h0).dot(d2) / d2.squaredNorm();
           return std::abs(cross(d2, p - h0)) / d2.norm() <= tol && t >= -1e-9 && t <= 1.0 + 1e-9;
         };
-        for (std::size_t k = 0; k < poly.size(); ++k) {
-          const Vector2d& a = poly[k];
-          const Vector2d& b = poly[(k + 1) % poly.size()];
-          if (on_hinge(a) && on_hinge(b)) continue;
-          d.front.polylines.push_back({{a, b}, false, SheetLine::Cut, 0.0});
+        // One line from the hinge's end round to its start.
+        const std::size_t n = poly.size();
+        std::vector<char> hinge_edge(n);
+        std::size_t start = n;
+        for (std::size_t k = 0; k < n; ++k) {
+          hinge_edge[k] = on_hinge(poly[k]) && on_hinge(poly[(k + 1) % n]);
+          if (hinge_edge[k] && start == n) start = (k + 1) % n;
+        }
+        if (start == n) {
+          line(poly, true, SheetLine::Cut);
+        } else {
+          Polygon run;
+          for (std::size_t i = 0; i < n; ++i) {
+            const std::size_t k = (start + i) % n;
+            if (hinge_edge[k]) {
+              if (run.size() >= 2) line(run, false, SheetLine::Cut);
+              run.clear();
+              continue;
+            }
+            if (run.empty()) run.push_back(poly[k]);
+            run.push_back(poly[(k + 1) % n]);
+          }
+          if (run.size() >= 2) line(run, false, SheetLine::Cut);
         }
       }
     }
@@ -286,8 +340,8 @@ std::vector<SheetDrawing> draw_sheets(const model::Scene& scene, const Unfolding
         double t = 0.0;
         for (const Interval& h : hinges_on(a, b, outward, place)) {
           if (h.t0 > t) run.push_back(a + h.t0 * (b - a));
-          if (run.size() >= 2) d.front.polylines.push_back({run, false, SheetLine::Cut, 0.0});
-          d.front.polylines.push_back({{a + h.t0 * (b - a), a + h.t1 * (b - a)}, false, fold_style(h.angle), 0.0});
+          if (run.size() >= 2) line(run, false, SheetLine::Cut);
+          line({a + h.t0 * (b - a), a + h.t1 * (b - a)}, false, fold_style(h.angle));
           run = {a + h.t1 * (b - a)};
           t = std::max(t, h.t1);
           broken = true;
@@ -296,9 +350,9 @@ std::vector<SheetDrawing> draw_sheets(const model::Scene& scene, const Unfolding
       }
       if (!broken && run.size() > 2) {
         run.pop_back();  // back at the start
-        d.front.polylines.push_back({run, true, SheetLine::Cut, 0.0});
+        line(run, true, SheetLine::Cut);
       } else if (run.size() >= 2) {
-        d.front.polylines.push_back({run, false, SheetLine::Cut, 0.0});
+        line(run, false, SheetLine::Cut);
       }
     }
     // Folds (creases stay flat and are not drawn).
@@ -308,7 +362,10 @@ std::vector<SheetDrawing> draw_sheets(const model::Scene& scene, const Unfolding
       const std::size_t m = face.corners.size();
       const Vector2d a = place.apply(piece.vertices[static_cast<std::size_t>(face.corners[static_cast<std::size_t>(f.slot_a)])].position_mm);
       const Vector2d b = place.apply(piece.vertices[static_cast<std::size_t>(face.corners[(static_cast<std::size_t>(f.slot_a) + 1) % m])].position_mm);
-      d.front.polylines.push_back({{a, b}, false, fold_style(f.angle_rad), 0.0});
+      line({a, b}, false, fold_style(f.angle_rad));
+    }
+    for (std::vector<SheetPolyline>* group : {&cuts, &valleys, &mountains}) {
+      for (SheetPolyline& l : *group) d.front.polylines.push_back(std::move(l));
     }
     // The label on the back, at the centre of the largest face.
     SheetText label;
@@ -327,11 +384,9 @@ PackedPieces unfold_and_pack(const std::function<Unfolding(const PrintableArea&)
   auto since = [](clock::time_point t) { return std::chrono::duration<double>(clock::now() - t).count(); };
   const PrintableArea full = with_guides ? guided_printable_area(settings) : settings.sheet.printable();
   const PrintableArea sheet_area = settings.sheet.printable();
-  PackedPieces best;
-  std::size_t lower_bound = 0;
-  std::vector<std::pair<double, int>> trials;
-  double unfold_s = 0.0, guide_s = 0.0, layout_s = 0.0;
-  for (const double limit : {1.0, 0.7, 0.5}) {
+  // A trial's unfolding and guides, for pieces limited to `limit` of the printable area's sides;
+  // empty if a face does not fit that limit (the full area's error is the user's).
+  auto prepare = [&](double limit) -> std::optional<PackedPieces> {
     PackedPieces trial;
     trial.piece_limit = limit;
     PrintableArea area = full;
@@ -347,7 +402,7 @@ PackedPieces unfold_and_pack(const std::function<Unfolding(const PrintableArea&)
       trial.unfolding = unfold(area);
     } catch (const InputError&) {
       if (limit == 1.0) throw;
-      break;  // a face does not fit the smaller limit: keep what we have
+      return std::nullopt;
     }
     trial.unfold_seconds = since(t);
     t = clock::now();
@@ -357,37 +412,65 @@ PackedPieces unfold_and_pack(const std::function<Unfolding(const PrintableArea&)
       trial.guides.options = settings.guides;
     }
     trial.guide_seconds = since(t);
-    t = clock::now();
-    trial.layout = layout_pieces(trial.unfolding, settings.sheet,
-                                 with_guides ? guide_attachments(trial.unfolding, trial.guides) : PieceAttachments{});
-    trial.layout_seconds = since(t);
-    const int sheets = trial.layout.sheet_count;
-    if (limit == 1.0) {
-      const double paper = trial.unfolding.total_area_mm2() + trial.layout.attachment_area_mm2();
-      lower_bound = static_cast<std::size_t>(std::ceil(paper / (sheet_area.width_mm * sheet_area.height_mm) - 1e-9));
-    }
-    // Every trial's time counts.
-    unfold_s += trial.unfold_seconds;
-    guide_s += trial.guide_seconds;
-    layout_s += trial.layout_seconds;
-    trials.emplace_back(limit, sheets);
-    const bool improved = limit == 1.0 || sheets < best.layout.sheet_count;
-    if (improved) best = std::move(trial);
-    // Done at the lower bound, or once a smaller limit stops helping.
-    if (static_cast<std::size_t>(best.layout.sheet_count) <= lower_bound || !improved) break;
-    // Smaller pieces help only where a large one blocks the packing: go on only if some piece's
-    // smallest bounding box (with its tabs) takes more than half the printable area.
-    if (limit == 1.0) {
-      double largest_box = 0.0;
-      for (const Piece& p : best.unfolding.pieces) {
-        std::vector<Eigen::Vector2d> pts = p.hull_mm;
-        if (!best.layout.attachments_mm.empty()) {
-          for (const auto& a : best.layout.attachments_mm[static_cast<std::size_t>(p.id)]) pts.insert(pts.end(), a.begin(), a.end());
-        }
-        const detail::Orientation o = detail::min_area_orientation(detail::convex_hull(pts));
-        largest_box = std::max(largest_box, o.width * o.height);
+    return trial;
+  };
+  // The 70 % trial is unfolded on a second core while the full-size one is unfolded and packed
+  // (both only read the scene): when it is needed, its unfolding is ready; when not, it cost the
+  // idle core. The choice and the result are those of one trial after the other.
+  std::future<std::optional<PackedPieces>> speculative;
+  if (std::thread::hardware_concurrency() > 1) speculative = std::async(std::launch::async, prepare, 0.7);
+  PackedPieces best;
+  std::size_t lower_bound = 0;
+  std::vector<std::pair<double, int>> trials;
+  double unfold_s = 0.0, guide_s = 0.0, layout_s = 0.0;
+  try {
+    for (const double limit : {1.0, 0.7, 0.5}) {
+      std::optional<PackedPieces> prepared =
+          limit == 0.7 && speculative.valid() ? speculative.get() : prepare(limit);
+      if (!prepared) break;  // a face does not fit the smaller limit: keep what we have
+      PackedPieces& trial = *prepared;
+      const auto t = clock::now();
+      trial.layout = layout_pieces(trial.unfolding, settings.sheet,
+                                   with_guides ? guide_attachments(trial.unfolding, trial.guides) : PieceAttachments{});
+      trial.layout_seconds = since(t);
+      const int sheets = trial.layout.sheet_count;
+      if (limit == 1.0) {
+        const double paper = trial.unfolding.total_area_mm2() + trial.layout.attachment_area_mm2();
+        lower_bound = static_cast<std::size_t>(std::ceil(paper / (sheet_area.width_mm * sheet_area.height_mm) - 1e-9));
       }
-      if (largest_box <= 0.5 * sheet_area.width_mm * sheet_area.height_mm) break;
+      // Every trial's time counts.
+      unfold_s += trial.unfold_seconds;
+      guide_s += trial.guide_seconds;
+      layout_s += trial.layout_seconds;
+      trials.emplace_back(limit, sheets);
+      const bool improved = limit == 1.0 || sheets < best.layout.sheet_count;
+      if (improved) best = std::move(trial);
+      // Done at the lower bound, or once a smaller limit stops helping.
+      if (static_cast<std::size_t>(best.layout.sheet_count) <= lower_bound || !improved) break;
+      // Smaller pieces help only where a large one blocks the packing: go on only if some piece's
+      // smallest bounding box (with its tabs) takes more than half the printable area.
+      if (limit == 1.0) {
+        double largest_box = 0.0;
+        for (const Piece& p : best.unfolding.pieces) {
+          std::vector<Eigen::Vector2d> pts = p.hull_mm;
+          if (!best.layout.attachments_mm.empty()) {
+            for (const auto& a : best.layout.attachments_mm[static_cast<std::size_t>(p.id)]) pts.insert(pts.end(), a.begin(), a.end());
+          }
+          const detail::Orientation o = detail::min_area_orientation(detail::convex_hull(pts));
+          largest_box = std::max(largest_box, o.width * o.height);
+        }
+        if (largest_box <= 0.5 * sheet_area.width_mm * sheet_area.height_mm) break;
+      }
+    }
+  } catch (...) {
+    if (speculative.valid()) speculative.wait();  // it reads what the caller owns
+    throw;
+  }
+  if (speculative.valid()) {
+    // Not needed; its own error (if any) does not matter then.
+    try {
+      (void)speculative.get();
+    } catch (...) {
     }
   }
   best.trials = std::move(trials);

@@ -231,6 +231,30 @@ void fill_with_affine_texture(cairo_t* cr, cairo_surface_t* image, const Affine&
   cairo_pattern_destroy(pattern);
 }
 
+double ring_area(const std::vector<Eigen::Vector2d>& ring) {
+  double twice = 0.0;
+  for (std::size_t k = 0; k < ring.size(); ++k) {
+    const Eigen::Vector2d& a = ring[k];
+    const Eigen::Vector2d& b = ring[(k + 1) % ring.size()];
+    twice += a.x() * b.y() - a.y() * b.x();
+  }
+  return 0.5 * twice;
+}
+
+// One closed sub-path of the current path, optionally walked backwards.
+void ring_path(cairo_t* cr, const std::vector<Eigen::Vector2d>& ring, bool reversed) {
+  const std::size_t n = ring.size();
+  for (std::size_t q = 0; q < n; ++q) {
+    const Eigen::Vector2d& p = ring[reversed ? n - 1 - q : q];
+    if (q == 0) {
+      cairo_move_to(cr, p.x(), p.y());
+    } else {
+      cairo_line_to(cr, p.x(), p.y());
+    }
+  }
+  cairo_close_path(cr);
+}
+
 void draw_polygon(cairo_t* cr, const SheetPolygon& poly, TextureCache& textures) {
   if (poly.fill != SheetFill::Texture) {
     polygon_path(cr, poly.points);
@@ -329,10 +353,11 @@ void draw_side(cairo_t* cr, const SheetDrawing& sheet, SheetSide side, double de
     cairo_new_path(cr);
     std::size_t j = i;
     for (; j < d.polygons.size() && solid(d.polygons[j]) && colour_of(d.polygons[j]) == colour_of(first); ++j) {
-      const std::vector<Eigen::Vector2d>& pts = d.polygons[j].points;
-      cairo_move_to(cr, pts[0].x(), pts[0].y());
-      for (std::size_t q = 1; q < pts.size(); ++q) cairo_line_to(cr, pts[q].x(), pts[q].y());
-      cairo_close_path(cr);
+      const SheetPolygon& poly = d.polygons[j];
+      ring_path(cr, poly.points, false);
+      // A hole winds the other way round, so the non-zero fill leaves it out.
+      const bool ccw = ring_area(poly.points) > 0.0;
+      for (const std::vector<Eigen::Vector2d>& hole : poly.holes) ring_path(cr, hole, (ring_area(hole) > 0.0) == ccw);
     }
     set_colour(cr, colour_of(first));
     cairo_fill(cr);
@@ -594,6 +619,13 @@ void validate_sheet_as(const SheetDrawing& sheet, const std::string& where) {
       if (p.points.size() < 3)
         throw InputError(pw, "needs at least 3 points, got " + std::to_string(p.points.size()));
       for (const auto& q : p.points) check_on_sheet(q, sheet, pw);
+      for (std::size_t h = 0; h < p.holes.size(); ++h) {
+        const std::string hw = pw + " hole " + std::to_string(h);
+        if (p.fill == SheetFill::Texture) throw InputError(hw, "a textured polygon cannot have holes");
+        if (p.holes[h].size() < 3)
+          throw InputError(hw, "needs at least 3 points, got " + std::to_string(p.holes[h].size()));
+        for (const auto& q : p.holes[h]) check_on_sheet(q, sheet, hw);
+      }
       check_colour(p.colour, pw);
       if (p.fill == SheetFill::Texture) {
         if (p.texture.empty()) throw InputError(pw, "a textured polygon needs a texture file");

@@ -45,6 +45,9 @@ struct SheetPolygon {
   /// coordinates always does); otherwise each triangle of a fan from point 0 gets its own map.
   std::string texture;
   std::vector<Eigen::Vector2d> uvs;
+  /// Rings cut out of a Colour or Guide fill (a piece's holes when it is filled by its outline),
+  /// each at least 3 points, inside `points`; either orientation.
+  std::vector<std::vector<Eigen::Vector2d>> holes;
 };
 
 /// Line styles of the printed sheets.
