@@ -13,6 +13,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <numbers>
 #include <regex>
 #include <sstream>
@@ -179,6 +180,44 @@ TEST(SheetPng, FilledPolygonIsWhereItIsDrawnAndNowhereElse) {
   // The back side is empty paper.
   const Png back = read_png(dir / "s-back.png");
   for (std::size_t i = 0; i < back.pixels.size(); ++i) ASSERT_EQ(back.pixels[i], 255) << i;
+  fs::remove_all(dir);
+}
+
+// A piece filled by its outline: the holes stay paper, whichever way they wind, also when the
+// polygon is filled in one path with its neighbours of the same colour.
+TEST(SheetPng, HolesAreLeftOutOfTheFillInEitherOrientation) {
+  SheetDrawing s = small_sheet();
+  SheetPolygon ring = rect(5, 5, 25, 25, {1, 0, 0, 1});
+  const SheetPolygon clockwise_hole = rect(10, 10, 15, 20, {});
+  ring.holes.push_back({clockwise_hole.points.rbegin(), clockwise_hole.points.rend()});
+  ring.holes.push_back(rect(18, 10, 22, 20, {}).points);  // counter-clockwise, as the outer ring
+  s.front.polygons.push_back(ring);
+  s.front.polygons.push_back(rect(30, 5, 45, 25, {1, 0, 0, 1}));  // same colour: the same fill
+  s.back.polygons.push_back(ring);
+  const fs::path dir = fresh_dir("holes");
+  write_sheets({s}, dir, png_only());
+  for (const char* side : {"front", "back"}) {
+    const Png png = read_png(dir / (std::string("s-") + side + ".png"));
+    // The back is mirrored: x -> 50 - x.
+    auto at = [&](double x, double y) { return png.at_mm(side[0] == 'f' ? x : 50.0 - x, y); };
+    expect_colour(at(7, 15), 255, 0, 0, 0, std::string(side) + ": the ring left of the holes");
+    expect_colour(at(16.5, 15), 255, 0, 0, 0, std::string(side) + ": between the holes");
+    expect_colour(at(12.5, 15), 255, 255, 255, 0, std::string(side) + ": the clockwise hole");
+    expect_colour(at(20, 15), 255, 255, 255, 0, std::string(side) + ": the counter-clockwise hole");
+    if (side[0] == 'f') expect_colour(at(37, 15), 255, 0, 0, 0, "the neighbour filled with it");
+  }
+  // The SVG: one path for the run of one colour, one closed sub-path per ring.
+  SheetOutputOptions vectors;
+  vectors.png = false;
+  write_sheets({s}, dir / "v", vectors);
+  std::ifstream svg(dir / "v" / "s-front.svg");
+  const std::string text((std::istreambuf_iterator<char>(svg)), std::istreambuf_iterator<char>());
+  std::size_t rings = 0;  // closed sub-paths
+  for (std::size_t at = text.find(" Z"); at != std::string::npos; at = text.find(" Z", at + 1)) ++rings;
+  EXPECT_EQ(rings, 4u) << "outer ring, two holes, the neighbour";
+  std::size_t paths = 0;
+  for (std::size_t at = text.find("<path"); at != std::string::npos; at = text.find("<path", at + 1)) ++paths;
+  EXPECT_EQ(paths, 1u) << "one fill for the run of one colour";
   fs::remove_all(dir);
 }
 
@@ -763,6 +802,20 @@ TEST(SheetOutput, BadDrawingsAreRejectedNamingTheElementAndNothingIsWritten) {
     s.front.polygons.push_back(two);
     const std::string e = error_of({s}, dir);
     EXPECT_TRUE(has(e, "sheet 1 ('s') front polygon 1: needs at least 3 points, got 2")) << e;
+  }
+  {
+    SheetDrawing s = small_sheet();
+    SheetPolygon p = rect(1, 1, 20, 20, {});
+    p.holes.push_back({{2, 2}, {3, 2}, {3, 3}});
+    p.holes.push_back({{5, 5}, {6, 5}});
+    s.front.polygons.push_back(p);
+    EXPECT_TRUE(has(error_of({s}, dir), "sheet 1 ('s') front polygon 0 hole 1: needs at least 3 points, got 2"));
+    s.front.polygons[0].holes = {{{2, 2}, {3, 2}, {3, 41}}};
+    const std::string e = error_of({s}, dir);
+    EXPECT_TRUE(has(e, "front polygon 0 hole 0") && has(e, "(3, 41)") && has(e, "outside the 50 x 40 mm sheet")) << e;
+    s.front.polygons[0].holes = {{{2, 2}, {3, 2}, {3, 3}}};
+    s.front.polygons[0].fill = SheetFill::Texture;
+    EXPECT_TRUE(has(error_of({s}, dir), "front polygon 0 hole 0: a textured polygon cannot have holes"));
   }
   {
     SheetDrawing s = small_sheet();

@@ -603,5 +603,57 @@ TEST(DebianMeshes, EdgesTapedFromBehindAreNamedOnceInTheAssemblyOrder) {
   for (int n = 1; n <= g.pair_count(); ++n) EXPECT_EQ(steps_of[n], 1) << "guide " << n;
 }
 
+// A flat square frame (8 quads round a square hole) unfolds into one piece with a hole; the
+// sheets fill each side of it as its outline with the hole cut out, not face by face.
+TEST(UnfoldMesh, APieceWithAHoleIsDrawnAsItsOutlineWithTheHoleCutOut) {
+  std::vector<Eigen::Vector3d> p;
+  for (int j = 0; j < 4; ++j)
+    for (int i = 0; i < 4; ++i) p.push_back(Eigen::Vector3d(0.03 * i, 0.03 * j, 0.0));
+  std::vector<std::vector<std::uint32_t>> f;
+  for (std::uint32_t j = 0; j < 3; ++j)
+    for (std::uint32_t i = 0; i < 3; ++i) {
+      if (i == 1 && j == 1) continue;
+      const std::uint32_t a = 4 * j + i;
+      f.push_back({a, a + 1, a + 5, a + 4});
+    }
+  model::Scene scene;
+  model::SceneComponent& sc = scene.add_component("frame");
+  model::ImportMesh m;
+  m.positions = p;
+  m.faces = f;
+  model::apply(sc.component, m);
+  const Unfolding u = unfold_scene(scene, options(1.0));
+  ASSERT_EQ(u.pieces.size(), 1u);
+  const Piece& piece = u.pieces[0];
+  ASSERT_EQ(piece.outline.size(), 2u);
+  EXPECT_NEAR(piece.area_mm2, 8 * 900.0, 1e-6);
+  const SheetLayout l = layout_pieces(u, SheetSpec{});
+  const std::vector<SheetDrawing> sheets = draw_sheets(scene, u, l, Guides{}, 4.0);
+  ASSERT_EQ(sheets.size(), 1u);
+  auto signed_area = [](const std::vector<Eigen::Vector2d>& ring) {
+    double a = 0.0;
+    for (std::size_t k = 0; k < ring.size(); ++k) {
+      const Eigen::Vector2d& x = ring[k];
+      const Eigen::Vector2d& y = ring[(k + 1) % ring.size()];
+      a += 0.5 * (x.x() * y.y() - x.y() * y.x());
+    }
+    return a;
+  };
+  for (const SheetSideDrawing* side : {&sheets[0].front, &sheets[0].back}) {
+    ASSERT_EQ(side->polygons.size(), 1u) << "one fill for the 8 faces";
+    const SheetPolygon& whole = side->polygons[0];
+    ASSERT_EQ(whole.holes.size(), 1u);
+    EXPECT_EQ(whole.points.size(), piece.outline[0].size());
+    EXPECT_NEAR(signed_area(whole.points), 81 * 100.0, 1e-6);   // the outer square, 90 mm
+    EXPECT_NEAR(signed_area(whole.holes[0]), -9 * 100.0, 1e-6);  // the hole, 30 mm, clockwise
+    for (std::size_t k = 0; k < whole.points.size(); ++k) {
+      const Eigen::Vector2d expected =
+          l.placements[0].apply(piece.vertices[static_cast<std::size_t>(piece.outline[0][k])].position_mm);
+      EXPECT_LT((whole.points[k] - expected).norm(), 1e-12);
+    }
+  }
+  EXPECT_NO_THROW(validate_sheet(sheets[0]));
+}
+
 }  // namespace
 }  // namespace papercraft::fab::testing
