@@ -73,6 +73,11 @@ pkg_check_modules(CAIRO QUIET IMPORTED_TARGET cairo)
 if(NOT CAIRO_FOUND)
   papercraft_missing("Cairo" "libcairo2-dev")
 endif()
+# The sheets' label font is read with FreeType (cairo-ft; libcairo2-dev depends on libfreetype-dev).
+pkg_check_modules(CAIRO_FT QUIET IMPORTED_TARGET cairo-ft)
+if(NOT CAIRO_FT_FOUND)
+  papercraft_missing("Cairo's FreeType fonts (cairo-ft)" "libcairo2-dev libfreetype-dev")
+endif()
 
 # CHOLMOD (SuiteSparse) for the sparse direct solves of sim/.
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)

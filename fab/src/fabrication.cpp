@@ -60,24 +60,56 @@ struct Interval {
   double angle;
 };
 
-std::vector<Interval> hinges_on(const Vector2d& a, const Vector2d& b, const std::vector<const Guide*>& outward,
-                                const Placement& place) {
-  std::vector<Interval> out;
-  const Vector2d d = b - a;
-  const double len2 = d.squaredNorm();
-  if (len2 <= 0.0) return out;
-  const double tol = 1e-6 * std::sqrt(len2) + 1e-9;
-  for (const Guide* g : outward) {
-    const Vector2d h0 = place.apply(g->hinge_from), h1 = place.apply(g->hinge_to);
-    if (std::abs(cross(d, h0 - a)) / std::sqrt(len2) > tol || std::abs(cross(d, h1 - a)) / std::sqrt(len2) > tol) continue;
-    double t0 = (h0 - a).dot(d) / len2, t1 = (h1 - a).dot(d) / len2;
-    if (t0 > t1) std::swap(t0, t1);
-    if (t1 < -1e-9 || t0 > 1.0 + 1e-9) continue;
-    out.push_back({std::max(0.0, t0), std::min(1.0, t1), g->hinge_angle_rad});
+// The Outward guides' hinges of one piece, placed on the sheet, by their smallest x: an outline
+// segment looks only at those whose x-range can meet its own (a piece with hundreds of tabs and
+// outline edges would otherwise test every pair).
+class PlacedHinges {
+ public:
+  PlacedHinges(const std::vector<const Guide*>& outward, const Placement& place) {
+    for (const Guide* g : outward) {
+      const Vector2d h0 = place.apply(g->hinge_from), h1 = place.apply(g->hinge_to);
+      hinges_.push_back({h0, h1, g->hinge_angle_rad, std::min(h0.x(), h1.x()), std::max(h0.x(), h1.x())});
+      longest_x_ = std::max(longest_x_, hinges_.back().max_x - hinges_.back().min_x);
+    }
+    std::sort(hinges_.begin(), hinges_.end(), [](const Hinge& x, const Hinge& y) { return x.min_x < y.min_x; });
   }
-  std::sort(out.begin(), out.end(), [](const Interval& x, const Interval& y) { return x.t0 < y.t0; });
-  return out;
-}
+
+  // The hinge intervals along the segment a -> b, as parameters, in order.
+  std::vector<Interval> on(const Vector2d& a, const Vector2d& b) const {
+    std::vector<Interval> out;
+    const Vector2d d = b - a;
+    const double len2 = d.squaredNorm();
+    if (len2 <= 0.0) return out;
+    const double len = std::sqrt(len2);
+    const double tol = 1e-6 * len + 1e-9;
+    // A hinge within tol of the segment's line and overlapping it in parameter has an x-range
+    // meeting the segment's, widened by tol (and the parameter slack).
+    const double slack = tol + 1e-9 * len + 1e-9;
+    const double lo = std::min(a.x(), b.x()) - slack, hi = std::max(a.x(), b.x()) + slack;
+    auto it = std::lower_bound(hinges_.begin(), hinges_.end(), lo - longest_x_,
+                               [](const Hinge& h, double x) { return h.min_x < x; });
+    for (; it != hinges_.end() && it->min_x <= hi; ++it) {
+      if (it->max_x < lo) continue;
+      const Vector2d h0 = it->from, h1 = it->to;
+      if (std::abs(cross(d, h0 - a)) / len > tol || std::abs(cross(d, h1 - a)) / len > tol) continue;
+      double t0 = (h0 - a).dot(d) / len2, t1 = (h1 - a).dot(d) / len2;
+      if (t0 > t1) std::swap(t0, t1);
+      if (t1 < -1e-9 || t0 > 1.0 + 1e-9) continue;
+      out.push_back({std::max(0.0, t0), std::min(1.0, t1), it->angle});
+    }
+    std::sort(out.begin(), out.end(), [](const Interval& x, const Interval& y) { return x.t0 < y.t0; });
+    return out;
+  }
+
+ private:
+  struct Hinge {
+    Vector2d from, to;
+    double angle;
+    double min_x, max_x;
+  };
+  std::vector<Hinge> hinges_;
+  double longest_x_ = 0.0;
+};
 
 SheetLine fold_style(double angle) { return angle > 0.0 ? SheetLine::Valley : SheetLine::Mountain; }
 
@@ -329,6 +361,7 @@ std::vector<SheetDrawing> draw_sheets(const model::Scene& scene, const Unfolding
       }
     }
     // The outline: cut, except where a tab or fold guide is hinged (folded there instead).
+    const PlacedHinges hinges(outward, place);
     for (const std::vector<int>& loop : piece.outline) {
       Polygon run;
       bool broken = false;
@@ -338,7 +371,7 @@ std::vector<SheetDrawing> draw_sheets(const model::Scene& scene, const Unfolding
         const Vector2d b = place.apply(piece.vertices[static_cast<std::size_t>(loop[(k + 1) % n])].position_mm);
         if (run.empty()) run.push_back(a);
         double t = 0.0;
-        for (const Interval& h : hinges_on(a, b, outward, place)) {
+        for (const Interval& h : hinges.on(a, b)) {
           if (h.t0 > t) run.push_back(a + h.t0 * (b - a));
           if (run.size() >= 2) line(run, false, SheetLine::Cut);
           line({a + h.t0 * (b - a), a + h.t1 * (b - a)}, false, fold_style(h.angle));

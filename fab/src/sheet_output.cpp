@@ -4,9 +4,12 @@
 
 #include "papercraft/fab/sheet_output.hpp"
 
+#include <cairo-ft.h>
 #include <cairo-pdf.h>
 #include <cairo-svg.h>
 #include <cairo.h>
+#include <ft2build.h>
+#include FT_FREETYPE_H
 
 #include <OpenImageIO/imageio.h>
 
@@ -29,6 +32,26 @@ constexpr double kPointsPerMm = 72.0 / 25.4;
 constexpr double kMaxSheetMm = 1200.0;         // A0 is 841 x 1189 mm
 constexpr double kOnSheetToleranceMm = 1e-6;
 constexpr const char* kFont = "DejaVu Sans";   // fonts-dejavu-core (scripts/install-deps)
+// Where fonts-dejavu-core puts it (what fontconfig picks for kFont on Debian).
+constexpr const char* kFontFile = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+
+// The labels' font face, made once per process. Read with FreeType straight from the font
+// file, which skips fontconfig's set-up (about 5 ms of every command that writes sheets); the
+// same glyphs as the family name would give. Without the file, the family name through
+// fontconfig. Cairo keeps its own reference; the face lives until the process ends.
+cairo_font_face_t* label_font_face() {
+  static cairo_font_face_t* const face = [] () -> cairo_font_face_t* {
+    FT_Library library = nullptr;
+    FT_Face ft_face = nullptr;
+    if (FT_Init_FreeType(&library) == 0 && FT_New_Face(library, kFontFile, 0, &ft_face) == 0) {
+      cairo_font_face_t* f = cairo_ft_font_face_create_for_ft_face(ft_face, 0);
+      if (cairo_font_face_status(f) == CAIRO_STATUS_SUCCESS) return f;
+      cairo_font_face_destroy(f);
+    }
+    return cairo_toy_font_face_create(kFont, CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  }();
+  return face;
+}
 
 std::string side_name(SheetSide side) { return side == SheetSide::Front ? "front" : "back"; }
 
@@ -305,7 +328,7 @@ void draw_text(cairo_t* cr, const SheetText& text, const SheetDrawing& sheet, Sh
   cairo_scale(cr, device_per_mm, device_per_mm);
   cairo_translate(cr, page_x, page_y);
   cairo_rotate(cr, -angle);  // counter-clockwise in the y-up sheet is clockwise in the y-down page
-  cairo_select_font_face(cr, kFont, CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_face(cr, label_font_face());
   cairo_set_font_size(cr, text.height_mm);
   cairo_text_extents_t ext;
   cairo_text_extents(cr, text.text.c_str(), &ext);
