@@ -75,6 +75,9 @@ struct PackedPieces {
 /// sides - smaller pieces nest better - for as long as that saves a sheet, and keeps the fewest
 /// sheets (ties: the larger pieces). A limit at which a face no longer fits ends the search. Runs
 /// check_unfolding, check_guides and check_layout on the result (InvariantError if one fails).
+/// With two cores or more the 70 % trial is unfolded on a second thread while the full-size one
+/// runs, so `unfold` is called from two threads at once and must only read what it shares; the
+/// result is the same as one trial after the other.
 PackedPieces unfold_and_pack(const std::function<Unfolding(const PrintableArea&)>& unfold, const model::Scene& scene,
                              const FabricationSettings& settings, bool with_guides = true);
 
