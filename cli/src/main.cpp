@@ -232,6 +232,10 @@ int main(int argc, char** argv) {
   unfold_cmd->add_option("--spacing-mm", unfold.spacing_mm, "Gap between pieces, mm (default 2)");
   unfold_cmd->add_option("--tab-mm", unfold.tab_mm, "Glue tabs at most this wide, mm (default 6; narrowed where they would overlap)");
   unfold_cmd->add_flag("--no-tabs", unfold.no_tabs, "Pieces only: no tabs or guides");
+  unfold_cmd->add_option("--flat-weight", unfold.flat_weight,
+                         "Meshes: how much more a flat edge costs to cut than a sharp one (default 2; docs/unfolding.md)");
+  unfold_cmd->add_option("--concave-weight", unfold.concave_weight,
+                         "Meshes: how much more a concave edge costs to cut than a convex one (default 1)");
   unfold_cmd->add_option("--format", unfold.formats, "Sheet files: comma-separated pdf, svg, png (default pdf,svg), or none");
   unfold_cmd->add_option("--component", unfold.components, "Scenes: unfold only this component (repeatable)");
   unfold_cmd->add_flag("-q,--quiet", unfold.quiet, "Print nothing on success");

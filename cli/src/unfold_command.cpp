@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <future>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <sstream>
 
@@ -79,6 +80,15 @@ int run_unfold(const UnfoldCommandOptions& o) {
   // The printable area pieces are unfolded for (less the tabs' room on every side with tabs, so
   // each still fits with its tabs) is unfold_and_pack's.
   fab::UnfoldOptions uo;
+  for (const auto& [flag, given, weight] :
+       {std::tuple{"--flat-weight", o.flat_weight, &uo.flat_weight},
+        std::tuple{"--concave-weight", o.concave_weight, &uo.concave_weight}}) {
+    if (!given) continue;
+    if (!(*given >= 0.0) || !std::isfinite(*given)) {
+      throw InputError(std::string(flag) + " " + format_double(*given), "must be finite and not negative");
+    }
+    *weight = *given;
+  }
   model::Scene scene;
   std::vector<std::string> only = o.components;
   if (ext == ".json") {

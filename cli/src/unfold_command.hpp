@@ -4,6 +4,7 @@
 // job of Pepakura and Blender's paper-model add-on. Plain options (CLI11 stays in main.cpp).
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,8 @@ struct UnfoldCommandOptions {
   double margin_mm = 10.0;
   double spacing_mm = 2.0;
   double tab_mm = 6.0;           // glue tabs (tape guides) at most this wide
+  /// Edge weights of meshes without a sheet (docs/unfolding.md); unset: fab::UnfoldOptions's.
+  std::optional<double> flat_weight, concave_weight;
   bool no_tabs = false;          // pieces only: no guides, no tabs
   std::string formats = "pdf,svg";  // sheet files: any of pdf, svg, png (300 dpi), or "none"
   std::vector<std::string> components;  // scenes: only these (default all)

@@ -951,6 +951,11 @@ std::string layout_to_json(const Unfolding& u, const SheetLayout& layout,
   j.field("version", "1");
   j.field("source", J::string(source));
   j.field("scale", J::number(u.scale));
+  j.key("edge_weights");
+  j.open('{');
+  j.field("flat", J::number(u.flat_weight));
+  j.field("concave", J::number(u.concave_weight));
+  j.close('}');
   j.key("paper");
   j.open('{');
   j.field("name", J::string(layout.spec.paper.name));

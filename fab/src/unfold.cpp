@@ -14,6 +14,7 @@
 
 #include "flat_geometry.hpp"
 #include "papercraft/common/errors.hpp"
+#include "papercraft/common/files.hpp"
 
 namespace papercraft::fab {
 
@@ -223,8 +224,10 @@ void UnfoldOptions::validate() const {
   if (!(printable.width_mm > 0.0) || !(printable.height_mm > 0.0)) {
     throw InputError("printable area", "must be positive (" + printable.description + ")");
   }
-  if (!(flat_weight >= 0.0) || !(concave_weight >= 0.0))
-    throw InputError("edge weights", "must not be negative");
+  if (!(flat_weight >= 0.0) || !std::isfinite(flat_weight))
+    throw InputError("flat_weight " + format_double(flat_weight), "must be finite and not negative");
+  if (!(concave_weight >= 0.0) || !std::isfinite(concave_weight))
+    throw InputError("concave_weight " + format_double(concave_weight), "must be finite and not negative");
   if (!(snap_relative >= 0.0 && snap_relative < 1e-6))
     throw InputError("snap_relative", "must lie in [0, 1e-6)");
 }
@@ -787,6 +790,8 @@ Unfolding unfold_component(const model::Component& component, const std::string&
   Unfolding out;
   out.scale = options.scale;
   out.printable = options.printable;
+  out.flat_weight = options.flat_weight;
+  out.concave_weight = options.concave_weight;
   const Surface s = build_surface(component, name, options);
   check_faces_fit(s, name, options);
   out.stats.faces = s.face_ids.size();
@@ -927,6 +932,8 @@ Unfolding unfold_scene(const model::Scene& scene, const UnfoldOptions& options,
   Unfolding out;
   out.scale = options.scale;
   out.printable = options.printable;
+  out.flat_weight = options.flat_weight;
+  out.concave_weight = options.concave_weight;
   const auto& comps = scene.components();
   for (std::size_t i = 0; i < comps.size(); ++i) {
     if (!only.empty() && std::find(only.begin(), only.end(), comps[i].name) == only.end()) continue;

@@ -332,6 +332,8 @@ TEST(UnfoldCli, MeshesAndScenesToLayoutJsonAndSvgSheets) {
   const std::string first = slurp(dir / "out" / "layout.json");
   const json j = json::parse(first);
   EXPECT_EQ(j["summary"]["pieces"], 1);
+  EXPECT_EQ(j["edge_weights"]["flat"], 2.0);  // UnfoldOptions' defaults, recorded
+  EXPECT_EQ(j["edge_weights"]["concave"], 1.0);
   EXPECT_EQ(j["pieces"][0]["cut_edges"].size(), 14u);
   EXPECT_EQ(j["pieces"][0]["attachments_mm"].size(), 7u);
   const json g = json::parse(slurp(dir / "out" / "guides.json"));
@@ -359,10 +361,14 @@ TEST(UnfoldCli, MeshesAndScenesToLayoutJsonAndSvgSheets) {
   EXPECT_NEAR(lay.paper_use(u), (6 * 3600.0 + lay.attachment_area_mm2()) / (195.9 * 259.4), 1e-9);
   EXPECT_GT(lay.attachment_area_mm2(), 7 * 60.0 * 3.0);  // each tab about 60 mm x up to 6 mm
   // Without tabs: the pieces only, no guides file.
+  // (and with the edge weights given: they reach the unfolding, which records them).
   r = run("unfold " + (dir / "cube.off").string() + " -o " + (dir / "bare").string() +
-          " --scale 0.06 --no-tabs --format none -q");
+          " --scale 0.06 --no-tabs --format none -q --flat-weight 0.5 --concave-weight 3");
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_EQ(json::parse(slurp(dir / "bare" / "layout.json"))["pieces"][0]["attachments_mm"].size(), 0u);
+  const json bare = json::parse(slurp(dir / "bare" / "layout.json"));
+  EXPECT_EQ(bare["pieces"][0]["attachments_mm"].size(), 0u);
+  EXPECT_EQ(bare["edge_weights"]["flat"], 0.5);
+  EXPECT_EQ(bare["edge_weights"]["concave"], 3.0);
   EXPECT_FALSE(fs::exists(dir / "bare" / "guides.json"));
   EXPECT_FALSE(fs::exists(dir / "bare" / "sheets.pdf"));
   // Two components of a scene, on A4 with 5 mm margins.
@@ -408,6 +414,8 @@ TEST(UnfoldCli, BadInputExitsTwoNamingTheProblemAndWritesNothing) {
        "scale at which it fits is 0.2683"},
       {"unfold " + cube + " -o OUT --scale 0.06 --format pdf,jpg", "--format 'pdf,jpg': 'jpg' is not one of pdf, svg, png"},
       {"unfold " + cube + " -o OUT --scale 0.06 --tab-mm 0.5", "--tab-mm 0.5"},
+      {"unfold " + cube + " -o OUT --scale 0.06 --flat-weight -1", "--flat-weight -1: must be finite and not negative"},
+      {"unfold " + cube + " -o OUT --scale 0.06 --concave-weight inf", "--concave-weight inf: must be finite and not negative"},
       {"unfold " + (dir / "fin.off").string() + " -o OUT",
        "fin.off: the edge between vertices 0 and 1"},
       {"unfold /usr/share/assimp/models/invalid/malformed.obj -o OUT",

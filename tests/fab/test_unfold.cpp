@@ -487,6 +487,34 @@ FabricationSettings settings_with_tabs_mm(double width_mm) {
   return settings;
 }
 
+// The edge weights order the joins: the dearer a concave edge is to cut, the fewer concave edges
+// the unfolding cuts (CGAL's pig at 150 mm, 1,782 triangles); the unfolding records its weights.
+TEST(DebianMeshes, AHigherConcaveWeightCutsFewerConcaveEdges) {
+  if (!fs::exists(kCgalData)) GTEST_SKIP() << "needs the Debian package libcgal-demo (" << kCgalData << ")";
+  const model::Scene scene = mesh_scene("pig.off", "pig");
+  std::vector<std::size_t> concave_cuts;
+  for (const double weight : {0.0, 1.0, 5.0}) {
+    UnfoldOptions o = options(0.15);
+    o.concave_weight = weight;
+    const Unfolding u = unfold_component(scene.components().front().component, "pig", 0, o);
+    EXPECT_EQ(u.concave_weight, weight);
+    EXPECT_EQ(u.flat_weight, UnfoldOptions{}.flat_weight);
+    EXPECT_EQ(check_unfolding(u), "");
+    std::size_t concave = 0;
+    for (const Piece& p : u.pieces) {
+      for (const CutEdge& c : p.cut_edges) concave += c.angle_rad > 0.0;  // valley: concave
+    }
+    concave_cuts.push_back(concave);
+  }
+  std::printf("  concave cut sides at concave weight 0, 1, 5: %zu, %zu, %zu\n", concave_cuts[0], concave_cuts[1],
+              concave_cuts[2]);
+  EXPECT_GT(concave_cuts[0], concave_cuts[1]);
+  EXPECT_GT(concave_cuts[1], concave_cuts[2]);
+  UnfoldOptions bad = options(0.15);
+  bad.concave_weight = -1.0;
+  EXPECT_THROW(unfold_component(scene.components().front().component, "pig", 0, bad), InputError);
+}
+
 // `papercraft unfold`'s tabs on real meshes: a tape-guide pair (strip + glue tab) on every cut edge,
 // the tabs packed with their pieces and kept clear of every other piece, no tab over a face of its
 // own piece (tried on both sides, shortened, narrowed to 1.5 mm; where none fits, the edge is

@@ -140,6 +140,9 @@ struct UnfoldStats {
 struct Unfolding {
   double scale = 1.0;
   PrintableArea printable;
+  /// The edge weights it was made with (UnfoldOptions; they order the joins of meshes without a
+  /// sheet), kept so the output says how it was made.
+  double flat_weight = 2.0, concave_weight = 1.0;
   std::vector<Piece> pieces;
   UnfoldStats stats;
   double total_area_mm2() const;
