@@ -4,6 +4,8 @@
 
 #include "papercraft/fab/sheet_output.hpp"
 
+#include "flat_geometry.hpp"
+
 #include <cairo-ft.h>
 #include <cairo-pdf.h>
 #include <cairo-svg.h>
@@ -254,16 +256,6 @@ void fill_with_affine_texture(cairo_t* cr, cairo_surface_t* image, const Affine&
   cairo_pattern_destroy(pattern);
 }
 
-double ring_area(const std::vector<Eigen::Vector2d>& ring) {
-  double twice = 0.0;
-  for (std::size_t k = 0; k < ring.size(); ++k) {
-    const Eigen::Vector2d& a = ring[k];
-    const Eigen::Vector2d& b = ring[(k + 1) % ring.size()];
-    twice += a.x() * b.y() - a.y() * b.x();
-  }
-  return 0.5 * twice;
-}
-
 // One closed sub-path of the current path, optionally walked backwards.
 void ring_path(cairo_t* cr, const std::vector<Eigen::Vector2d>& ring, bool reversed) {
   const std::size_t n = ring.size();
@@ -379,8 +371,8 @@ void draw_side(cairo_t* cr, const SheetDrawing& sheet, SheetSide side, double de
       const SheetPolygon& poly = d.polygons[j];
       ring_path(cr, poly.points, false);
       // A hole winds the other way round, so the non-zero fill leaves it out.
-      const bool ccw = ring_area(poly.points) > 0.0;
-      for (const std::vector<Eigen::Vector2d>& hole : poly.holes) ring_path(cr, hole, (ring_area(hole) > 0.0) == ccw);
+      const bool ccw = detail::signed_area(poly.points) > 0.0;
+      for (const std::vector<Eigen::Vector2d>& hole : poly.holes) ring_path(cr, hole, (detail::signed_area(hole) > 0.0) == ccw);
     }
     set_colour(cr, colour_of(first));
     cairo_fill(cr);
