@@ -16,11 +16,15 @@ function(papercraft_add_gtest name)
     if(NOT PAPERCRAFT_XVFB_RUN)
       papercraft_missing("xvfb-run" "xvfb")
     endif()
-    # The emulator wraps both test discovery and every test run.
+    # The emulator wraps both test discovery and every test run (listing the tests draws
+    # nothing). One X test at a time: two `xvfb-run -a` starting together can both pick the first
+    # free display, and the one whose Xvfb then loses runs its test against the other's server
+    # with the wrong cookie ("bad X server connection. DISPLAY=:99", seen in CI on
+    # test_viz.Render.TexturedFrontAndPlainBack). The X tests take about 50 s in all.
     set_target_properties(${name} PROPERTIES CROSSCOMPILING_EMULATOR
       "${PAPERCRAFT_XVFB_RUN};-a;-s;-screen 0 1280x1024x24")
     gtest_discover_tests(${name} TEST_PREFIX "${name}." PROPERTIES LABELS "${ARG_LABELS}"
-      DISCOVERY_TIMEOUT 60)
+      RESOURCE_LOCK papercraft_xvfb DISCOVERY_TIMEOUT 60)
   else()
     gtest_discover_tests(${name} TEST_PREFIX "${name}." PROPERTIES LABELS "${ARG_LABELS}"
       DISCOVERY_TIMEOUT 60)
