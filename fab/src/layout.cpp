@@ -316,6 +316,15 @@ struct Mask {
   void set(int x, int y) {
     bits[static_cast<std::size_t>(y * words + x / 64)] |= std::uint64_t{1} << (x % 64);
   }
+  // Cells lo..hi (inclusive) of row y, a word at a time.
+  void set_run(int lo, int hi, int y) {
+    for (int x = lo; x <= hi;) {
+      const int bit = x % 64, n = std::min(64 - bit, hi - x + 1);
+      const std::uint64_t ones = n == 64 ? ~std::uint64_t{0} : ((std::uint64_t{1} << n) - 1) << bit;
+      bits[static_cast<std::size_t>(y * words + x / 64)] |= ones;
+      x += n;
+    }
+  }
 };
 
 struct RasterShape {
@@ -390,7 +399,7 @@ RasterShape raster_shape(const Piece& p, const Polygons& extras, const Candidate
       const int lo = std::max(0, static_cast<int>(std::floor((xa - grow - slack) / cell)) + r.pad);
       const int hi =
           std::min(m.w - 1, static_cast<int>(std::floor((xb + grow + slack) / cell)) + r.pad);
-      for (int x = lo; x <= hi; ++x) m.set(x, y);
+      m.set_run(lo, hi, y);
     }
   }
   // Every cell whose centre lies in the piece is covered by it; a conservative count of those.
