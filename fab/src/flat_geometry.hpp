@@ -25,6 +25,11 @@ bool convex_closed_intersect(const std::vector<Eigen::Vector2d>& a,
 /// Signed area of a polygon (shoelace): positive when counter-clockwise.
 double signed_area(const std::vector<Eigen::Vector2d>& polygon);
 
+/// Sutherland-Hodgman: the part of convex `subject` inside the convex counter-clockwise `clip`
+/// (empty if none; repeated points are kept).
+std::vector<Eigen::Vector2d> clip_convex(std::vector<Eigen::Vector2d> subject,
+                                         const std::vector<Eigen::Vector2d>& clip);
+
 /// Convex hull, counter-clockwise, without collinear points (exact orientation).
 std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> points);
 

@@ -50,23 +50,8 @@ Polygon clean(const Polygon& p) {
   return out;
 }
 
-// Sutherland-Hodgman: convex `subject` clipped by the convex counter-clockwise `clip`.
-Polygon clip_convex(const Polygon& subject, const Polygon& clip) {
-  Polygon out = subject;
-  for (std::size_t i = 0; i < clip.size() && !out.empty(); ++i) {
-    const Vector2d a = clip[i], b = clip[(i + 1) % clip.size()];
-    const Vector2d d = b - a;
-    Polygon in = out;
-    out.clear();
-    for (std::size_t k = 0; k < in.size(); ++k) {
-      const Vector2d p = in[k], q = in[(k + 1) % in.size()];
-      const double sp = cross(d, p - a), sq = cross(d, q - a);
-      if (sp >= 0.0) out.push_back(p);
-      if ((sp >= 0.0) != (sq >= 0.0)) out.push_back(p + (q - p) * (sp / (sp - sq)));
-    }
-  }
-  return clean(out);
-}
+// Convex `subject` clipped by the convex counter-clockwise `clip`, without repeated points.
+Polygon clip_convex(const Polygon& subject, const Polygon& clip) { return clean(detail::clip_convex(subject, clip)); }
 
 // A polygon with its bounding box, for cheap rejection before an exact test.
 struct BoxedPolygon {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "flat_geometry.hpp"
 #include "papercraft/common/errors.hpp"
 
 namespace papercraft::fab {
@@ -105,27 +106,8 @@ struct Landing {
   bool whole = false;
 };
 
-// Sutherland-Hodgman: the part of convex polygon `p` inside convex counter-clockwise `clip`.
-std::vector<Vector2d> clip_convex(std::vector<Vector2d> p, const std::vector<Vector2d>& clip) {
-  for (std::size_t i = 0; i < clip.size() && !p.empty(); ++i) {
-    const Vector2d a = clip[i], e = clip[(i + 1) % clip.size()] - a;
-    std::vector<Vector2d> in;
-    in.swap(p);
-    for (std::size_t k = 0; k < in.size(); ++k) {
-      const Vector2d x = in[k], y = in[(k + 1) % in.size()];
-      const double sx = e.x() * (x - a).y() - e.y() * (x - a).x(), sy = e.x() * (y - a).y() - e.y() * (y - a).x();
-      if (sx >= 0.0) p.push_back(x);
-      if ((sx >= 0.0) != (sy >= 0.0)) p.push_back(x + (y - x) * (sx / (sx - sy)));
-    }
-  }
-  return p;
-}
-
-double signed_area(const std::vector<Vector2d>& p) {
-  double a = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i) a += p[i].x() * p[(i + 1) % p.size()].y() - p[i].y() * p[(i + 1) % p.size()].x();
-  return 0.5 * a;
-}
+using detail::clip_convex;
+using detail::signed_area;
 
 // The face of `onto` a tab (world corners, model units) lies on: of the faces in the plane of
 // `named` (same front, within 1e-9), the one the tab covers most, seen along the plane's normal

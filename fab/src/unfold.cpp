@@ -189,6 +189,21 @@ double signed_area(const std::vector<Eigen::Vector2d>& p) {
   return 0.5 * a;
 }
 
+std::vector<Eigen::Vector2d> clip_convex(std::vector<Eigen::Vector2d> p, const std::vector<Eigen::Vector2d>& clip) {
+  for (std::size_t i = 0; i < clip.size() && !p.empty(); ++i) {
+    const Eigen::Vector2d a = clip[i], e = clip[(i + 1) % clip.size()] - a;
+    std::vector<Eigen::Vector2d> in;
+    in.swap(p);
+    for (std::size_t k = 0; k < in.size(); ++k) {
+      const Eigen::Vector2d x = in[k], y = in[(k + 1) % in.size()];
+      const double sx = e.x() * (x - a).y() - e.y() * (x - a).x(), sy = e.x() * (y - a).y() - e.y() * (y - a).x();
+      if (sx >= 0.0) p.push_back(x);
+      if ((sx >= 0.0) != (sy >= 0.0)) p.push_back(x + (y - x) * (sx / (sx - sy)));
+    }
+  }
+  return p;
+}
+
 }  // namespace detail
 
 // --- public helpers ----------------------------------------------------------------------------
