@@ -132,6 +132,11 @@ int run_unfold(const UnfoldCommandOptions& o) {
 
   auto t = clock_type::now();
   OutputSet out(o.output_dir);
+  // An earlier run's sheets (more of them, or other formats) and, without tabs, its guides would
+  // otherwise sit beside this run's layout.json and disagree with it.
+  out.replaces("", [&](const std::string& file) {
+    return fab::is_sheet_file_name(file, formats) || (o.no_tabs && file == "guides.json");
+  });
   // The two JSON texts are made on a second thread while the sheets are drawn and written here
   // (Cairo's PDF is the longest part); both only read the unfolding, layout and guides.
   std::future<std::pair<std::string, std::string>> json = std::async(std::launch::async, [&] {
@@ -185,6 +190,11 @@ int run_unfold(const UnfoldCommandOptions& o) {
     std::printf("wrote %s: layout.json%s, %zu PNG, %zu SVG%s\n", o.output_dir.string().c_str(),
                 o.no_tabs ? "" : ", guides.json", written.png.size(), written.svg.size(),
                 written.pdf.empty() ? "" : (", " + written.pdf).c_str());
+    if (!out.removed().empty()) {
+      std::string names;
+      for (const std::string& name : out.removed()) names += (names.empty() ? "" : ", ") + name;
+      std::printf("removed %zu files of an earlier run: %s\n", out.removed().size(), names.c_str());
+    }
     // The last figure is the time after reading the input (what the Blender comparison reports).
     std::printf("times: read %.3f s, unfold %.3f s, tabs %.3f s, layout %.3f s, write %.3f s; after reading %.3f s\n",
                 read_seconds, packed.unfold_seconds, packed.guide_seconds, packed.layout_seconds, write_seconds, seconds - read_seconds);

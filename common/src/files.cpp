@@ -2,10 +2,12 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <charconv>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <system_error>
 
@@ -142,6 +144,29 @@ void OutputSet::commit() {
     rename_into_place(staging_ / name, directory_ / name);
   }
   committed_ = true;
+  // Stale files go only after every new one is in place: a failed rename above leaves the
+  // earlier run's files as they were.
+  const std::set<std::string> written(names_.begin(), names_.end());
+  for (const auto& [subfolder, owns] : claims_) {
+    const fs::path folder = subfolder.empty() ? directory_ : directory_ / subfolder;
+    if (!fs::is_directory(folder, ec)) continue;
+    std::vector<std::string> stale;
+    for (const fs::directory_entry& entry : fs::directory_iterator(folder, ec)) {
+      if (!entry.is_regular_file(ec)) continue;
+      const std::string file = entry.path().filename().string();
+      const std::string name = subfolder.empty() ? file : (fs::path(subfolder) / file).generic_string();
+      if (owns(file) && written.count(name) == 0) stale.push_back(name);
+    }
+    for (const std::string& name : stale) {
+      if (fs::remove(directory_ / name, ec)) removed_.push_back(name);
+    }
+  }
+  std::sort(removed_.begin(), removed_.end());
+}
+
+void OutputSet::replaces(std::string subfolder, std::function<bool(const std::string&)> owns) {
+  PAPERCRAFT_ASSERT(!committed_, "replaces() after commit()");
+  claims_.emplace_back(std::move(subfolder), std::move(owns));
 }
 
 std::string format_double(double value) {

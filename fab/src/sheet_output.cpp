@@ -731,6 +731,18 @@ SheetOutputFiles write_sheets(const std::vector<SheetDrawing>& sheets, OutputSet
   return files;
 }
 
+bool is_sheet_file_name(const std::string& file_name, const SheetOutputOptions& options) {
+  if (file_name == options.pdf_name) return true;
+  const std::string prefix = "sheet-";
+  if (file_name.compare(0, prefix.size(), prefix) != 0) return false;
+  std::size_t i = prefix.size();
+  const std::size_t digits = i;
+  while (i < file_name.size() && file_name[i] >= '0' && file_name[i] <= '9') ++i;
+  if (i == digits) return false;
+  const std::string rest = file_name.substr(i);
+  return rest == "-front.png" || rest == "-back.png" || rest == "-front.svg" || rest == "-back.svg";
+}
+
 SheetOutputFiles write_sheets(const std::vector<SheetDrawing>& sheets, const fs::path& directory,
                               const SheetOutputOptions& options) {
   OutputSet out(directory);

@@ -165,13 +165,31 @@ TEST(FabricateFull, AFaceLargerThanTheSheetAtTheScenesScaleNamesTheLargestScale)
   EXPECT_FALSE(fs::exists(dir / "out"));
 }
 
+// Also: into the directory of an earlier full run, the supports alone replace it, so the
+// earlier run's sheets, order and layout (made for those supports) do not stay beside them.
 TEST(FabricateFull, SupportsOnlyStillStopsAfterTheSupports) {
   const fs::path dir = scratch("fabricate_full_supports_only");
-  const CommandResult r = run("fabricate " + kScenes + "shelf.json --supports-only --no-render --no-times -o " + (dir / "out").string());
+  const fs::path out = dir / "out";
+  CommandResult r = run("fabricate " + kScenes + "shelf.json --no-render --no-times -o " + out.string());
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_TRUE(fs::exists(dir / "out" / "supports.json"));
-  EXPECT_FALSE(fs::exists(dir / "out" / "fabricate.json"));
-  EXPECT_FALSE(fs::exists(dir / "out" / "sheets.pdf"));
+  ASSERT_TRUE(fs::exists(out / "fabricate.json"));
+  ASSERT_TRUE(fs::exists(out / "sheet-01-front.png"));
+  fs::create_directories(out / "visibility");
+  write(out / "visibility" / "model_9_front.png", "a model the scene no longer has");
+  write(out / "shelf_supported_gone.png", "a view the scene no longer has");
+  write(out / "notes.md", "mine");
+  r = run("fabricate " + kScenes + "shelf.json --supports-only --no-render --no-times -o " + out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(fs::exists(out / "supports.json"));
+  for (const char* gone : {"fabricate.json", "sheets.pdf", "sheet-01-front.png", "sheet-01-back.svg", "layout.json",
+                           "guides.json", "assembly.md", "assembly.json", "visibility/model_9_front.png",
+                           "shelf_supported_gone.png"}) {
+    EXPECT_FALSE(fs::exists(out / gone)) << gone;
+    EXPECT_NE(r.output.find(gone), std::string::npos) << gone << " not named in\n" << r.output;
+  }
+  EXPECT_NE(r.output.find("files of an earlier run: assembly.json, assembly.md, fabricate.json, guides.json"), std::string::npos)
+      << r.output;
+  EXPECT_TRUE(fs::exists(out / "notes.md"));
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "papercraft/common/errors.hpp"
 #include "papercraft/common/files.hpp"
@@ -73,6 +75,47 @@ TEST(Files, OutputSetCommitsAllOrNothing) {
   EXPECT_EQ(read_text_file(dir / "result" / "two.txt"), "2");
   EXPECT_EQ(entries(dir), 1u);
   EXPECT_THROW(OutputSet(dir / "missing_parent" / "x"), InputError);
+}
+
+TEST(Files, OutputSetRemovesOnlyTheClaimedFilesAnEarlierRunLeft) {
+  const fs::path dir = scratch("replaces");
+  // An earlier run: four sheets and a render in a subfolder; the user's notes beside them.
+  {
+    OutputSet out(dir);
+    for (const char* name : {"sheet-1.txt", "sheet-2.txt", "sheet-3.txt", "sheet-4.txt", "views/a.txt", "views/b.txt"})
+      out.add_text(name, "old");
+    out.commit();
+    EXPECT_TRUE(out.removed().empty());
+  }
+  write_file_atomically(dir / "notes.md", "mine");
+  write_file_atomically(dir / "views" / "mine.txt", "mine");
+  const auto sheet = [](const std::string& f) { return f.compare(0, 6, "sheet-") == 0; };
+  const auto view = [](const std::string& f) { return f == "a.txt" || f == "b.txt"; };
+  // A failed run (no commit) removes nothing.
+  {
+    OutputSet out(dir);
+    out.replaces("", sheet);
+    out.add_text("sheet-1.txt", "new");
+  }
+  EXPECT_TRUE(fs::exists(dir / "sheet-4.txt"));
+  EXPECT_EQ(read_text_file(dir / "sheet-1.txt"), "old");
+  // A run with two sheets and one view.
+  OutputSet out(dir);
+  out.replaces("", sheet);
+  out.replaces("views", view);
+  out.replaces("absent", view);  // a claimed folder that does not exist is no error
+  out.add_text("sheet-1.txt", "new");
+  out.add_text("sheet-2.txt", "new");
+  out.add_text("views/b.txt", "new");
+  out.commit();
+  EXPECT_EQ(out.removed(), (std::vector<std::string>{"sheet-3.txt", "sheet-4.txt", "views/a.txt"}));
+  EXPECT_EQ(read_text_file(dir / "sheet-2.txt"), "new");
+  EXPECT_EQ(read_text_file(dir / "views" / "b.txt"), "new");
+  EXPECT_FALSE(fs::exists(dir / "sheet-3.txt"));
+  EXPECT_FALSE(fs::exists(dir / "views" / "a.txt"));
+  EXPECT_EQ(read_text_file(dir / "notes.md"), "mine");
+  EXPECT_EQ(read_text_file(dir / "views" / "mine.txt"), "mine");
+  EXPECT_EQ(entries(dir), 4u);  // sheet-1, sheet-2, notes.md, views
 }
 
 TEST(Files, FormatDoubleIsShortestAndLossless) {

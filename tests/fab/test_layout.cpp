@@ -386,6 +386,33 @@ TEST(UnfoldCli, MeshesAndScenesToLayoutJsonAndSvgSheets) {
   EXPECT_EQ(sources, (std::set<std::string>{"tiger_head", "tiger_tail"}));
 }
 
+// A second run into the same directory leaves one run's files: the sheets and guides the first
+// wrote and the second does not are removed (and named), other files are not touched.
+TEST(UnfoldCli, ARunRemovesTheSheetsAndGuidesAnEarlierRunLeftInItsDirectory) {
+  const fs::path dir = scratch("unfold_again");
+  write(dir / "cube.off", kCubeOff);
+  const fs::path out = dir / "out";
+  cli::testing::CommandResult r =
+      run("unfold " + (dir / "cube.off").string() + " -o " + out.string() + " --scale 0.06 --format pdf,svg");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(r.output.find("removed"), std::string::npos) << r.output;
+  // As if an earlier run had needed three sheets; and the user's own files.
+  write(out / "sheet-03-front.png", "an earlier run's third sheet");
+  write(out / "notes.md", "mine");
+  write(out / "sheet-01-front.svg.bak", "mine");
+  r = run("unfold " + (dir / "cube.off").string() + " -o " + out.string() + " --scale 0.06 --no-tabs --format png");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("removed 5 files of an earlier run: guides.json, sheet-01-back.svg, sheet-01-front.svg, "
+                          "sheet-03-front.png, sheets.pdf\n"),
+            std::string::npos)
+      << r.output;
+  std::set<std::string> left;
+  for (const auto& e : fs::directory_iterator(out)) left.insert(e.path().filename().string());
+  EXPECT_EQ(left, (std::set<std::string>{"layout.json", "notes.md", "sheet-01-back.png", "sheet-01-front.png",
+                                         "sheet-01-front.svg.bak"}));
+  EXPECT_EQ(json::parse(slurp(out / "layout.json"))["pieces"][0]["attachments_mm"].size(), 0u);
+}
+
 TEST(UnfoldCli, BadInputExitsTwoNamingTheProblemAndWritesNothing) {
   const fs::path dir = scratch("unfold_bad");
   write(dir / "cube.off", kCubeOff);

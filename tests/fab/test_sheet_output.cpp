@@ -761,6 +761,17 @@ TEST(SheetOutput, UnnamedSheetsAreNumberedAndNoTemporariesAreLeft) {
     const std::string n = e.path().filename().string();
     EXPECT_EQ(n.find(dir.filename().string() + ".staging"), std::string::npos) << n;
   }
+  // Every name written is one the sheet files' claim (OutputSet::replaces) accepts; others not.
+  for (const std::string& name : files.png) EXPECT_TRUE(is_sheet_file_name(name)) << name;
+  EXPECT_TRUE(is_sheet_file_name("sheet-123-back.svg"));
+  EXPECT_TRUE(is_sheet_file_name("sheets.pdf"));
+  o.pdf_name = "net.pdf";
+  EXPECT_TRUE(is_sheet_file_name("net.pdf", o));
+  EXPECT_FALSE(is_sheet_file_name("sheets.pdf", o));
+  for (const char* other : {"sheet--front.png", "sheet-01-front.png.bak", "sheet-01-side.png", "sheet-0a-back.svg",
+                            "my-sheet-01-front.png", "sheet-01-front.pdf", "layout.json"}) {
+    EXPECT_FALSE(is_sheet_file_name(other)) << other;
+  }
   fs::remove_all(dir);
 }
 

@@ -6,6 +6,7 @@
 #include <functional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace papercraft {
@@ -38,8 +39,17 @@ class OutputSet {
   /// Stages a file produced by `writer(temporary_path)`.
   void add_file(const std::string& name,
                 const std::function<void(const std::filesystem::path&)>& writer);
-  /// Renames every staged file into place. The directory is created if needed.
+  /// Claims the files of an earlier run: at commit(), files directly inside `subfolder` of the
+  /// directory ("" for the directory itself) whose names `owns` accepts and that this set did
+  /// not write are removed, so that the directory holds one run's outputs, not a mix (e.g. a
+  /// fourth sheet's PNG left from a run that needed four sheets). Only names claimed here are
+  /// touched; other files (a user's notes) are left alone.
+  void replaces(std::string subfolder, std::function<bool(const std::string& file_name)> owns);
+  /// Renames every staged file into place, then removes the claimed files of an earlier run
+  /// (replaces()). The directory is created if needed.
   void commit();
+  /// Names (relative to the directory) that commit() removed as left from an earlier run, sorted.
+  const std::vector<std::string>& removed() const { return removed_; }
 
   const std::filesystem::path& directory() const { return directory_; }
 
@@ -47,6 +57,8 @@ class OutputSet {
   std::filesystem::path directory_;
   std::filesystem::path staging_;
   std::vector<std::string> names_;
+  std::vector<std::pair<std::string, std::function<bool(const std::string&)>>> claims_;
+  std::vector<std::string> removed_;
   bool committed_ = false;
 };
 

@@ -43,6 +43,12 @@ void validate_sheet(const SheetDrawing& sheet);
 SheetOutputFiles write_sheets(const std::vector<SheetDrawing>& sheets, OutputSet& out,
                               const SheetOutputOptions& options = {});
 
+/// Whether `file_name` is one write_sheets() gives a sheet without a name of its own
+/// (sheet-NN-front.png, sheet-NN-back.svg, ...) or the PDF (`options.pdf_name`): what a command
+/// writing sheets claims in its output directory (OutputSet::replaces), so that a run with fewer
+/// sheets or other formats does not leave an earlier run's sheets beside its own.
+bool is_sheet_file_name(const std::string& file_name, const SheetOutputOptions& options = {});
+
 /// The same into `directory` (created if needed), committed together: on error nothing is left.
 SheetOutputFiles write_sheets(const std::vector<SheetDrawing>& sheets,
                               const std::filesystem::path& directory,
