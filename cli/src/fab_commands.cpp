@@ -421,18 +421,12 @@ int run_fabricate(const FabricateOptions& options) {
   // renders of views or models the scene no longer has, sheets beyond this run's, and, for
   // supports alone, the fabrication files of an earlier full run (made for other supports).
   // They are removed at commit.
-  out.replaces("", [&](const std::string& file) {
-    const std::string render_prefix = stem + "_supported_";
-    if (file.size() > render_prefix.size() + 4 && file.compare(0, render_prefix.size(), render_prefix) == 0 &&
-        file.compare(file.size() - 4, 4, ".png") == 0) {
-      return true;
-    }
-    // A full run writes these again (more or fewer sheets, though); with supports alone they go.
+  out.replaces("", stem + "_supported_", ".png");
+  out.replaces("visibility", "model_", ".png");
+  // A full run writes these again (more or fewer sheets, though); with supports alone they go.
+  out.replaces("", [](const std::string& file) {
     return fab::is_sheet_file_name(file) || file == "layout.json" || file == "guides.json" || file == "assembly.md" ||
            file == "assembly.json" || file == "fabricate.json";
-  });
-  out.replaces("visibility", [](const std::string& file) {
-    return file.compare(0, 6, "model_") == 0 && file.size() > 10 && file.compare(file.size() - 4, 4, ".png") == 0;
   });
   json summary = result_json(result, loaded->fab, added, support_options, loaded->paper);
   if (options.times) summary["seconds"] = {{"setup", result.seconds_setup}, {"total", result.seconds_total}};
@@ -494,11 +488,7 @@ int run_fabricate(const FabricateOptions& options) {
   std::printf("placed %zu supports on %zu models of '%s' (%zu candidates, %.2f s) -> %s\n", total,
               result.models.size(), loaded->scene.name.c_str(), result.candidates.size(), result.seconds_total,
               options.output_dir.string().c_str());
-  if (!out.removed().empty()) {
-    std::string names;
-    for (const std::string& name : out.removed()) names += (names.empty() ? "" : ", ") + name;
-    std::printf("removed %zu files of an earlier run: %s\n", out.removed().size(), names.c_str());
-  }
+  std::fputs(out.removed_message().c_str(), stdout);
   print_result(result, loaded->fab);
   return result.all_stable() ? 0 : 3;
 }

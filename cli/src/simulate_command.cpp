@@ -199,6 +199,9 @@ int run_simulate(const SimulateCommandOptions& options) {
 
   const std::string stem = stem_of(options.scene);
   OutputSet out(options.output_dir);
+  // Displacement renders of views an earlier run drew and this one does not (--view, --no-render)
+  // would disagree with this run's simulate.json: removed at commit.
+  out.replaces("", stem + "_displacement_", ".png");
   json files = json::array({"simulate.json", stem + "_fields.vtu", stem + "_deformation.csv"});
   const viz::FieldMesh mesh = field_mesh(sim);
   out.add_file(stem + "_fields.vtu", [&](const std::filesystem::path& p) { viz::write_field_vtu(mesh, p); });
@@ -343,6 +346,7 @@ int run_simulate(const SimulateCommandOptions& options) {
   summary["files"] = files;
   out.add_text("simulate.json", summary.dump(2) + "\n");
   out.commit();
+  std::fputs(out.removed_message().c_str(), stdout);
 
   std::printf("simulated '%s': %zu parts, %d nodes, %d triangles, %d DOFs, %zu supports -> %s\n", scene.name.c_str(),
               sim.parts.size(), sim.model.node_count(), triangles, sim.statics.stats.dofs, sim.supports.size(),

@@ -190,11 +190,7 @@ int run_unfold(const UnfoldCommandOptions& o) {
     std::printf("wrote %s: layout.json%s, %zu PNG, %zu SVG%s\n", o.output_dir.string().c_str(),
                 o.no_tabs ? "" : ", guides.json", written.png.size(), written.svg.size(),
                 written.pdf.empty() ? "" : (", " + written.pdf).c_str());
-    if (!out.removed().empty()) {
-      std::string names;
-      for (const std::string& name : out.removed()) names += (names.empty() ? "" : ", ") + name;
-      std::printf("removed %zu files of an earlier run: %s\n", out.removed().size(), names.c_str());
-    }
+    std::fputs(out.removed_message().c_str(), stdout);
     // The last figure is the time after reading the input (what the Blender comparison reports).
     std::printf("times: read %.3f s, unfold %.3f s, tabs %.3f s, layout %.3f s, write %.3f s; after reading %.3f s\n",
                 read_seconds, packed.unfold_seconds, packed.guide_seconds, packed.layout_seconds, write_seconds, seconds - read_seconds);

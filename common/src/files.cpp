@@ -169,6 +169,20 @@ void OutputSet::replaces(std::string subfolder, std::function<bool(const std::st
   claims_.emplace_back(std::move(subfolder), std::move(owns));
 }
 
+void OutputSet::replaces(std::string subfolder, const std::string& prefix, const std::string& suffix) {
+  replaces(std::move(subfolder), [prefix, suffix](const std::string& file) {
+    return file.size() > prefix.size() + suffix.size() && file.compare(0, prefix.size(), prefix) == 0 &&
+           file.compare(file.size() - suffix.size(), suffix.size(), suffix) == 0;
+  });
+}
+
+std::string OutputSet::removed_message() const {
+  if (removed_.empty()) return {};
+  std::string text = "removed " + std::to_string(removed_.size()) + " files of an earlier run: ";
+  for (std::size_t i = 0; i < removed_.size(); ++i) text += (i == 0 ? "" : ", ") + removed_[i];
+  return text + "\n";
+}
+
 std::string format_double(double value) {
   std::array<char, 32> buffer{};
   auto [end, ec] = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);

@@ -97,6 +97,7 @@ TEST(Files, OutputSetRemovesOnlyTheClaimedFilesAnEarlierRunLeft) {
     out.replaces("", sheet);
     out.add_text("sheet-1.txt", "new");
   }
+  EXPECT_EQ(OutputSet(dir).removed_message(), "");
   EXPECT_TRUE(fs::exists(dir / "sheet-4.txt"));
   EXPECT_EQ(read_text_file(dir / "sheet-1.txt"), "old");
   // A run with two sheets and one view.
@@ -104,18 +105,26 @@ TEST(Files, OutputSetRemovesOnlyTheClaimedFilesAnEarlierRunLeft) {
   out.replaces("", sheet);
   out.replaces("views", view);
   out.replaces("absent", view);  // a claimed folder that does not exist is no error
+  out.replaces("", "render_", ".png");
+  write_file_atomically(dir / "render_top.png", "old");
+  write_file_atomically(dir / "render_.png", "mine");  // nothing between prefix and suffix: not claimed
+  write_file_atomically(dir / "render_top.png.txt", "mine");
   out.add_text("sheet-1.txt", "new");
   out.add_text("sheet-2.txt", "new");
   out.add_text("views/b.txt", "new");
   out.commit();
-  EXPECT_EQ(out.removed(), (std::vector<std::string>{"sheet-3.txt", "sheet-4.txt", "views/a.txt"}));
+  EXPECT_EQ(out.removed(), (std::vector<std::string>{"render_top.png", "sheet-3.txt", "sheet-4.txt", "views/a.txt"}));
+  EXPECT_EQ(out.removed_message(),
+            "removed 4 files of an earlier run: render_top.png, sheet-3.txt, sheet-4.txt, views/a.txt\n");
   EXPECT_EQ(read_text_file(dir / "sheet-2.txt"), "new");
   EXPECT_EQ(read_text_file(dir / "views" / "b.txt"), "new");
   EXPECT_FALSE(fs::exists(dir / "sheet-3.txt"));
   EXPECT_FALSE(fs::exists(dir / "views" / "a.txt"));
   EXPECT_EQ(read_text_file(dir / "notes.md"), "mine");
   EXPECT_EQ(read_text_file(dir / "views" / "mine.txt"), "mine");
-  EXPECT_EQ(entries(dir), 4u);  // sheet-1, sheet-2, notes.md, views
+  EXPECT_TRUE(fs::exists(dir / "render_.png"));
+  EXPECT_TRUE(fs::exists(dir / "render_top.png.txt"));
+  EXPECT_EQ(entries(dir), 6u);  // sheet-1, sheet-2, notes.md, views, render_.png, render_top.png.txt
 }
 
 TEST(Files, FormatDoubleIsShortestAndLossless) {

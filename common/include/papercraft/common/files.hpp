@@ -45,11 +45,16 @@ class OutputSet {
   /// fourth sheet's PNG left from a run that needed four sheets). Only names claimed here are
   /// touched; other files (a user's notes) are left alone.
   void replaces(std::string subfolder, std::function<bool(const std::string& file_name)> owns);
+  /// The same for the names `prefix` + at least one character + `suffix` ("shelf_supported_",
+  /// ".png": the renders of every view).
+  void replaces(std::string subfolder, const std::string& prefix, const std::string& suffix);
   /// Renames every staged file into place, then removes the claimed files of an earlier run
   /// (replaces()). The directory is created if needed.
   void commit();
   /// Names (relative to the directory) that commit() removed as left from an earlier run, sorted.
   const std::vector<std::string>& removed() const { return removed_; }
+  /// "removed N files of an earlier run: a, b\n" for the terminal, or "" when none was.
+  std::string removed_message() const;
 
   const std::filesystem::path& directory() const { return directory_; }
 
