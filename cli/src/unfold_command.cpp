@@ -139,19 +139,24 @@ int run_unfold(const UnfoldCommandOptions& o) {
   });
   // The two JSON texts are made on a second thread while the sheets are drawn and written here
   // (Cairo's PDF is the longest part); both only read the unfolding, layout and guides.
+  double json_seconds = 0.0;  // the second thread's own time, read after json.get()
   std::future<std::pair<std::string, std::string>> json = std::async(std::launch::async, [&] {
+    const auto json_start = clock_type::now();
     std::pair<std::string, std::string> texts;
     texts.first = fab::layout_to_json(unfolding, layout, o.input.filename().string());
     if (!o.no_tabs) texts.second = fab::guides_to_json(unfolding, guides);
+    json_seconds = since(json_start);
     return texts;
   });
   fab::SheetOutputFiles written;
+  double sheets_seconds = 0.0;
   try {
     if (formats.png || formats.pdf || formats.svg) {
       const std::vector<fab::SheetDrawing> sheets =
           fab::draw_sheets(scene, unfolding, layout, guides, settings.label_height_mm);
       written = fab::write_sheets_in_parallel(sheets, out, formats);
     }
+    sheets_seconds = since(t);
   } catch (...) {
     json.wait();  // the thread reads what this frame owns
     throw;
@@ -192,8 +197,12 @@ int run_unfold(const UnfoldCommandOptions& o) {
                 written.pdf.empty() ? "" : (", " + written.pdf).c_str());
     std::fputs(out.removed_message().c_str(), stdout);
     // The last figure is the time after reading the input (what the Blender comparison reports).
-    std::printf("times: read %.3f s, unfold %.3f s, tabs %.3f s, layout %.3f s, write %.3f s; after reading %.3f s\n",
-                read_seconds, packed.unfold_seconds, packed.guide_seconds, packed.layout_seconds, write_seconds, seconds - read_seconds);
+    // "write" is the wall time of the sheets (drawn and written here) and the JSON texts (made on
+    // the second thread at the same time), then staging and renaming the files.
+    std::printf("times: read %.3f s, unfold %.3f s, tabs %.3f s, layout %.3f s, write %.3f s (sheets %.3f s, JSON %.3f s); "
+                "after reading %.3f s\n",
+                read_seconds, packed.unfold_seconds, packed.guide_seconds, packed.layout_seconds, write_seconds,
+                sheets_seconds, json_seconds, seconds - read_seconds);
   }
   return 0;
 }
