@@ -158,7 +158,11 @@ void OutputSet::commit() {
       if (owns(file) && written.count(name) == 0) stale.push_back(name);
     }
     for (const std::string& name : stale) {
-      if (fs::remove(directory_ / name, ec)) removed_.push_back(name);
+      if (fs::remove(directory_ / name, ec)) {
+        removed_.push_back(name);
+      } else if (ec) {
+        kept_.push_back(name + " (" + ec.message() + ")");
+      }
     }
   }
   std::sort(removed_.begin(), removed_.end());
@@ -177,10 +181,16 @@ void OutputSet::replaces(std::string subfolder, const std::string& prefix, const
 }
 
 std::string OutputSet::removed_message() const {
-  if (removed_.empty()) return {};
-  std::string text = "removed " + std::to_string(removed_.size()) + " files of an earlier run: ";
-  for (std::size_t i = 0; i < removed_.size(); ++i) text += (i == 0 ? "" : ", ") + removed_[i];
-  return text + "\n";
+  std::string text;
+  const auto list = [&text](const char* what, const std::vector<std::string>& names) {
+    if (names.empty()) return;
+    text += what + std::to_string(names.size()) + " files of an earlier run: ";
+    for (std::size_t i = 0; i < names.size(); ++i) text += (i == 0 ? "" : ", ") + names[i];
+    text += "\n";
+  };
+  list("removed ", removed_);
+  list("could not remove ", kept_);
+  return text;
 }
 
 std::string format_double(double value) {

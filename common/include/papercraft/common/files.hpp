@@ -53,7 +53,8 @@ class OutputSet {
   void commit();
   /// Names (relative to the directory) that commit() removed as left from an earlier run, sorted.
   const std::vector<std::string>& removed() const { return removed_; }
-  /// "removed N files of an earlier run: a, b\n" for the terminal, or "" when none was.
+  /// "removed N files of an earlier run: a, b\n" for the terminal (and a line naming those that
+  /// could not be removed, with the reason), or "" when there were none.
   std::string removed_message() const;
 
   const std::filesystem::path& directory() const { return directory_; }
@@ -64,6 +65,7 @@ class OutputSet {
   std::vector<std::string> names_;
   std::vector<std::pair<std::string, std::function<bool(const std::string&)>>> claims_;
   std::vector<std::string> removed_;
+  std::vector<std::string> kept_;  // claimed and stale, but the removal failed: "name (reason)"
   bool committed_ = false;
 };
 
