@@ -1018,11 +1018,7 @@ MeshImport import_mesh_file(const std::filesystem::path& path, const MeshImportO
   return prepare_mesh_import(read_mesh_file(path), format, options, path.string());
 }
 
-std::string MeshImportReport::to_text() const {
-  std::string s;
-  s += "read " + source + ": " + std::to_string(file_polygons) + " polygons, " + std::to_string(file_vertices) + " vertices";
-  if (merged_vertices) s += " (" + std::to_string(merged_vertices) + " identical ones welded)";
-  s += "\n";
+std::string MeshImportReport::repairs_text() const {
   std::string repairs;
   auto add = [&](std::size_t n, const std::string& what) {
     if (n) repairs += (repairs.empty() ? "" : ", ") + std::to_string(n) + " " + what;
@@ -1032,6 +1028,15 @@ std::string MeshImportReport::to_text() const {
   add(flipped_faces, "faces flipped to orient the surface");
   add(split_vertices, "non-manifold vertices split");
   add(split_polygons, "non-planar or non-convex polygons divided");
+  return repairs;
+}
+
+std::string MeshImportReport::to_text() const {
+  std::string s;
+  s += "read " + source + ": " + std::to_string(file_polygons) + " polygons, " + std::to_string(file_vertices) + " vertices";
+  if (merged_vertices) s += " (" + std::to_string(merged_vertices) + " identical ones welded)";
+  s += "\n";
+  const std::string repairs = repairs_text();
   if (!repairs.empty()) s += "repairs: " + repairs + "\n";
   s += "surface: " + std::to_string(faces) + " faces, " + std::to_string(vertices) + " vertices; " +
        std::to_string(pieces) + (pieces == 1 ? " piece" : " pieces") + " (" + std::to_string(closed_pieces) +

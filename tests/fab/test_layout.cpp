@@ -413,6 +413,25 @@ TEST(UnfoldCli, ARunRemovesTheSheetsAndGuidesAnEarlierRunLeftInItsDirectory) {
   EXPECT_EQ(json::parse(slurp(out / "layout.json"))["pieces"][0]["attachments_mm"].size(), 0u);
 }
 
+// What the mesh import repaired is said before the unfolding it changed (a vertex shared by two
+// fans of faces is split, so the two triangles become two pieces with nothing between them).
+TEST(UnfoldCli, TheImportsRepairsAreNamed) {
+  const fs::path dir = scratch("unfold_repairs");
+  write(dir / "bowtie.off", "OFF\n5 2 0\n0 0 0\n1 0 0\n0 1 0\n-1 0 0\n0 -1 0\n3 0 1 2\n3 0 3 4\n");
+  cli::testing::CommandResult r =
+      run("unfold " + (dir / "bowtie.off").string() + " -o " + (dir / "out").string() + " --scale 0.1 --format none");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("repaired " + (dir / "bowtie.off").string() + ": 1 non-manifold vertices split\n"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("2 faces -> 2 pieces"), std::string::npos) << r.output;
+  // A clean mesh: no such line.
+  write(dir / "cube.off", kCubeOff);
+  r = run("unfold " + (dir / "cube.off").string() + " -o " + (dir / "cube").string() + " --scale 0.06 --format none");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(r.output.find("repaired"), std::string::npos) << r.output;
+}
+
 TEST(UnfoldCli, BadInputExitsTwoNamingTheProblemAndWritesNothing) {
   const fs::path dir = scratch("unfold_bad");
   write(dir / "cube.off", kCubeOff);

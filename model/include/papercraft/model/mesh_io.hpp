@@ -103,6 +103,9 @@ struct MeshImportReport {
   double material_mismatch_m = 0.0;  // largest disagreement of a vertex's unfolded positions
   /// Several lines of text, one fact a line.
   std::string to_text() const;
+  /// The repairs made, as one line's list ("1 non-manifold vertices split, 2 degenerate faces
+  /// dropped"), or "" when the file was taken as it is.
+  std::string repairs_text() const;
 };
 
 struct MeshImport {
