@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cstdio>
 #include <array>
 #include <bit>
 #include <charconv>
@@ -851,6 +852,18 @@ MeshImport prepare_mesh_import(const PolygonSoup& soup, MeshFormat format, const
     return detail::extent_of(positions, all);
   }();
   if (!(scale > 0.0)) throw InputError(source, "the mesh has zero extent (all its vertices coincide)");
+  // Areas and normals multiply coordinates: past ~1e150 they overflow to infinity and every
+  // later test (zero area, planarity) would give a wrong reason. Paper is never that large.
+  constexpr double kLargestCoordinate = 1e100;
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    if (!(positions[i].cwiseAbs().maxCoeff() <= kLargestCoordinate)) {
+      const std::string where = "vertex " + std::to_string(vertex_file[i]) + " of the file";
+      char value[32];
+      std::snprintf(value, sizeof value, "%g", positions[i].cwiseAbs().maxCoeff());
+      throw InputError(source, where + " has a coordinate of magnitude " + value +
+                                   " (placed), beyond 1e100: too large to compute areas with");
+    }
+  }
 
   // Clean polygons: drop repeated consecutive vertices; refuse (or drop) what has no area.
   detail::Faces faces;

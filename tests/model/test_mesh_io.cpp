@@ -88,6 +88,12 @@ TEST(MeshReaders, ObjErrorsNameTheLine) {
   EXPECT_INPUT_ERROR(parse_mesh("cstype bspline\ncurv 0 1 1 2\n", MeshFormat::Obj, "bad.obj"),
                      "bad.obj:1: free-form geometry ('cstype') is not supported");
   EXPECT_INPUT_ERROR(import_text("# nothing\n", MeshFormat::Obj), "the file holds no faces");
+  // Finite but so large that areas overflow: named as such, not as a zero-area face.
+  EXPECT_INPUT_ERROR(import_text("v 0 0 0\nv 1e300 0 0\nv 0 1e300 0\nf 1 2 3\n", MeshFormat::Obj),
+                     "vertex 1 of the file has a coordinate of magnitude 1e+300 (placed), beyond 1e100");
+  MeshImportOptions shrunk;
+  shrunk.placement.scale = 1e-250;  // placed, they are small enough
+  EXPECT_EQ(import_text("v 0 0 0\nv 1e300 0 0\nv 0 1e300 0\nf 1 2 3\n", MeshFormat::Obj, shrunk).mesh.faces.size(), 1u);
 }
 
 TEST(MeshReaders, OffVariantsAndCounts) {
