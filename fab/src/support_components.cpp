@@ -8,6 +8,7 @@
 
 #include "flat_geometry.hpp"
 #include "papercraft/common/errors.hpp"
+#include "papercraft/common/files.hpp"
 
 namespace papercraft::fab {
 namespace {
@@ -160,7 +161,7 @@ Landing landing(const model::Component& onto, model::FaceId named, const std::ar
 std::vector<AddedSupport> add_supports_to_scene(model::Scene& scene, const FabScene& fab, const SupportResult& result,
                                                 double paper_thickness_m) {
   if (!(paper_thickness_m >= 0.0) || !std::isfinite(paper_thickness_m)) {
-    throw InputError("paper thickness", "must be a non-negative length, not " + std::to_string(paper_thickness_m));
+    throw InputError("paper thickness", "must be a non-negative length, not " + format_double(paper_thickness_m));
   }
   std::vector<AddedSupport> added;
   const double s = fab.physical_scale;

@@ -235,7 +235,7 @@ double Unfolding::total_area_mm2() const {
 
 void UnfoldOptions::validate() const {
   if (!(scale > 0.0) || !std::isfinite(scale))
-    throw InputError("--scale", "must be positive, not " + std::to_string(scale));
+    throw InputError("--scale", "must be positive, not " + format_double(scale));
   if (!(printable.width_mm > 0.0) || !(printable.height_mm > 0.0)) {
     throw InputError("printable area", "must be positive (" + printable.description + ")");
   }

@@ -185,7 +185,7 @@ View make_view(const ViewCamera& camera, int index, const VisibilityOptions& opt
     throw InputError(where, "non-finite eye, target or up");
   if (!std::isfinite(camera.vertical_fov_deg) || camera.vertical_fov_deg <= 0.0 ||
       camera.vertical_fov_deg >= 180.0)
-    throw InputError(where, "vertical field of view " + std::to_string(camera.vertical_fov_deg) +
+    throw InputError(where, "vertical field of view " + format_double(camera.vertical_fov_deg) +
                                 " deg is not in (0, 180)");
   if (camera.width_px <= 0 || camera.height_px <= 0 || camera.width_px > kMaxPixelsPerSide ||
       camera.height_px > kMaxPixelsPerSide)

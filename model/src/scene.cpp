@@ -10,6 +10,7 @@
 #include <numbers>
 
 #include "papercraft/common/errors.hpp"
+#include "papercraft/common/files.hpp"
 #include "texture.hpp"
 #include "transaction.hpp"
 
@@ -27,7 +28,7 @@ void Camera::validate() const {
     throw InputError(where, "up is zero or parallel to the viewing direction");
   }
   if (!(vertical_fov_deg > 0.0 && vertical_fov_deg < 180.0)) {
-    throw InputError(where, "fov_deg must be in (0, 180), not " + std::to_string(vertical_fov_deg));
+    throw InputError(where, "fov_deg must be in (0, 180), not " + format_double(vertical_fov_deg));
   }
   if (width_px < 16 || height_px < 16 || width_px > 16384 || height_px > 16384) {
     throw InputError(where, "image size " + std::to_string(width_px) + " x " +

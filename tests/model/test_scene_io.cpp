@@ -131,6 +131,9 @@ TEST(SceneIO, BadInputNamesTheFileOperationAndReason) {
   EXPECT_INPUT_ERROR(parse_scene(R"({"format": "papercraft3d-scene", "version": 1, "components": [],
       "views": [{"name": "v", "eye": [0, 0, 1], "target": [0, 0, 0]}]})", "w.json"),
                      "w.json: views[0]: view 'v': up is zero or parallel to the viewing direction");
+  EXPECT_INPUT_ERROR(parse_scene(R"({"format": "papercraft3d-scene", "version": 1, "components": [],
+      "views": [{"name": "v", "eye": [0, -1, 0], "target": [0, 0, 0], "up": [0, 0, 1], "fov_deg": 400.5}]})", "w.json"),
+                     "w.json: views[0]: view 'v': fov_deg must be in (0, 180), not 400.5");
   EXPECT_INPUT_ERROR(parse_scene(R"({"format": "papercraft3d-scene", "version": 1, "components": [
       {"name": "a", "log": []}, {"name": "a", "log": []}]})", "d.json"), "'a' is used by two components");
   EXPECT_INPUT_ERROR(load_scene("/nonexistent/scene.json"), "/nonexistent/scene.json: no such file");
