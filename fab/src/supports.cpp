@@ -534,7 +534,12 @@ SupportProblem::SupportProblem(const FabScene& scene, const sim::PaperType& pape
   } else {
     for (const std::string& name : options.views) {
       const auto it = std::find_if(scene.views.begin(), scene.views.end(), [&](const ViewCamera& v) { return v.name == name; });
-      if (it == scene.views.end()) throw InputError("view '" + name + "'", "is not a key view of the scene");
+      if (it == scene.views.end()) {
+        std::string known;
+        for (const ViewCamera& v : scene.views) known += (known.empty() ? "'" : ", '") + v.name + "'";
+        throw InputError("view '" + name + "'", "is not a key view of the scene" +
+                                                    (known.empty() ? std::string(" (it has none)") : " (it has " + known + ")"));
+      }
       d.views.push_back(*it);
     }
   }

@@ -175,7 +175,7 @@ TEST_P(FabricateBadInput, ExitsTwoNamingTheValueAndWritesNothing) {
 INSTANTIATE_TEST_SUITE_P(
     Flags, FabricateBadInput,
     ::testing::Values(BadFlags{"--kI 0.5 --kD 0.7", "0.5 + 0.7"}, BadFlags{"--s-min -0.01", "-0.01"},
-                      BadFlags{"--d-m -1", "-1"}, BadFlags{"--views nowhere", "nowhere"},
+                      BadFlags{"--d-m -1", "-1"}, BadFlags{"--views nowhere", "view 'nowhere': is not a key view of the scene (it has 'front', 'side')"},
                       BadFlags{"--thicknesses 0.01,-0.002", "-0.002"}, BadFlags{"--spacing 0", "spacing"}),
     [](const ::testing::TestParamInfo<BadFlags>& param_info) {
       // The flag's name, as a test name: "--s-min -0.01" -> "s_min".
