@@ -1,0 +1,12 @@
+# The notebooks (notebooks/*.py, Jupyter's "percent" format) run whole against the built program,
+# with Debian's interpreter and python3-matplotlib (scripts/install-deps), on a small scene; the
+# check scripts then read what they wrote.
+set(PAPERCRAFT_SYSTEM_PYTHON /usr/bin/python3)
+if(NOT EXISTS ${PAPERCRAFT_SYSTEM_PYTHON})
+  papercraft_missing("Debian's python3 (/usr/bin/python3)" "python3")
+endif()
+add_test(NAME notebooks.support_weights
+  COMMAND ${PAPERCRAFT_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_support_weights.py
+          ${PROJECT_SOURCE_DIR}/notebooks/support_weights.py $<TARGET_FILE:papercraft>
+          ${PROJECT_SOURCE_DIR}/tests/fab/scenes/shelf.json ${CMAKE_CURRENT_BINARY_DIR}/support_weights)
+set_tests_properties(notebooks.support_weights PROPERTIES LABELS integration TIMEOUT 300)
