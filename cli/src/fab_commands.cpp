@@ -55,6 +55,7 @@ SupportOptions resolve_options(const model::Scene& scene, const SupportFlags& fl
   if (flags.resolution_px) o.resolution_px = *flags.resolution_px;
   if (flags.geodesic_distance) o.geodesic_distance = true;
   if (flags.max_supports_per_model) o.max_supports_per_model = *flags.max_supports_per_model;
+  if (flags.no_pair_step) o.pair_when_stuck = false;
   o.validate();
   return o;
 }
@@ -125,7 +126,8 @@ json options_json(const SupportOptions& o) {
           {"tab_max_height_m", o.tab_max_height_m},
           {"tab_max_mass_kg", o.tab_max_mass_kg},
           {"load_safety_factor", o.load_safety_factor},
-          {"max_supports_per_model", o.max_supports_per_model}};
+          {"max_supports_per_model", o.max_supports_per_model},
+          {"pair_when_stuck", o.pair_when_stuck}};
 }
 
 std::string csv_field(const std::string& s) {
@@ -207,6 +209,7 @@ json result_json(const SupportResult& r, const fab::FabScene& fab, const std::ve
                       {"stable_s", s.stable_s},
                       {"all_supported", s.all_supported},
                       {"none_overloaded", s.none_overloaded},
+                      {"pair_steps", s.pair_steps},
                       {"unsupported_fraction", s.unsupported_fraction},
                       {"unsupported_points_m", [&] {
                          json points = json::array();

@@ -175,6 +175,9 @@ int main(int argc, char** argv) {
     cmd->add_option("--resolution", f.resolution_px, "Visibility render size, pixels along the longer side (default 512)");
     cmd->add_flag("--geodesic", f.geodesic_distance, "D with distances along the surface instead of straight lines");
     cmd->add_option("--max-supports", f.max_supports_per_model, "Most supports per model (default 60)");
+    cmd->add_flag("--no-pair-step", f.no_pair_step,
+                  "Only the paper's one-support steps: when no single candidate lowers S, stop (pool_exhausted) "
+                  "instead of taking a pair that does");
     cmd->add_option("--paper-type", f.paper_type, "Paper type by name (data/papers) or file, e.g. one written by "
                                                   "`papercraft calibrate` (default: the scene's settings.paper_type)");
     cmd->add_option("--ring-views", f.ring_views, "Add N key views on a ring around the models (for the §5.4 study)");

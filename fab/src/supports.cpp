@@ -473,13 +473,18 @@ struct SupportProblem::Impl {
   double stability_with(int m, const BaseTerms& now, int id, SupportOptions::Base base) const {
     const Candidate& c = candidates[static_cast<std::size_t>(id)];
     if (!carries_ground_load(c)) return stability_of(m, now, base);
+    return stability_of(m, base_terms_with(now, id), base);
+  }
+  BaseTerms base_terms_with(const BaseTerms& now, int id) const {
+    const Candidate& c = candidates[static_cast<std::size_t>(id)];
+    if (!carries_ground_load(c)) return now;
     BaseTerms with;
     with.sum = now.sum + c.footprint_area_m2 * c.footprint_centroid;
     with.area = now.area + c.footprint_area_m2;
     with.hull = now.hull;
     with.hull.insert(with.hull.end(), c.footprint.begin(), c.footprint.end());
     with.hull = convex_hull(std::move(with.hull));
-    return stability_of(m, with, base);
+    return with;
   }
 
   double margin(int m, const std::vector<int>& supports) const {
@@ -791,6 +796,21 @@ SupportResult SupportProblem::solve(const SupportOptions& options) const {
       // unsupported only candidates that bring some of them within l_m (Eq. 6 also rewards
       // bringing supported points closer still, which alone need not ever terminate).
       const double z_now = kI * I + kD * D;
+      // Eq. 11's ΔZ for adding candidate `id` to the supports so far.
+      auto delta_z = [&](int id, double z, double deformation) {
+        double i_new = 0.0;
+        if (engine) {
+          const auto k = static_cast<std::size_t>(id);
+          if (!coverage_copied[k]) {
+            coverage[k] = d.coverage[k];
+            coverage_copied[k] = 1;
+          }
+          Coverage& cov = coverage[k];
+          engine->refresh(cov);  // up to date with every support added so far (no ray cast)
+          i_new = engine->visibility_with(m, cov);
+        }
+        return z - (kI * i_new + kD * deformation_with(id, deformation));
+      };
       // Best by ΔZ among candidates that keep S <= S_min (strict), and among all that make
       // progress (relaxed): when no candidate can help without unsettling S, one that does is
       // taken, and S is brought back by the following steps.
@@ -812,18 +832,7 @@ SupportResult SupportProblem::solve(const SupportOptions& options) const {
         if (out.stable_s && out.none_overloaded && !out.all_supported && !reaches_unsupported(c.id)) continue;
         const bool keeps_s =
             !out.stable_s || (s_with <= options.s_min_m && (!use_margin || margin_with >= options.min_margin_m));
-        double i_new = 0.0;
-        if (engine) {
-          const auto k = static_cast<std::size_t>(c.id);
-          if (!coverage_copied[k]) {
-            coverage[k] = d.coverage[k];
-            coverage_copied[k] = 1;
-          }
-          Coverage& cov = coverage[k];
-          engine->refresh(cov);  // up to date with every support added so far (no ray cast)
-          i_new = engine->visibility_with(m, cov);
-        }
-        const double dz = z_now - (kI * i_new + kD * deformation_with(c.id, D));
+        const double dz = delta_z(c.id, z_now, D);
         if (keeps_s && dz > chosen_dz) {
           chosen_dz = dz;
           chosen = c.id;
@@ -836,6 +845,43 @@ SupportResult SupportProblem::solve(const SupportOptions& options) const {
       if (chosen < 0) {
         chosen = relaxed;
         chosen_dz = relaxed_dz;
+      }
+      if (chosen < 0 && !s_met && options.pair_when_stuck) {
+        // No single candidate brings S down, but two may: struts on the two sides of a column
+        // that stands on one glue flap each pull the base sideways, together back under the
+        // centre of mass. Not in the paper (its step adds one support); without it such a model
+        // ends pool_exhausted with a pair in the pool that makes it stable. Of the pairs that do
+        // not intersect, the one that brings S down most is taken: its member that alone leaves S
+        // the lower now (the lower id on a tie), and the other passes the "lowers S" test next.
+        std::vector<int> ids;
+        for (const Candidate& c : d.candidates) {
+          if (c.model == m && available[static_cast<std::size_t>(c.id)] && d.carries_ground_load(c)) ids.push_back(c.id);
+        }
+        double best_s = S - 1e-12;
+        int pair_a = -1, pair_b = -1;
+        for (std::size_t i = 0; i < ids.size(); ++i) {
+          const Impl::BaseTerms with_a = d.base_terms_with(base_now, ids[i]);
+          for (std::size_t j = i + 1; j < ids.size(); ++j) {
+            const double s2 = d.stability_with(m, with_a, ids[j], options.base);
+            if (!(s2 < best_s)) continue;
+            const Candidate& a = d.candidates[static_cast<std::size_t>(ids[i])];
+            const Candidate& b = d.candidates[static_cast<std::size_t>(ids[j])];
+            if (d.body_box[static_cast<std::size_t>(a.id)].overlaps(d.body_box[static_cast<std::size_t>(b.id)]) &&
+                detail::supports_intersect(a, b)) {
+              continue;
+            }
+            best_s = s2;
+            pair_a = a.id;
+            pair_b = b.id;
+          }
+        }
+        if (pair_a >= 0) {
+          const double s_a = d.stability_with(m, base_now, pair_a, options.base);
+          const double s_b = d.stability_with(m, base_now, pair_b, options.base);
+          chosen = s_b < s_a ? pair_b : pair_a;
+          chosen_dz = delta_z(chosen, z_now, D);
+          ++out.pair_steps;
+        }
       }
       if (chosen < 0) {
         out.status = ModelSupports::Status::PoolExhausted;

@@ -91,6 +91,34 @@ TEST(Fabricate, ShelfSupportsOnlyWritesEveryFileAndEndsStable) {
   EXPECT_NE(info.output.find("support"), std::string::npos) << info.output;
 }
 
+// The pair step (SupportOptions::pair_when_stuck) and --no-pair-step, as supports.json records
+// them: the stage set's column at 0.35 (Search.WhenNoSingleCandidateLowersSAPairThatDoesIsTaken).
+TEST(Fabricate, NoPairStepKeepsThePapersOneSupportSteps) {
+  const fs::path dir = scratch("fab_pair_step");
+  const std::string args = "fabricate " + std::string(PAPERCRAFT_SOURCE_DIR) +
+                           "/data/scenes/stage_set.json --supports-only --no-render --scale 0.35 --resolution 128 -o ";
+  auto column_of = [](const json& summary) {
+    for (const json& m : summary["models"]) {
+      if (m["model"] == "column") return m;
+    }
+    return json();
+  };
+  CommandResult r = run(args + (dir / "pairs").string());
+  ASSERT_EQ(r.status, 0) << r.output;  // every model stable
+  const json with = json::parse(slurp(dir / "pairs" / "supports.json"));
+  EXPECT_EQ(with["options"]["pair_when_stuck"], true);
+  EXPECT_EQ(column_of(with)["status"], "stable");
+  EXPECT_EQ(column_of(with)["pair_steps"], 1);
+  EXPECT_EQ(column_of(with)["supports"].size(), 2u);
+  r = run(args + (dir / "single").string() + " --no-pair-step");
+  EXPECT_EQ(r.status, 3) << r.output;  // done, a model not stable
+  const json without = json::parse(slurp(dir / "single" / "supports.json"));
+  EXPECT_EQ(without["options"]["pair_when_stuck"], false);
+  EXPECT_EQ(column_of(without)["status"], "pool_exhausted");
+  EXPECT_EQ(column_of(without)["pair_steps"], 0);
+  EXPECT_NE(r.output.find("column"), std::string::npos) << r.output;
+}
+
 TEST(Fabricate, RerunsWithNoTimesAreByteIdentical) {
   const fs::path dir = scratch("fab_rerun");
   const std::string args = "fabricate " + kScenes + "table.json --supports-only --no-render --no-times -o ";

@@ -354,6 +354,58 @@ TEST(Search, ShelfEndsStableWithEveryTerminationConditionMet) {
   }
 }
 
+// The stage set's hexagonal column stands on one glue flap in front of its centre of mass. At
+// 0.35 of its size the struts its back panels could have are discarded by supports placed before
+// it for other models (§6.1), so each side strut left pulls the base sideways and alone raises S:
+// the paper's step (one support that lowers S) finds none. A pair of side struts does lower S.
+TEST(Search, WhenNoSingleCandidateLowersSAPairThatDoesIsTaken) {
+  auto s = std::make_unique<Loaded>();
+  s->scene = model::load_scene(std::string(PAPERCRAFT_SOURCE_DIR) + "/data/scenes/stage_set.json");
+  s->scene.settings.physical_scale = 0.35;
+  s->paper = sim::resolve_paper_type(s->scene.settings.paper_type);
+  s->fab = fab::build_fab_scene(s->scene, s->paper.grammage_kg_m2.value);
+  SupportOptions o = fab::apply_scene_settings(s->scene.settings.supports);
+  o.resolution_px = 128;
+  const fab::SupportProblem problem(s->fab, s->paper, o);
+  int column = -1;
+  for (std::size_t m = 0; m < s->fab.models.size(); ++m) {
+    if (s->fab.models[m].name == "column") column = static_cast<int>(m);
+  }
+  ASSERT_GE(column, 0);
+  SupportOptions single = o;
+  single.pair_when_stuck = false;
+  const fab::SupportResult paper_step = problem.solve(single);
+  const ModelSupports& stuck = paper_step.models[static_cast<std::size_t>(column)];
+  EXPECT_EQ(stuck.status, ModelSupports::Status::PoolExhausted);
+  EXPECT_TRUE(stuck.chosen.empty());
+  EXPECT_GT(stuck.stability_m, o.s_min_m);
+  EXPECT_EQ(stuck.pair_steps, 0);
+  const fab::SupportResult r = problem.solve(o);
+  const ModelSupports& paired = r.models[static_cast<std::size_t>(column)];
+  EXPECT_EQ(paired.status, ModelSupports::Status::Stable) << paired.reason;
+  EXPECT_EQ(paired.pair_steps, 1);
+  ASSERT_EQ(paired.chosen.size(), 2u);
+  EXPECT_LE(paired.stability_m, o.s_min_m);
+  EXPECT_LT(paired.stability_m, 0.5 * stuck.stability_m);
+  // Both struts are angled ones on the column, their feet on either side of its glue flap.
+  double centre_x = NAN;
+  for (const Candidate& c : r.candidates) {
+    if (c.model == column && c.kind == Candidate::Kind::Ground) centre_x = c.footprint_centroid.x();
+  }
+  ASSERT_TRUE(std::isfinite(centre_x));
+  const Candidate& a = r.candidates[static_cast<std::size_t>(paired.chosen[0])];
+  const Candidate& b = r.candidates[static_cast<std::size_t>(paired.chosen[1])];
+  EXPECT_EQ(a.kind, Candidate::Kind::Angled);
+  EXPECT_EQ(b.kind, Candidate::Kind::Angled);
+  EXPECT_LT((a.bottom.x() - centre_x) * (b.bottom.x() - centre_x), 0.0);
+  // The other models end as they did: the pair step only acts where the paper's step stops.
+  for (std::size_t m = 0; m < r.models.size(); ++m) {
+    if (static_cast<int>(m) == column) continue;
+    SCOPED_TRACE(s->fab.models[m].name);
+    EXPECT_EQ(r.models[m].chosen, paper_step.models[m].chosen);
+  }
+}
+
 // S (Eq. 2) is a distance between centroids, so the paper's criterion can call a model stable
 // whose centre of mass lies outside its support polygon: the stage set printed at 0.4 (the demo)
 // has such a model. Asking for a margin of 0 makes the search go on until the centre of mass is

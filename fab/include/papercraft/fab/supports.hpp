@@ -63,6 +63,10 @@ struct SupportOptions {
   double sample_spacing_factor = 1.0 / 3.0;  ///< sample points every factor × l_m (§5.3)
   double load_safety_factor = 2.0;      ///< a support is overloaded above critical / this
   int max_supports_per_model = 60;
+  /// Ours, not the paper's: when S is above S_min and no single candidate brings it down, take the
+  /// member of the best pair that does (two side struts of a column on one glue flap). Off: the
+  /// paper's one-support step, and such a model ends pool_exhausted.
+  bool pair_when_stuck = true;
   GroundOptions ground;
   /// InputError naming the bad value: weights not summing to 1, negative thresholds, ...
   void validate() const;
@@ -118,6 +122,7 @@ struct ModelSupports {
   Status status = Status::Stable;
   std::string reason;              ///< which conditions failed, in words
   std::vector<int> chosen;         ///< candidate ids, in the order added
+  int pair_steps = 0;              ///< steps taken through SupportOptions::pair_when_stuck
   double visibility = 0.0, deformation = 0.0, stability_m = 0.0;
   double margin_m = 0.0;           ///< signed distance of the projected centre of mass inside the
                                    ///< support polygon (convex hull of the contacts); < 0: outside
