@@ -1,6 +1,7 @@
 // What a vector PDF costs with Cairo on this machine, the floor under `papercraft unfold`'s time
 // on small meshes (issue 6's Blender comparison: the add-on takes 3.5-7 ms for the whole cube or
-// icosahedron, so "10x faster" would mean 0.35-0.7 ms including the PDF). Run build/bin/bench_pdf_floor.
+// icosahedron, so "10x faster" would mean 0.35-0.7 ms including the PDF). Run
+// build/bin/bench_pdf_floor.
 //
 // A command-line program runs once per process, so what counts is the first PDF a process
 // writes: every "fresh" figure is the minimum over runs of this program started anew (it starts
@@ -120,8 +121,10 @@ struct Case {
 };
 const std::vector<Case> kCases = {
     {"cairo-shapes", "Cairo PDF, 2 pages, 2 filled+outlined triangles, no text", 2, 0, false},
-    {"cairo-label", "Cairo PDF, 2 pages, 2 triangles and 1 label (DejaVu Sans via FreeType)", 2, 1, false},
-    {"ours-minimal", "fab::write_sheets PDF: 1 sheet (2 pages), 1 face, its outline, 1 label", 0, 0, true},
+    {"cairo-label", "Cairo PDF, 2 pages, 2 triangles and 1 label (DejaVu Sans via FreeType)", 2, 1,
+     false},
+    {"ours-minimal", "fab::write_sheets PDF: 1 sheet (2 pages), 1 face, its outline, 1 label", 0, 0,
+     true},
 };
 
 double run_case(const Case& c, const fs::path& dir) {
@@ -173,8 +176,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   const int runs = 7;
-  std::printf("bench_pdf_floor: minimum of %d runs each; 'fresh' = a new process per run (as the CLI), "
-              "'warm' = repeated in one process\n", runs);
+  std::printf(
+      "bench_pdf_floor: minimum of %d runs each; 'fresh' = a new process per run (as the CLI), "
+      "'warm' = repeated in one process\n",
+      runs);
   std::printf("%-18s %10s %10s  %s\n", "case", "fresh ms", "warm ms", "what");
   fs::create_directories(dir);
   for (const Case& c : kCases) {
