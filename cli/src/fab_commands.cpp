@@ -56,6 +56,7 @@ SupportOptions resolve_options(const model::Scene& scene, const SupportFlags& fl
   if (flags.geodesic_distance) o.geodesic_distance = true;
   if (flags.max_supports_per_model) o.max_supports_per_model = *flags.max_supports_per_model;
   if (flags.no_pair_step) o.pair_when_stuck = false;
+  if (flags.no_retry) o.retry_failed_first = false;
   o.validate();
   return o;
 }
@@ -127,7 +128,8 @@ json options_json(const SupportOptions& o) {
           {"tab_max_mass_kg", o.tab_max_mass_kg},
           {"load_safety_factor", o.load_safety_factor},
           {"max_supports_per_model", o.max_supports_per_model},
-          {"pair_when_stuck", o.pair_when_stuck}};
+          {"pair_when_stuck", o.pair_when_stuck},
+          {"retry_failed_first", o.retry_failed_first}};
 }
 
 std::string csv_field(const std::string& s) {
@@ -210,6 +212,7 @@ json result_json(const SupportResult& r, const fab::FabScene& fab, const std::ve
                       {"all_supported", s.all_supported},
                       {"none_overloaded", s.none_overloaded},
                       {"pair_steps", s.pair_steps},
+                      {"candidates_lost_to_others", s.candidates_lost_to_others},
                       {"unsupported_fraction", s.unsupported_fraction},
                       {"unsupported_points_m", [&] {
                          json points = json::array();
@@ -227,6 +230,12 @@ json result_json(const SupportResult& r, const fab::FabScene& fab, const std::ve
           {"candidates", r.candidates.size()},
           {"candidate_kinds", pool},
           {"discarded_through_models", r.discarded_through_models},
+          {"search_passes", r.passes},
+          {"model_order", [&] {
+             json names = json::array();
+             for (int m : r.model_order) names.push_back(fab.models[static_cast<std::size_t>(m)].name);
+             return names;
+           }()},
           {"all_stable", r.all_stable()},
           {"models", models}};
 }

@@ -24,6 +24,7 @@ struct SupportFlags {
   bool geodesic_distance = false;
   std::optional<int> max_supports_per_model;
   bool no_pair_step = false;                 // the paper's one-support step only (SupportOptions::pair_when_stuck)
+  bool no_retry = false;                     // one pass in the scene's order (SupportOptions::retry_failed_first)
   std::string paper_type;                    // empty: the scene's settings.paper_type
   int ring_views = 0;                        // extra key views on a ring around the models (§5.4)
   double ring_elevation_deg = 30.0;

@@ -178,6 +178,9 @@ int main(int argc, char** argv) {
     cmd->add_flag("--no-pair-step", f.no_pair_step,
                   "Only the paper's one-support steps: when no single candidate lowers S, stop (pool_exhausted) "
                   "instead of taking a pair that does");
+    cmd->add_flag("--no-retry", f.no_retry,
+                  "One search in the scene's model order: do not search again with the models that ended "
+                  "short of stable first");
     cmd->add_option("--paper-type", f.paper_type, "Paper type by name (data/papers) or file, e.g. one written by "
                                                   "`papercraft calibrate` (default: the scene's settings.paper_type)");
     cmd->add_option("--ring-views", f.ring_views, "Add N key views on a ring around the models (for the §5.4 study)");

@@ -699,265 +699,310 @@ SupportResult SupportProblem::solve(const SupportOptions& options) const {
       throw InputError("solve", "these settings change the candidate pool; build a new SupportProblem for them");
     }
   }
-  SupportResult result;
-  result.candidates = d.candidates;
-  result.discarded_through_models = d.discarded;
-  result.seconds_setup = d.setup_seconds;
-  result.support_load_n.assign(d.candidates.size(), 0.0);
-  result.support_critical_n.assign(d.candidates.size(), INFINITY);
   const int model_count = static_cast<int>(d.scene.models.size());
-  std::unique_ptr<VisibilityEngine> engine;
-  if (!d.views.empty()) engine = std::make_unique<VisibilityEngine>(*d.engine);
-  // This search's coverages, copied from the problem's on first use (most are never scored).
-  std::vector<Coverage> coverage(d.candidates.size());
-  std::vector<char> coverage_copied(d.candidates.size(), 0);
-  std::vector<char> available(d.candidates.size(), 1);
-  for (const Candidate& c : d.candidates) {
-    if (c.kind == Candidate::Kind::Ground) available[static_cast<std::size_t>(c.id)] = 0;
-  }
-  const double kI = options.k_visibility, kD = options.k_deformation;
-  const bool use_margin = options.uses_margin();
-  std::optional<Progress> progress;
-  if (!quiet_search) progress.emplace("support placement", static_cast<std::size_t>(model_count));
-  for (int m = 0; m < model_count; ++m) {
-    ModelSupports out;
-    const auto& ss = d.samples[static_cast<std::size_t>(m)];
-    std::vector<double> best = d.baseline[static_cast<std::size_t>(m)];
-    std::vector<int> contacts;  // ground pieces and chosen supports
+  // One search over the models in `order`, each taking its supports from what the models before
+  // it left in the pool (§6.1 discards candidates that intersect a support already placed).
+  auto pass = [&](const std::vector<int>& order, const std::string& title) {
+    SupportResult result;
+    result.candidates = d.candidates;
+    result.discarded_through_models = d.discarded;
+    result.seconds_setup = d.setup_seconds;
+    result.support_load_n.assign(d.candidates.size(), 0.0);
+    result.support_critical_n.assign(d.candidates.size(), INFINITY);
+    std::unique_ptr<VisibilityEngine> engine;
+    if (!d.views.empty()) engine = std::make_unique<VisibilityEngine>(*d.engine);
+    // This search's coverages, copied from the problem's on first use (most are never scored).
+    std::vector<Coverage> coverage(d.candidates.size());
+    std::vector<char> coverage_copied(d.candidates.size(), 0);
+    std::vector<char> available(d.candidates.size(), 1);
     for (const Candidate& c : d.candidates) {
-      if (c.model == m && c.kind == Candidate::Kind::Ground) contacts.push_back(c.id);
+      if (c.kind == Candidate::Kind::Ground) available[static_cast<std::size_t>(c.id)] = 0;
     }
-    auto absorb = [&](int id) {
-      const Reach& r = d.reach[static_cast<std::size_t>(id)];
-      for (std::size_t k = 0; k < r.sample.size(); ++k) best[r.sample[k]] = std::min(best[r.sample[k]], r.d_d[k]);
-    };
-    for (int id : contacts) absorb(id);
-    auto deformation_now = [&]() {
-      double sum = 0.0;
-      for (double b : best) sum += b;
-      return ss.empty() ? 0.0 : sum / static_cast<double>(ss.size());
-    };
-    auto deformation_with = [&](int id, double now) {
-      const Reach& r = d.reach[static_cast<std::size_t>(id)];
-      double gain = 0.0;
-      for (std::size_t k = 0; k < r.sample.size(); ++k) gain += std::max(0.0, best[r.sample[k]] - r.d_d[k]);
-      return ss.empty() ? now : now - gain / static_cast<double>(ss.size());
-    };
-    // Whether a candidate brings some sample that is still farther than l_m within it.
-    auto reaches_unsupported = [&](int id) {
-      const Reach& r = d.reach[static_cast<std::size_t>(id)];
-      for (std::size_t k = 0; k < r.sample.size(); ++k) {
-        if (best[r.sample[k]] > 0.0 && r.d_d[k] <= 0.0) return true;
-      }
-      return false;
-    };
-    auto overload = [&](const std::vector<int>& supports) {
-      double worst = 0.0;
-      for (const auto& [id, load] : d.loads(m, supports)) {
-        worst = std::max(worst, load * options.load_safety_factor / d.critical_load(d.candidates[static_cast<std::size_t>(id)]));
-      }
-      return worst;  // > 1: overloaded
-    };
-    bool any_candidate = !contacts.empty();
-    for (const Candidate& c : d.candidates) any_candidate = any_candidate || (c.model == m && available[static_cast<std::size_t>(c.id)]);
-    int step = 0;
-    for (;;) {
-      const double S = d.stability(m, contacts, options.base);
-      const double D = deformation_now();
-      const double I = engine ? engine->visibility(m) : 0.0;
-      // With a required margin, "stable" is S <= S_min and the margin met (SupportOptions).
-      const double margin_now = use_margin ? d.margin(m, contacts) : 0.0;
-      const bool s_met = S <= options.s_min_m;
-      out.stable_s = s_met && (!use_margin || margin_now >= options.min_margin_m);
-      out.all_supported = std::all_of(best.begin(), best.end(), [](double b) { return b <= 0.0; });
-      const double worst = overload(contacts);
-      out.none_overloaded = worst <= 1.0;
-      out.stability_m = S;
-      out.deformation = D;
-      out.visibility = I;
-      if (!any_candidate) {
-        out.status = ModelSupports::Status::NoSupportPossible;
-        out.reason = "no face rests on the ground and no candidate support reaches the ground";
-        break;
-      }
-      if (out.stable_s && out.all_supported && out.none_overloaded) {
-        out.status = ModelSupports::Status::Stable;
-        break;
-      }
-      if (static_cast<int>(out.chosen.size()) >= options.max_supports_per_model) {
-        out.status = ModelSupports::Status::LimitReached;
-        break;
-      }
-      // Eq. 11's next term: the candidate that lowers Z = kI I + kD D the most. While S > S_min
-      // only candidates that bring S down are considered (the paper counts instability as part
-      // of D without a formula; this keeps Eqs. 5-9 as written and still drives S to S_min); once
-      // S <= S_min only those that keep it so (a met condition is never given up); while a
-      // support is overloaded only candidates that relieve it; while parts of the sheet are
-      // unsupported only candidates that bring some of them within l_m (Eq. 6 also rewards
-      // bringing supported points closer still, which alone need not ever terminate).
-      const double z_now = kI * I + kD * D;
-      // Eq. 11's ΔZ for adding candidate `id` to the supports so far.
-      auto delta_z = [&](int id, double z, double deformation) {
-        double i_new = 0.0;
-        if (engine) {
-          const auto k = static_cast<std::size_t>(id);
-          if (!coverage_copied[k]) {
-            coverage[k] = d.coverage[k];
-            coverage_copied[k] = 1;
-          }
-          Coverage& cov = coverage[k];
-          engine->refresh(cov);  // up to date with every support added so far (no ray cast)
-          i_new = engine->visibility_with(m, cov);
-        }
-        return z - (kI * i_new + kD * deformation_with(id, deformation));
-      };
-      // Best by ΔZ among candidates that keep S <= S_min (strict), and among all that make
-      // progress (relaxed): when no candidate can help without unsettling S, one that does is
-      // taken, and S is brought back by the following steps.
-      int chosen = -1, relaxed = -1;
-      double chosen_dz = -INFINITY, relaxed_dz = -INFINITY;
-      std::vector<int> with;
-      const Impl::BaseTerms base_now = d.base_terms(contacts);
+    const double kI = options.k_visibility, kD = options.k_deformation;
+    const bool use_margin = options.uses_margin();
+    std::optional<Progress> progress;
+    if (!quiet_search) progress.emplace(title, static_cast<std::size_t>(model_count));
+    result.models.resize(static_cast<std::size_t>(model_count));
+    // Per model, its candidates discarded for intersecting the supports of other models.
+    std::vector<int> lost(static_cast<std::size_t>(model_count), 0);
+    std::size_t done = 0;
+    for (int m : order) {
+      ModelSupports out;
+      out.candidates_lost_to_others = lost[static_cast<std::size_t>(m)];
+      const auto& ss = d.samples[static_cast<std::size_t>(m)];
+      std::vector<double> best = d.baseline[static_cast<std::size_t>(m)];
+      std::vector<int> contacts;  // ground pieces and chosen supports
       for (const Candidate& c : d.candidates) {
-        if (c.model != m || !available[static_cast<std::size_t>(c.id)]) continue;
-        const double s_with = d.stability_with(m, base_now, c.id, options.base);
-        // Short of S_min: only candidates that lower S; S met but not the margin: only those
-        // that widen the margin.
-        if (!out.stable_s && !s_met && !(s_with < S - 1e-12)) continue;
-        with.assign(contacts.begin(), contacts.end());
-        with.push_back(c.id);
-        const double margin_with = use_margin ? d.margin(m, with) : 0.0;
-        if (!out.stable_s && s_met && !(margin_with > margin_now + 1e-12)) continue;
-        if (out.stable_s && !out.none_overloaded && !(overload(with) < worst)) continue;
-        if (out.stable_s && out.none_overloaded && !out.all_supported && !reaches_unsupported(c.id)) continue;
-        const bool keeps_s =
-            !out.stable_s || (s_with <= options.s_min_m && (!use_margin || margin_with >= options.min_margin_m));
-        const double dz = delta_z(c.id, z_now, D);
-        if (keeps_s && dz > chosen_dz) {
-          chosen_dz = dz;
-          chosen = c.id;
-        }
-        if (dz > relaxed_dz) {
-          relaxed_dz = dz;
-          relaxed = c.id;
-        }
+        if (c.model == m && c.kind == Candidate::Kind::Ground) contacts.push_back(c.id);
       }
-      if (chosen < 0) {
-        chosen = relaxed;
-        chosen_dz = relaxed_dz;
-      }
-      if (chosen < 0 && !s_met && options.pair_when_stuck) {
-        // No single candidate brings S down, but two may: struts on the two sides of a column
-        // that stands on one glue flap each pull the base sideways, together back under the
-        // centre of mass. Not in the paper (its step adds one support); without it such a model
-        // ends pool_exhausted with a pair in the pool that makes it stable. Of the pairs that do
-        // not intersect, the one that brings S down most is taken: its member that alone leaves S
-        // the lower now (the lower id on a tie), and the other passes the "lowers S" test next.
-        std::vector<int> ids;
-        for (const Candidate& c : d.candidates) {
-          if (c.model == m && available[static_cast<std::size_t>(c.id)] && d.carries_ground_load(c)) ids.push_back(c.id);
+      auto absorb = [&](int id) {
+        const Reach& r = d.reach[static_cast<std::size_t>(id)];
+        for (std::size_t k = 0; k < r.sample.size(); ++k) best[r.sample[k]] = std::min(best[r.sample[k]], r.d_d[k]);
+      };
+      for (int id : contacts) absorb(id);
+      auto deformation_now = [&]() {
+        double sum = 0.0;
+        for (double b : best) sum += b;
+        return ss.empty() ? 0.0 : sum / static_cast<double>(ss.size());
+      };
+      auto deformation_with = [&](int id, double now) {
+        const Reach& r = d.reach[static_cast<std::size_t>(id)];
+        double gain = 0.0;
+        for (std::size_t k = 0; k < r.sample.size(); ++k) gain += std::max(0.0, best[r.sample[k]] - r.d_d[k]);
+        return ss.empty() ? now : now - gain / static_cast<double>(ss.size());
+      };
+      // Whether a candidate brings some sample that is still farther than l_m within it.
+      auto reaches_unsupported = [&](int id) {
+        const Reach& r = d.reach[static_cast<std::size_t>(id)];
+        for (std::size_t k = 0; k < r.sample.size(); ++k) {
+          if (best[r.sample[k]] > 0.0 && r.d_d[k] <= 0.0) return true;
         }
-        double best_s = S - 1e-12;
-        int pair_a = -1, pair_b = -1;
-        for (std::size_t i = 0; i < ids.size(); ++i) {
-          const Impl::BaseTerms with_a = d.base_terms_with(base_now, ids[i]);
-          for (std::size_t j = i + 1; j < ids.size(); ++j) {
-            const double s2 = d.stability_with(m, with_a, ids[j], options.base);
-            if (!(s2 < best_s)) continue;
-            const Candidate& a = d.candidates[static_cast<std::size_t>(ids[i])];
-            const Candidate& b = d.candidates[static_cast<std::size_t>(ids[j])];
-            if (d.body_box[static_cast<std::size_t>(a.id)].overlaps(d.body_box[static_cast<std::size_t>(b.id)]) &&
-                detail::supports_intersect(a, b)) {
-              continue;
+        return false;
+      };
+      auto overload = [&](const std::vector<int>& supports) {
+        double worst = 0.0;
+        for (const auto& [id, load] : d.loads(m, supports)) {
+          worst = std::max(worst, load * options.load_safety_factor / d.critical_load(d.candidates[static_cast<std::size_t>(id)]));
+        }
+        return worst;  // > 1: overloaded
+      };
+      bool any_candidate = !contacts.empty();
+      for (const Candidate& c : d.candidates) any_candidate = any_candidate || (c.model == m && available[static_cast<std::size_t>(c.id)]);
+      int step = 0;
+      for (;;) {
+        const double S = d.stability(m, contacts, options.base);
+        const double D = deformation_now();
+        const double I = engine ? engine->visibility(m) : 0.0;
+        // With a required margin, "stable" is S <= S_min and the margin met (SupportOptions).
+        const double margin_now = use_margin ? d.margin(m, contacts) : 0.0;
+        const bool s_met = S <= options.s_min_m;
+        out.stable_s = s_met && (!use_margin || margin_now >= options.min_margin_m);
+        out.all_supported = std::all_of(best.begin(), best.end(), [](double b) { return b <= 0.0; });
+        const double worst = overload(contacts);
+        out.none_overloaded = worst <= 1.0;
+        out.stability_m = S;
+        out.deformation = D;
+        out.visibility = I;
+        if (!any_candidate) {
+          out.status = ModelSupports::Status::NoSupportPossible;
+          out.reason = "no face rests on the ground and no candidate support reaches the ground";
+          break;
+        }
+        if (out.stable_s && out.all_supported && out.none_overloaded) {
+          out.status = ModelSupports::Status::Stable;
+          break;
+        }
+        if (static_cast<int>(out.chosen.size()) >= options.max_supports_per_model) {
+          out.status = ModelSupports::Status::LimitReached;
+          break;
+        }
+        // Eq. 11's next term: the candidate that lowers Z = kI I + kD D the most. While S > S_min
+        // only candidates that bring S down are considered (the paper counts instability as part
+        // of D without a formula; this keeps Eqs. 5-9 as written and still drives S to S_min); once
+        // S <= S_min only those that keep it so (a met condition is never given up); while a
+        // support is overloaded only candidates that relieve it; while parts of the sheet are
+        // unsupported only candidates that bring some of them within l_m (Eq. 6 also rewards
+        // bringing supported points closer still, which alone need not ever terminate).
+        const double z_now = kI * I + kD * D;
+        // Eq. 11's ΔZ for adding candidate `id` to the supports so far.
+        auto delta_z = [&](int id, double z, double deformation) {
+          double i_new = 0.0;
+          if (engine) {
+            const auto k = static_cast<std::size_t>(id);
+            if (!coverage_copied[k]) {
+              coverage[k] = d.coverage[k];
+              coverage_copied[k] = 1;
             }
-            best_s = s2;
-            pair_a = a.id;
-            pair_b = b.id;
+            Coverage& cov = coverage[k];
+            engine->refresh(cov);  // up to date with every support added so far (no ray cast)
+            i_new = engine->visibility_with(m, cov);
+          }
+          return z - (kI * i_new + kD * deformation_with(id, deformation));
+        };
+        // Best by ΔZ among candidates that keep S <= S_min (strict), and among all that make
+        // progress (relaxed): when no candidate can help without unsettling S, one that does is
+        // taken, and S is brought back by the following steps.
+        int chosen = -1, relaxed = -1;
+        double chosen_dz = -INFINITY, relaxed_dz = -INFINITY;
+        std::vector<int> with;
+        const Impl::BaseTerms base_now = d.base_terms(contacts);
+        for (const Candidate& c : d.candidates) {
+          if (c.model != m || !available[static_cast<std::size_t>(c.id)]) continue;
+          const double s_with = d.stability_with(m, base_now, c.id, options.base);
+          // Short of S_min: only candidates that lower S; S met but not the margin: only those
+          // that widen the margin.
+          if (!out.stable_s && !s_met && !(s_with < S - 1e-12)) continue;
+          with.assign(contacts.begin(), contacts.end());
+          with.push_back(c.id);
+          const double margin_with = use_margin ? d.margin(m, with) : 0.0;
+          if (!out.stable_s && s_met && !(margin_with > margin_now + 1e-12)) continue;
+          if (out.stable_s && !out.none_overloaded && !(overload(with) < worst)) continue;
+          if (out.stable_s && out.none_overloaded && !out.all_supported && !reaches_unsupported(c.id)) continue;
+          const bool keeps_s =
+              !out.stable_s || (s_with <= options.s_min_m && (!use_margin || margin_with >= options.min_margin_m));
+          const double dz = delta_z(c.id, z_now, D);
+          if (keeps_s && dz > chosen_dz) {
+            chosen_dz = dz;
+            chosen = c.id;
+          }
+          if (dz > relaxed_dz) {
+            relaxed_dz = dz;
+            relaxed = c.id;
           }
         }
-        if (pair_a >= 0) {
-          const double s_a = d.stability_with(m, base_now, pair_a, options.base);
-          const double s_b = d.stability_with(m, base_now, pair_b, options.base);
-          chosen = s_b < s_a ? pair_b : pair_a;
-          chosen_dz = delta_z(chosen, z_now, D);
-          ++out.pair_steps;
+        if (chosen < 0) {
+          chosen = relaxed;
+          chosen_dz = relaxed_dz;
         }
-      }
-      if (chosen < 0) {
-        out.status = ModelSupports::Status::PoolExhausted;
-        break;
-      }
-      const auto step_start = std::chrono::steady_clock::now();
-      const Candidate& c = d.candidates[static_cast<std::size_t>(chosen)];
-      contacts.push_back(chosen);
-      out.chosen.push_back(chosen);
-      absorb(chosen);
-      available[static_cast<std::size_t>(chosen)] = 0;
-      // §6.1: "we discard supports remaining in X that intersect the previously added support".
-      const Box3& chosen_box = d.body_box[static_cast<std::size_t>(chosen)];
-      for (const Candidate& other : d.candidates) {
-        if (!available[static_cast<std::size_t>(other.id)]) continue;
-        if (!chosen_box.overlaps(d.body_box[static_cast<std::size_t>(other.id)])) continue;  // as supports_intersect's first test
-        if (detail::supports_intersect(c, other)) {
-          available[static_cast<std::size_t>(other.id)] = 0;
+        if (chosen < 0 && !s_met && options.pair_when_stuck) {
+          // No single candidate brings S down, but two may: struts on the two sides of a column
+          // that stands on one glue flap each pull the base sideways, together back under the
+          // centre of mass. Not in the paper (its step adds one support); without it such a model
+          // ends pool_exhausted with a pair in the pool that makes it stable. Of the pairs that do
+          // not intersect, the one that brings S down most is taken: its member that alone leaves S
+          // the lower now (the lower id on a tie), and the other passes the "lowers S" test next.
+          std::vector<int> ids;
+          for (const Candidate& c : d.candidates) {
+            if (c.model == m && available[static_cast<std::size_t>(c.id)] && d.carries_ground_load(c)) ids.push_back(c.id);
+          }
+          double best_s = S - 1e-12;
+          int pair_a = -1, pair_b = -1;
+          for (std::size_t i = 0; i < ids.size(); ++i) {
+            const Impl::BaseTerms with_a = d.base_terms_with(base_now, ids[i]);
+            for (std::size_t j = i + 1; j < ids.size(); ++j) {
+              const double s2 = d.stability_with(m, with_a, ids[j], options.base);
+              if (!(s2 < best_s)) continue;
+              const Candidate& a = d.candidates[static_cast<std::size_t>(ids[i])];
+              const Candidate& b = d.candidates[static_cast<std::size_t>(ids[j])];
+              if (d.body_box[static_cast<std::size_t>(a.id)].overlaps(d.body_box[static_cast<std::size_t>(b.id)]) &&
+                  detail::supports_intersect(a, b)) {
+                continue;
+              }
+              best_s = s2;
+              pair_a = a.id;
+              pair_b = b.id;
+            }
+          }
+          if (pair_a >= 0) {
+            const double s_a = d.stability_with(m, base_now, pair_a, options.base);
+            const double s_b = d.stability_with(m, base_now, pair_b, options.base);
+            chosen = s_b < s_a ? pair_b : pair_a;
+            chosen_dz = delta_z(chosen, z_now, D);
+            ++out.pair_steps;
+          }
         }
+        if (chosen < 0) {
+          out.status = ModelSupports::Status::PoolExhausted;
+          break;
+        }
+        const auto step_start = std::chrono::steady_clock::now();
+        const Candidate& c = d.candidates[static_cast<std::size_t>(chosen)];
+        contacts.push_back(chosen);
+        out.chosen.push_back(chosen);
+        absorb(chosen);
+        available[static_cast<std::size_t>(chosen)] = 0;
+        // §6.1: "we discard supports remaining in X that intersect the previously added support".
+        const Box3& chosen_box = d.body_box[static_cast<std::size_t>(chosen)];
+        for (const Candidate& other : d.candidates) {
+          if (!available[static_cast<std::size_t>(other.id)]) continue;
+          if (!chosen_box.overlaps(d.body_box[static_cast<std::size_t>(other.id)])) continue;  // as supports_intersect's first test
+          if (detail::supports_intersect(c, other)) {
+            available[static_cast<std::size_t>(other.id)] = 0;
+            if (other.model != m && other.model >= 0) ++lost[static_cast<std::size_t>(other.model)];
+          }
+        }
+        if (engine) {
+          // The new support now hides and is hidden by the other candidates. Their coverages catch
+          // up with it (and with every support added since they were last scored) from the cached
+          // depths, without casting a ray, when they are next scored (DESIGN.md §5).
+          engine->add_support(c.triangles, m);
+        }
+        SupportStep log;
+        log.model = m;
+        log.step = ++step;
+        log.candidate = chosen;
+        log.delta_z = chosen_dz;
+        log.visibility = engine ? engine->visibility(m) : 0.0;
+        log.deformation = deformation_now();
+        log.stability_m = d.stability(m, contacts, options.base);
+        log.margin_m = d.margin(m, contacts);
+        log.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - step_start).count();
+        result.steps.push_back(log);
       }
-      if (engine) {
-        // The new support now hides and is hidden by the other candidates. Their coverages catch
-        // up with it (and with every support added since they were last scored) from the cached
-        // depths, without casting a ray, when they are next scored (DESIGN.md §5).
-        engine->add_support(c.triangles, m);
+      // The reasons, in words, for anything short of stable.
+      std::vector<std::string> failed;
+      if (!out.stable_s && out.stability_m > options.s_min_m) {
+        failed.push_back("S = " + std::to_string(out.stability_m) + " m exceeds S_min");
+      } else if (!out.stable_s) {
+        failed.push_back("the centre of mass is " + std::to_string(d.margin(m, contacts)) +
+                         " m inside the support polygon, less than the required margin " + std::to_string(options.min_margin_m) +
+                         " m");
       }
-      SupportStep log;
-      log.model = m;
-      log.step = ++step;
-      log.candidate = chosen;
-      log.delta_z = chosen_dz;
-      log.visibility = engine ? engine->visibility(m) : 0.0;
-      log.deformation = deformation_now();
-      log.stability_m = d.stability(m, contacts, options.base);
-      log.margin_m = d.margin(m, contacts);
-      log.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - step_start).count();
-      result.steps.push_back(log);
-    }
-    // The reasons, in words, for anything short of stable.
-    std::vector<std::string> failed;
-    if (!out.stable_s && out.stability_m > options.s_min_m) {
-      failed.push_back("S = " + std::to_string(out.stability_m) + " m exceeds S_min");
-    } else if (!out.stable_s) {
-      failed.push_back("the centre of mass is " + std::to_string(d.margin(m, contacts)) +
-                       " m inside the support polygon, less than the required margin " + std::to_string(options.min_margin_m) +
-                       " m");
-    }
-    if (!out.all_supported) {
+      if (!out.all_supported) {
+        std::size_t loose = 0;
+        for (double b : best) loose += b > 0.0;
+        failed.push_back(std::to_string(loose) + " of " + std::to_string(best.size()) +
+                         " sample points are farther than l_m from every support and fold (unsupported_points)");
+      }
+      if (!out.none_overloaded) failed.push_back("a support carries more than its buckling load allows");
+      if (out.status != ModelSupports::Status::Stable && out.reason.empty()) {
+        std::string joined;
+        for (const auto& f : failed) joined += (joined.empty() ? "" : "; ") + f;
+        out.reason = (out.status == ModelSupports::Status::PoolExhausted ? "no candidate left that helps: "
+                                                                         : "support limit reached: ") + joined;
+      }
+      out.margin_m = d.margin(m, contacts);
       std::size_t loose = 0;
-      for (double b : best) loose += b > 0.0;
-      failed.push_back(std::to_string(loose) + " of " + std::to_string(best.size()) +
-                       " sample points are farther than l_m from every support and fold (unsupported_points)");
+      for (std::size_t k = 0; k < best.size(); ++k) {
+        if (best[k] <= 0.0) continue;
+        ++loose;
+        out.unsupported_points.push_back(ss[k].position);
+      }
+      out.unsupported_fraction = ss.empty() ? 0.0 : static_cast<double>(loose) / static_cast<double>(ss.size());
+      for (const auto& [id, load] : d.loads(m, contacts)) {
+        result.support_load_n[static_cast<std::size_t>(id)] = load;
+        result.support_critical_n[static_cast<std::size_t>(id)] = d.critical_load(d.candidates[static_cast<std::size_t>(id)]);
+      }
+      result.models[static_cast<std::size_t>(m)] = std::move(out);
+      if (progress) progress->update(++done);
     }
-    if (!out.none_overloaded) failed.push_back("a support carries more than its buckling load allows");
-    if (out.status != ModelSupports::Status::Stable && out.reason.empty()) {
-      std::string joined;
-      for (const auto& f : failed) joined += (joined.empty() ? "" : "; ") + f;
-      out.reason = (out.status == ModelSupports::Status::PoolExhausted ? "no candidate left that helps: "
-                                                                       : "support limit reached: ") + joined;
+    if (progress) progress->finish();
+    return result;
+  };
+  std::vector<int> order(static_cast<std::size_t>(model_count));
+  for (int m = 0; m < model_count; ++m) order[static_cast<std::size_t>(m)] = m;
+  SupportResult result = pass(order, "support placement");
+  result.model_order = order;
+  // Searched first, a model has the candidates the others' supports took from it back; one that
+  // lost none would have the same candidates again (only the others' supports, hiding or hidden,
+  // would be missing from its visibility), so there is a second pass only if one did.
+  const bool retry_helps = std::any_of(result.models.begin(), result.models.end(), [](const ModelSupports& ms) {
+    return ms.status != ModelSupports::Status::Stable && ms.candidates_lost_to_others > 0;
+  });
+  if (options.retry_failed_first && retry_helps) {
+    // Ours, not the paper's (which leaves the order open): the models that ended short of stable
+    // search again first, with the whole pool to pick from; the pass with more stable models is
+    // kept, the first on a tie. The stage set at 0.4: its column, on one glue flap, finds the
+    // struts of its back panels discarded by the backdrop's supports when it comes sixth, and is
+    // stable with four supports when it comes first (the other models stay stable).
+    std::vector<int> again;
+    for (int m : order) {
+      if (result.models[static_cast<std::size_t>(m)].status != ModelSupports::Status::Stable) again.push_back(m);
     }
-    out.margin_m = d.margin(m, contacts);
-    std::size_t loose = 0;
-    for (std::size_t k = 0; k < best.size(); ++k) {
-      if (best[k] <= 0.0) continue;
-      ++loose;
-      out.unsupported_points.push_back(ss[k].position);
+    for (int m : order) {
+      if (result.models[static_cast<std::size_t>(m)].status == ModelSupports::Status::Stable) again.push_back(m);
     }
-    out.unsupported_fraction = ss.empty() ? 0.0 : static_cast<double>(loose) / static_cast<double>(ss.size());
-    for (const auto& [id, load] : d.loads(m, contacts)) {
-      result.support_load_n[static_cast<std::size_t>(id)] = load;
-      result.support_critical_n[static_cast<std::size_t>(id)] = d.critical_load(d.candidates[static_cast<std::size_t>(id)]);
+    SupportResult second = pass(again, "support placement, unstable models first");
+    auto stable_count = [](const SupportResult& r) {
+      return std::count_if(r.models.begin(), r.models.end(),
+                           [](const ModelSupports& ms) { return ms.status == ModelSupports::Status::Stable; });
+    };
+    if (stable_count(second) > stable_count(result)) {
+      second.model_order = again;
+      result = std::move(second);
     }
-    result.models.push_back(std::move(out));
-    if (progress) progress->update(static_cast<std::size_t>(m + 1));
+    result.passes = 2;
   }
-  if (progress) progress->finish();
   result.seconds_total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() + d.setup_seconds;
   return result;
 }

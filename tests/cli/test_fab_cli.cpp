@@ -110,13 +110,36 @@ TEST(Fabricate, NoPairStepKeepsThePapersOneSupportSteps) {
   EXPECT_EQ(column_of(with)["status"], "stable");
   EXPECT_EQ(column_of(with)["pair_steps"], 1);
   EXPECT_EQ(column_of(with)["supports"].size(), 2u);
-  r = run(args + (dir / "single").string() + " --no-pair-step");
+  r = run(args + (dir / "single").string() + " --no-pair-step --no-retry");
   EXPECT_EQ(r.status, 3) << r.output;  // done, a model not stable
   const json without = json::parse(slurp(dir / "single" / "supports.json"));
   EXPECT_EQ(without["options"]["pair_when_stuck"], false);
   EXPECT_EQ(column_of(without)["status"], "pool_exhausted");
   EXPECT_EQ(column_of(without)["pair_steps"], 0);
   EXPECT_NE(r.output.find("column"), std::string::npos) << r.output;
+}
+
+// The second pass with the unstable models first (SupportOptions::retry_failed_first) and
+// --no-retry: the stage set at 0.4, the demo's scale
+// (Search.ModelsThatEndShortOfStableAreSearchedAgainFirst).
+TEST(Fabricate, UnstableModelsAreSearchedAgainFirstUnlessNoRetry) {
+  const fs::path dir = scratch("fab_retry");
+  const std::string args = "fabricate " + std::string(PAPERCRAFT_SOURCE_DIR) +
+                           "/data/scenes/stage_set.json --supports-only --no-render --scale 0.4 --resolution 128 -o ";
+  CommandResult r = run(args + (dir / "retry").string());
+  EXPECT_EQ(r.status, 0) << r.output;
+  const json retried = json::parse(slurp(dir / "retry" / "supports.json"));
+  EXPECT_EQ(retried["options"]["retry_failed_first"], true);
+  EXPECT_EQ(retried["search_passes"], 2);
+  EXPECT_EQ(retried["model_order"][0], "column");
+  EXPECT_EQ(retried["all_stable"], true);
+  r = run(args + (dir / "once").string() + " --no-retry");
+  EXPECT_EQ(r.status, 3) << r.output;
+  const json once = json::parse(slurp(dir / "once" / "supports.json"));
+  EXPECT_EQ(once["options"]["retry_failed_first"], false);
+  EXPECT_EQ(once["search_passes"], 1);
+  EXPECT_EQ(once["model_order"][0], "backdrop+valance+sun");
+  EXPECT_EQ(once["all_stable"], false);
 }
 
 TEST(Fabricate, RerunsWithNoTimesAreByteIdentical) {

@@ -374,6 +374,7 @@ TEST(Search, WhenNoSingleCandidateLowersSAPairThatDoesIsTaken) {
   ASSERT_GE(column, 0);
   SupportOptions single = o;
   single.pair_when_stuck = false;
+  single.retry_failed_first = false;
   const fab::SupportResult paper_step = problem.solve(single);
   const ModelSupports& stuck = paper_step.models[static_cast<std::size_t>(column)];
   EXPECT_EQ(stuck.status, ModelSupports::Status::PoolExhausted);
@@ -381,6 +382,8 @@ TEST(Search, WhenNoSingleCandidateLowersSAPairThatDoesIsTaken) {
   EXPECT_GT(stuck.stability_m, o.s_min_m);
   EXPECT_EQ(stuck.pair_steps, 0);
   const fab::SupportResult r = problem.solve(o);
+  EXPECT_EQ(r.passes, 1);  // every model stable in the first pass: no second one
+  EXPECT_TRUE(r.all_stable());
   const ModelSupports& paired = r.models[static_cast<std::size_t>(column)];
   EXPECT_EQ(paired.status, ModelSupports::Status::Stable) << paired.reason;
   EXPECT_EQ(paired.pair_steps, 1);
@@ -404,6 +407,47 @@ TEST(Search, WhenNoSingleCandidateLowersSAPairThatDoesIsTaken) {
     SCOPED_TRACE(s->fab.models[m].name);
     EXPECT_EQ(r.models[m].chosen, paper_step.models[m].chosen);
   }
+}
+
+// The same column at 0.4 (the demo's scale): sixth in the scene's order, the struts of its back
+// panels are discarded by the backdrop's supports (§6.1) and it ends pool_exhausted whatever the
+// step; searched first, it has the whole pool and ends stable, and so do the other nine.
+TEST(Search, ModelsThatEndShortOfStableAreSearchedAgainFirst) {
+  auto s = std::make_unique<Loaded>();
+  s->scene = model::load_scene(std::string(PAPERCRAFT_SOURCE_DIR) + "/data/scenes/stage_set.json");
+  s->scene.settings.physical_scale = 0.4;
+  s->paper = sim::resolve_paper_type(s->scene.settings.paper_type);
+  s->fab = fab::build_fab_scene(s->scene, s->paper.grammage_kg_m2.value);
+  SupportOptions o = fab::apply_scene_settings(s->scene.settings.supports);
+  o.resolution_px = 128;
+  const fab::SupportProblem problem(s->fab, s->paper, o);
+  int column = -1;
+  for (std::size_t m = 0; m < s->fab.models.size(); ++m) {
+    if (s->fab.models[m].name == "column") column = static_cast<int>(m);
+  }
+  ASSERT_EQ(column, 5);
+  SupportOptions once = o;
+  once.retry_failed_first = false;
+  const fab::SupportResult in_order = problem.solve(once);
+  EXPECT_EQ(in_order.passes, 1);
+  EXPECT_EQ(in_order.model_order, (std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9}));
+  EXPECT_FALSE(in_order.all_stable());
+  for (std::size_t m = 0; m < in_order.models.size(); ++m) {
+    SCOPED_TRACE(s->fab.models[m].name);
+    EXPECT_EQ(in_order.models[m].status == ModelSupports::Status::Stable, static_cast<int>(m) != column);
+  }
+  EXPECT_EQ(in_order.models[5].status, ModelSupports::Status::PoolExhausted);
+  EXPECT_GT(in_order.models[5].candidates_lost_to_others, 0);  // what makes a second pass worth it
+  EXPECT_EQ(in_order.models[0].candidates_lost_to_others, 0);  // the first model loses none
+  const fab::SupportResult r = problem.solve(o);
+  EXPECT_EQ(r.passes, 2);
+  EXPECT_EQ(r.model_order, (std::vector<int>{5, 0, 1, 2, 3, 4, 6, 7, 8, 9}));
+  EXPECT_TRUE(r.all_stable());
+  EXPECT_GE(r.models[5].chosen.size(), 2u);
+  EXPECT_LE(r.models[5].stability_m, o.s_min_m);
+  // Deterministic: solved again, the same supports.
+  const fab::SupportResult again = problem.solve(o);
+  for (std::size_t m = 0; m < r.models.size(); ++m) EXPECT_EQ(again.models[m].chosen, r.models[m].chosen);
 }
 
 // S (Eq. 2) is a distance between centroids, so the paper's criterion can call a model stable

@@ -67,6 +67,11 @@ struct SupportOptions {
   /// member of the best pair that does (two side struts of a column on one glue flap). Off: the
   /// paper's one-support step, and such a model ends pool_exhausted.
   bool pair_when_stuck = true;
+  /// Ours, not the paper's (it leaves the models' order open): when a model ends short of stable
+  /// having lost candidates to other models' supports, search once more with those models first (the pool's candidates that intersect a placed
+  /// support are discarded, §6.1, so the first models pick from the whole pool) and keep the pass
+  /// with more stable models, the first on a tie. Off: one pass in the scene's model order.
+  bool retry_failed_first = true;
   GroundOptions ground;
   /// InputError naming the bad value: weights not summing to 1, negative thresholds, ...
   void validate() const;
@@ -123,6 +128,8 @@ struct ModelSupports {
   std::string reason;              ///< which conditions failed, in words
   std::vector<int> chosen;         ///< candidate ids, in the order added
   int pair_steps = 0;              ///< steps taken through SupportOptions::pair_when_stuck
+  /// Its candidates discarded before its turn for intersecting other models' supports (§6.1).
+  int candidates_lost_to_others = 0;
   double visibility = 0.0, deformation = 0.0, stability_m = 0.0;
   double margin_m = 0.0;           ///< signed distance of the projected centre of mass inside the
                                    ///< support polygon (convex hull of the contacts); < 0: outside
@@ -140,6 +147,10 @@ struct SupportResult {
   double seconds_total = 0.0;
   double seconds_setup = 0.0;            ///< candidates, samples, coverages (shared by sweeps)
   std::size_t discarded_through_models = 0;
+  /// The order the kept pass searched the models in (FabScene model indices), and how many
+  /// passes ran (2 when SupportOptions::retry_failed_first searched again).
+  std::vector<int> model_order;
+  int passes = 1;
   bool all_stable() const;
 };
 
