@@ -354,23 +354,36 @@ TEST(Search, ShelfEndsStableWithEveryTerminationConditionMet) {
   }
 }
 
+// The stage set printed at `scale`, and the options its tests search with (128 px renders).
+std::unique_ptr<Loaded> stage_set_at(double scale) {
+  auto s = std::make_unique<Loaded>();
+  s->scene = model::load_scene(std::string(PAPERCRAFT_SOURCE_DIR) + "/data/scenes/stage_set.json");
+  s->scene.settings.physical_scale = scale;
+  s->paper = sim::resolve_paper_type(s->scene.settings.paper_type);
+  s->fab = fab::build_fab_scene(s->scene, s->paper.grammage_kg_m2.value);
+  return s;
+}
+SupportOptions stage_set_options(const Loaded& s) {
+  SupportOptions o = fab::apply_scene_settings(s.scene.settings.supports);
+  o.resolution_px = 128;
+  return o;
+}
+int model_named(const Loaded& s, const std::string& name) {
+  for (std::size_t m = 0; m < s.fab.models.size(); ++m) {
+    if (s.fab.models[m].name == name) return static_cast<int>(m);
+  }
+  return -1;
+}
+
 // The stage set's hexagonal column stands on one glue flap in front of its centre of mass. At
 // 0.35 of its size the struts its back panels could have are discarded by supports placed before
 // it for other models (§6.1), so each side strut left pulls the base sideways and alone raises S:
 // the paper's step (one support that lowers S) finds none. A pair of side struts does lower S.
 TEST(Search, WhenNoSingleCandidateLowersSAPairThatDoesIsTaken) {
-  auto s = std::make_unique<Loaded>();
-  s->scene = model::load_scene(std::string(PAPERCRAFT_SOURCE_DIR) + "/data/scenes/stage_set.json");
-  s->scene.settings.physical_scale = 0.35;
-  s->paper = sim::resolve_paper_type(s->scene.settings.paper_type);
-  s->fab = fab::build_fab_scene(s->scene, s->paper.grammage_kg_m2.value);
-  SupportOptions o = fab::apply_scene_settings(s->scene.settings.supports);
-  o.resolution_px = 128;
+  const auto s = stage_set_at(0.35);
+  const SupportOptions o = stage_set_options(*s);
   const fab::SupportProblem problem(s->fab, s->paper, o);
-  int column = -1;
-  for (std::size_t m = 0; m < s->fab.models.size(); ++m) {
-    if (s->fab.models[m].name == "column") column = static_cast<int>(m);
-  }
+  const int column = model_named(*s, "column");
   ASSERT_GE(column, 0);
   SupportOptions single = o;
   single.pair_when_stuck = false;
@@ -413,18 +426,10 @@ TEST(Search, WhenNoSingleCandidateLowersSAPairThatDoesIsTaken) {
 // panels are discarded by the backdrop's supports (§6.1) and it ends pool_exhausted whatever the
 // step; searched first, it has the whole pool and ends stable, and so do the other nine.
 TEST(Search, ModelsThatEndShortOfStableAreSearchedAgainFirst) {
-  auto s = std::make_unique<Loaded>();
-  s->scene = model::load_scene(std::string(PAPERCRAFT_SOURCE_DIR) + "/data/scenes/stage_set.json");
-  s->scene.settings.physical_scale = 0.4;
-  s->paper = sim::resolve_paper_type(s->scene.settings.paper_type);
-  s->fab = fab::build_fab_scene(s->scene, s->paper.grammage_kg_m2.value);
-  SupportOptions o = fab::apply_scene_settings(s->scene.settings.supports);
-  o.resolution_px = 128;
+  const auto s = stage_set_at(0.4);
+  const SupportOptions o = stage_set_options(*s);
   const fab::SupportProblem problem(s->fab, s->paper, o);
-  int column = -1;
-  for (std::size_t m = 0; m < s->fab.models.size(); ++m) {
-    if (s->fab.models[m].name == "column") column = static_cast<int>(m);
-  }
+  const int column = model_named(*s, "column");
   ASSERT_EQ(column, 5);
   SupportOptions once = o;
   once.retry_failed_first = false;
@@ -455,13 +460,8 @@ TEST(Search, ModelsThatEndShortOfStableAreSearchedAgainFirst) {
 // has such a model. Asking for a margin of 0 makes the search go on until the centre of mass is
 // over the polygon, or says why it stopped short.
 TEST(Search, ARequiredMarginTurnsStableWithTheCentreOfMassOutsideIntoMoreSupportsOrAReason) {
-  auto s = std::make_unique<Loaded>();
-  s->scene = model::load_scene(std::string(PAPERCRAFT_SOURCE_DIR) + "/data/scenes/stage_set.json");
-  s->scene.settings.physical_scale = 0.4;
-  s->paper = sim::resolve_paper_type(s->scene.settings.paper_type);
-  s->fab = fab::build_fab_scene(s->scene, s->paper.grammage_kg_m2.value);
-  SupportOptions o = fab::apply_scene_settings(s->scene.settings.supports);
-  o.resolution_px = 128;
+  const auto s = stage_set_at(0.4);
+  const SupportOptions o = stage_set_options(*s);
   const fab::SupportProblem problem(s->fab, s->paper, o);
   const fab::SupportResult paper_rule = problem.solve(o);
   int outside = -1;
