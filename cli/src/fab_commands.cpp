@@ -603,8 +603,8 @@ int run_sweep(const SweepOptions& options) {
   std::ostringstream csv;
   for (const SweepParam& p : params) csv << p.name << ',';
   csv << "k_visibility,k_deformation,s_min_m,d_m_m,candidate_spacing_m,resolution_px,candidates,supports,models,"
-         "stable_models,visibility_mean,deformation_mean,stability_max_m,margin_min_m,reused_problem,seconds,status,"
-         "reasons\n";
+         "stable_models,visibility_mean,deformation_mean,stability_max_m,margin_min_m,reused_problem,search_passes,seconds,"
+         "status,reasons\n";
   for (std::size_t row = 0; row < settings.size(); ++row) {
     const SupportOptions& o = settings[row];
     const SupportResult& r = results[row];
@@ -628,7 +628,7 @@ int run_sweep(const SweepOptions& options) {
         << format_double(o.d_m_m) << ',' << format_double(o.candidate_spacing_m) << ',' << o.resolution_px << ','
         << r.candidates.size() << ',' << supports << ',' << r.models.size() << ',' << stable << ','
         << format_double(i_sum / n) << ',' << format_double(d_sum / n) << ',' << format_double(s_max) << ','
-        << format_double(margin_min) << ',' << (reused[row] ? "yes" : "no") << ',' << format_double(options.times ? seconds : 0.0) << ','
+        << format_double(margin_min) << ',' << (reused[row] ? "yes" : "no") << ',' << r.passes << ',' << format_double(options.times ? seconds : 0.0) << ','
         << (r.all_stable() ? "stable" : "incomplete") << ',' << csv_field(reasons) << '\n';
   }
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

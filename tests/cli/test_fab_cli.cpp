@@ -288,7 +288,7 @@ TEST(Sweep, OneRowPerSettingReusingThePool) {
     return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
   };
   for (const char* name : {"kD", "k_visibility", "supports", "visibility_mean", "deformation_mean", "stability_max_m",
-                           "reused_problem", "status"}) {
+                           "reused_problem", "search_passes", "status"}) {
     ASSERT_LT(column(name), header.size()) << name << " missing from " << rows[0];
   }
   const double expected_kd[] = {0.0, 0.5, 1.0};
@@ -297,6 +297,7 @@ TEST(Sweep, OneRowPerSettingReusingThePool) {
     EXPECT_DOUBLE_EQ(std::stod(row[column("kD")]), expected_kd[i - 1]);
     EXPECT_DOUBLE_EQ(std::stod(row[column("k_visibility")]), 1.0 - expected_kd[i - 1]);  // kD alone sets kI
     EXPECT_EQ(row[column("reused_problem")], i == 1 ? "no" : "yes") << rows[i];
+    EXPECT_EQ(row[column("search_passes")], "1") << rows[i];  // the shelf is stable in one pass
     EXPECT_GE(std::stoi(row[column("supports")]), 1);
   }
   // A sweep over a pool-changing setting builds a pool per value.
