@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -152,7 +153,23 @@ INSTANTIATE_TEST_SUITE_P(Values, FabricateFullBadInput,
                                            BadSheet{"--margin-mm 105", "--margin-mm 105: with the 6 mm"},
                                            BadSheet{"--spacing-mm -2", "--spacing-mm"},
                                            BadSheet{"--scale 0", "--scale 0"},
-                                           BadSheet{"--scale -1", "--scale -1"}));
+                                           BadSheet{"--scale -1", "--scale -1"}),
+                         // Named by the flags ("--margin-mm -1" -> margin_mm_minus1): without a
+                         // name GoogleTest prints the parameter's bytes, pointers included.
+                         [](const ::testing::TestParamInfo<BadSheet>& param_info) {
+                           std::string name;
+                           for (const char* p = param_info.param.flags + 2; *p; ++p) {
+                             const unsigned char c = static_cast<unsigned char>(*p);
+                             if (std::isalnum(c)) {
+                               name += static_cast<char>(c);
+                             } else if (c == '-' && p[-1] == ' ') {
+                               name += "minus";
+                             } else {
+                               name += '_';
+                             }
+                           }
+                           return name;
+                         });
 
 TEST(FabricateFull, AFaceLargerThanTheSheetAtTheScenesScaleNamesTheLargestScale) {
   // The stage set is modelled at full size: its 55 cm floor is one face.
