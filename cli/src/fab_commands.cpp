@@ -310,6 +310,11 @@ SweepParam parse_param(const std::string& spec) {
   return p;
 }
 
+// The text files the rest of `fabricate` writes beside the sheets (write_fabrication), and its
+// summary, written last.
+const char* const kFabricationTexts[] = {"layout.json", "guides.json", "assembly.md", "assembly.json"};
+constexpr const char* kFabricationSummary = "fabricate.json";
+
 // The rest of `fabricate` (§6.2-6.4) on the supported scene: staged into `out` with the supports' files.
 void write_fabrication(const FabricateOptions& options, const Loaded& loaded, const SupportResult& result,
                        const std::vector<fab::AddedSupport>& added, const model::Scene& supported,
@@ -337,7 +342,7 @@ void write_fabrication(const FabricateOptions& options, const Loaded& loaded, co
   out.add_text("guides.json", fab::guides_to_json(f.unfolding, f.guides));
   out.add_text("assembly.md", fab::assembly_to_markdown(f.order, "'" + supported.name + "' (" + options.scene.filename().string() + ")"));
   out.add_text("assembly.json", fab::assembly_to_json(f.order));
-  for (const char* name : {"layout.json", "guides.json", "assembly.md", "assembly.json"}) files.push_back(name);
+  for (const char* name : kFabricationTexts) files.push_back(name);
   const auto write_start = std::chrono::steady_clock::now();
   const fab::SheetOutputFiles written = fab::write_sheets_in_parallel(f.sheets, out);
   const double write_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - write_start).count();
@@ -345,7 +350,7 @@ void write_fabrication(const FabricateOptions& options, const Loaded& loaded, co
     for (const std::string& name : *list) files.push_back(name);
   }
   if (!written.pdf.empty()) files.push_back(written.pdf);
-  files.push_back("fabricate.json");
+  files.push_back(kFabricationSummary);
 
   std::size_t faces = 0, cut_sides = 0, support_count = 0;
   for (const fab::Piece& p : f.unfolding.pieces) {
@@ -392,7 +397,7 @@ void write_fabrication(const FabricateOptions& options, const Loaded& loaded, co
                           {"guides", f.seconds.guides}, {"sheets", f.seconds.sheets}, {"write_sheets", write_seconds},
                           {"order", f.seconds.order}, {"total", total}};
   }
-  out.add_text("fabricate.json", summary.dump(2) + "\n");
+  out.add_text(kFabricationSummary, summary.dump(2) + "\n");
   std::printf("unfolded at scale %g: %zu pieces on %d %s sheets (paper use %.1f %%), %d guide pairs, %zu assembly steps\n",
               f.unfolding.scale, f.unfolding.pieces.size(), f.layout.sheet_count, settings.sheet.paper.name.c_str(),
               100.0 * f.layout.paper_use(f.unfolding), f.guides.pair_count(), f.order.steps.size());
@@ -437,8 +442,9 @@ int run_fabricate(const FabricateOptions& options) {
   out.replaces("visibility", "model_", ".png");
   // A full run writes these again (more or fewer sheets, though); with supports alone they go.
   out.replaces("", [](const std::string& file) {
-    return fab::is_sheet_file_name(file) || file == "layout.json" || file == "guides.json" || file == "assembly.md" ||
-           file == "assembly.json" || file == "fabricate.json";
+    return fab::is_sheet_file_name(file) ||
+           std::find(std::begin(kFabricationTexts), std::end(kFabricationTexts), file) != std::end(kFabricationTexts) ||
+           file == kFabricationSummary;
   });
   json summary = result_json(result, loaded->fab, added, support_options, loaded->paper);
   if (options.times) summary["seconds"] = {{"setup", result.seconds_setup}, {"total", result.seconds_total}};

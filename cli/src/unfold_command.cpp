@@ -101,9 +101,8 @@ int run_unfold(const UnfoldCommandOptions& o) {
     model::MeshImportOptions mo;
     const model::MeshImport m = model::import_mesh_file(o.input, mo);
     // What the import changed (welded duplicates aside) decides what is printed: say so.
-    if (!o.quiet && !m.report.repairs_text().empty()) {
-      std::printf("repaired %s: %s\n", o.input.string().c_str(), m.report.repairs_text().c_str());
-    }
+    const std::string repairs = m.report.repairs_text();
+    if (!o.quiet && !repairs.empty()) std::printf("repaired %s: %s\n", o.input.string().c_str(), repairs.c_str());
     scene.name = o.input.stem().string();
     // A one-component scene, so that guides (which work on scenes) can add the tabs; its pieces
     // are of scene component 0.

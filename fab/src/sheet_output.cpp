@@ -57,6 +57,9 @@ cairo_font_face_t* label_font_face() {
 
 std::string side_name(SheetSide side) { return side == SheetSide::Front ? "front" : "back"; }
 
+// Unnamed sheets are sheet-01, sheet-02, ... (sheet_stem); is_sheet_file_name knows them by it.
+constexpr const char* kSheetPrefix = "sheet-";
+
 std::string mm_text(double v) { return format_double(v) + " mm"; }
 
 std::string point_text(const Eigen::Vector2d& p) {
@@ -237,25 +240,6 @@ SheetColour line_colour(SheetLine style) {
   return {};
 }
 
-void polygon_path(cairo_t* cr, const std::vector<Eigen::Vector2d>& points) {
-  cairo_new_path(cr);
-  cairo_move_to(cr, points[0].x(), points[0].y());
-  for (std::size_t i = 1; i < points.size(); ++i) cairo_line_to(cr, points[i].x(), points[i].y());
-  cairo_close_path(cr);
-}
-
-void fill_with_affine_texture(cairo_t* cr, cairo_surface_t* image, const Affine& map) {
-  cairo_pattern_t* pattern = cairo_pattern_create_for_surface(image);
-  cairo_matrix_t m;  // pattern space (texture pixels) from user space (sheet mm)
-  cairo_matrix_init(&m, map.m(0, 0), map.m(1, 0), map.m(0, 1), map.m(1, 1), map.m(0, 2), map.m(1, 2));
-  cairo_pattern_set_matrix(pattern, &m);
-  cairo_pattern_set_extend(pattern, CAIRO_EXTEND_REPEAT);
-  cairo_pattern_set_filter(pattern, CAIRO_FILTER_GOOD);
-  cairo_set_source(cr, pattern);
-  cairo_fill(cr);
-  cairo_pattern_destroy(pattern);
-}
-
 // One closed sub-path of the current path, optionally walked backwards.
 void ring_path(cairo_t* cr, const std::vector<Eigen::Vector2d>& ring, bool reversed) {
   const std::size_t n = ring.size();
@@ -268,6 +252,23 @@ void ring_path(cairo_t* cr, const std::vector<Eigen::Vector2d>& ring, bool rever
     }
   }
   cairo_close_path(cr);
+}
+
+void polygon_path(cairo_t* cr, const std::vector<Eigen::Vector2d>& points) {
+  cairo_new_path(cr);
+  ring_path(cr, points, false);
+}
+
+void fill_with_affine_texture(cairo_t* cr, cairo_surface_t* image, const Affine& map) {
+  cairo_pattern_t* pattern = cairo_pattern_create_for_surface(image);
+  cairo_matrix_t m;  // pattern space (texture pixels) from user space (sheet mm)
+  cairo_matrix_init(&m, map.m(0, 0), map.m(1, 0), map.m(0, 1), map.m(1, 1), map.m(0, 2), map.m(1, 2));
+  cairo_pattern_set_matrix(pattern, &m);
+  cairo_pattern_set_extend(pattern, CAIRO_EXTEND_REPEAT);
+  cairo_pattern_set_filter(pattern, CAIRO_FILTER_GOOD);
+  cairo_set_source(cr, pattern);
+  cairo_fill(cr);
+  cairo_pattern_destroy(pattern);
 }
 
 void draw_polygon(cairo_t* cr, const SheetPolygon& poly, TextureCache& textures) {
@@ -449,7 +450,7 @@ std::string sheet_stem(const std::vector<SheetDrawing>& sheets, std::size_t i) {
   if (!sheets[i].name.empty()) return sheets[i].name;
   std::string n = std::to_string(i + 1);
   if (n.size() < 2) n = "0" + n;
-  return "sheet-" + n;
+  return kSheetPrefix + n;
 }
 
 std::string sheet_where(const std::vector<SheetDrawing>& sheets, std::size_t i) {
@@ -733,14 +734,19 @@ SheetOutputFiles write_sheets(const std::vector<SheetDrawing>& sheets, OutputSet
 
 bool is_sheet_file_name(const std::string& file_name, const SheetOutputOptions& options) {
   if (file_name == options.pdf_name) return true;
-  const std::string prefix = "sheet-";
+  const std::string prefix = kSheetPrefix;
   if (file_name.compare(0, prefix.size(), prefix) != 0) return false;
   std::size_t i = prefix.size();
   const std::size_t digits = i;
   while (i < file_name.size() && file_name[i] >= '0' && file_name[i] <= '9') ++i;
   if (i == digits) return false;
   const std::string rest = file_name.substr(i);
-  return rest == "-front.png" || rest == "-back.png" || rest == "-front.svg" || rest == "-back.svg";
+  for (SheetSide side : {SheetSide::Front, SheetSide::Back}) {
+    for (const char* ext : {".png", ".svg"}) {
+      if (rest == "-" + side_name(side) + ext) return true;
+    }
+  }
+  return false;
 }
 
 SheetOutputFiles write_sheets(const std::vector<SheetDrawing>& sheets, const fs::path& directory,

@@ -486,6 +486,32 @@ struct SupportProblem::Impl {
     with.hull = convex_hull(std::move(with.hull));
     return with;
   }
+  // Whether two candidates' bodies intersect (§6.1), with the cached boxes as the first test.
+  bool clash(int a, int b) const {
+    return body_box[static_cast<std::size_t>(a)].overlaps(body_box[static_cast<std::size_t>(b)]) &&
+           detail::supports_intersect(candidates[static_cast<std::size_t>(a)], candidates[static_cast<std::size_t>(b)]);
+  }
+  // Of model m's available candidates, the pair that does not clash and brings S (now, from
+  // `base_now`) down most; {-1, -1} if none lowers it (SupportOptions::pair_when_stuck).
+  std::pair<int, int> best_lowering_pair(int m, const BaseTerms& base_now, double S, const std::vector<char>& available,
+                                         SupportOptions::Base base) const {
+    std::vector<int> ids;
+    for (const Candidate& c : candidates) {
+      if (c.model == m && available[static_cast<std::size_t>(c.id)] && carries_ground_load(c)) ids.push_back(c.id);
+    }
+    double best_s = S - 1e-12;
+    std::pair<int, int> best{-1, -1};
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+      const BaseTerms with_a = base_terms_with(base_now, ids[i]);
+      for (std::size_t j = i + 1; j < ids.size(); ++j) {
+        const double s2 = stability_with(m, with_a, ids[j], base);
+        if (!(s2 < best_s) || clash(ids[i], ids[j])) continue;
+        best_s = s2;
+        best = {ids[i], ids[j]};
+      }
+    }
+    return best;
+  }
 
   double margin(int m, const std::vector<int>& supports) const {
     return signed_margin(base_terms(supports).hull, model_centroid_xy[static_cast<std::size_t>(m)]);
@@ -861,28 +887,7 @@ SupportResult SupportProblem::solve(const SupportOptions& options) const {
           // ends pool_exhausted with a pair in the pool that makes it stable. Of the pairs that do
           // not intersect, the one that brings S down most is taken: its member that alone leaves S
           // the lower now (the lower id on a tie), and the other passes the "lowers S" test next.
-          std::vector<int> ids;
-          for (const Candidate& c : d.candidates) {
-            if (c.model == m && available[static_cast<std::size_t>(c.id)] && d.carries_ground_load(c)) ids.push_back(c.id);
-          }
-          double best_s = S - 1e-12;
-          int pair_a = -1, pair_b = -1;
-          for (std::size_t i = 0; i < ids.size(); ++i) {
-            const Impl::BaseTerms with_a = d.base_terms_with(base_now, ids[i]);
-            for (std::size_t j = i + 1; j < ids.size(); ++j) {
-              const double s2 = d.stability_with(m, with_a, ids[j], options.base);
-              if (!(s2 < best_s)) continue;
-              const Candidate& a = d.candidates[static_cast<std::size_t>(ids[i])];
-              const Candidate& b = d.candidates[static_cast<std::size_t>(ids[j])];
-              if (d.body_box[static_cast<std::size_t>(a.id)].overlaps(d.body_box[static_cast<std::size_t>(b.id)]) &&
-                  detail::supports_intersect(a, b)) {
-                continue;
-              }
-              best_s = s2;
-              pair_a = a.id;
-              pair_b = b.id;
-            }
-          }
+          const auto [pair_a, pair_b] = d.best_lowering_pair(m, base_now, S, available, options.base);
           if (pair_a >= 0) {
             const double s_a = d.stability_with(m, base_now, pair_a, options.base);
             const double s_b = d.stability_with(m, base_now, pair_b, options.base);
@@ -902,11 +907,9 @@ SupportResult SupportProblem::solve(const SupportOptions& options) const {
         absorb(chosen);
         available[static_cast<std::size_t>(chosen)] = 0;
         // §6.1: "we discard supports remaining in X that intersect the previously added support".
-        const Box3& chosen_box = d.body_box[static_cast<std::size_t>(chosen)];
         for (const Candidate& other : d.candidates) {
           if (!available[static_cast<std::size_t>(other.id)]) continue;
-          if (!chosen_box.overlaps(d.body_box[static_cast<std::size_t>(other.id)])) continue;  // as supports_intersect's first test
-          if (detail::supports_intersect(c, other)) {
+          if (d.clash(chosen, other.id)) {
             available[static_cast<std::size_t>(other.id)] = 0;
             if (other.model != m && other.model >= 0) ++lost[static_cast<std::size_t>(other.model)];
           }
@@ -985,13 +988,10 @@ SupportResult SupportProblem::solve(const SupportOptions& options) const {
     // kept, the first on a tie. The stage set at 0.4: its column, on one glue flap, finds the
     // struts of its back panels discarded by the backdrop's supports when it comes sixth, and is
     // stable with four supports when it comes first (the other models stay stable).
-    std::vector<int> again;
-    for (int m : order) {
-      if (result.models[static_cast<std::size_t>(m)].status != ModelSupports::Status::Stable) again.push_back(m);
-    }
-    for (int m : order) {
-      if (result.models[static_cast<std::size_t>(m)].status == ModelSupports::Status::Stable) again.push_back(m);
-    }
+    std::vector<int> again = order;
+    std::stable_partition(again.begin(), again.end(), [&](int m) {
+      return result.models[static_cast<std::size_t>(m)].status != ModelSupports::Status::Stable;
+    });
     SupportResult second = pass(again, "support placement, unstable models first");
     auto stable_count = [](const SupportResult& r) {
       return std::count_if(r.models.begin(), r.models.end(),
