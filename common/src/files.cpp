@@ -193,11 +193,4 @@ std::string OutputSet::removed_message() const {
   return text;
 }
 
-std::string format_double(double value) {
-  std::array<char, 32> buffer{};
-  auto [end, ec] = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
-  PAPERCRAFT_ASSERT(ec == std::errc(), "to_chars failed");
-  return std::string(buffer.data(), end);
-}
-
 }  // namespace papercraft

@@ -9,6 +9,9 @@
 #include <utility>
 #include <vector>
 
+// Number text lives in format.hpp; most writers of files need both.
+#include "papercraft/common/format.hpp"
+
 namespace papercraft {
 
 /// Writes `content` to `path` atomically (temporary file + rename). Throws InputError naming the
@@ -68,9 +71,5 @@ class OutputSet {
   std::vector<std::string> kept_;  // claimed and stale, but the removal failed: "name (reason)"
   bool committed_ = false;
 };
-
-/// Shortest decimal text that reads back to exactly `value` (std::to_chars), so text outputs
-/// are deterministic and lossless.
-std::string format_double(double value);
 
 }  // namespace papercraft
