@@ -21,7 +21,7 @@ add_executable(papercraft
   # --- end simulate command ---
 )
 target_link_libraries(papercraft PRIVATE
-  papercraft::model papercraft::viz papercraft::sim papercraft::fab papercraft::experiments papercraft::common
+  papercraft::model papercraft::viz papercraft::sim papercraft::fab papercraft::check papercraft::experiments papercraft::common
   papercraft::warnings
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(papercraft PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -1,12 +1,13 @@
-# experiments/: report and sweep drivers built on the libraries (issue 4: the calibration report
-# and the synthetic-data generator; later issues add sweeps). Cairo stays inside this module's
-# .cpp files; its public headers expose std and sim types only.
+# experiments/: drivers of studies built on the libraries: sweeps of the support search over the
+# loaded scene (fab), the calibration report and the synthetic-data generator (sim). Cairo stays
+# inside this module's .cpp files; its public headers expose std, sim and fab types only.
 papercraft_add_module(experiments
   SOURCES
     src/calibration_report.cpp
     src/plot.cpp
+    src/sweep.cpp
     src/synthetic_cantilever.cpp
-  PUBLIC_DEPS papercraft::sim papercraft::common
+  PUBLIC_DEPS papercraft::fab papercraft::sim papercraft::common
   PRIVATE_DEPS PkgConfig::CAIRO)
 
 # Generator of the SYNTHETIC files in data/measurements/ (see data/measurements/README.md).

@@ -1,19 +1,28 @@
-# fab/: fabrication: stability, deformation, visibility and the support search of §5-6.1
-# (issue 5); guides, unfolding, sheets and the assembly order (issue 6). Uses model and sim.
-set(PAPERCRAFT_FAB_SOURCES src/fab_scene.cpp src/candidates.cpp src/supports.cpp src/support_components.cpp)
-list(APPEND PAPERCRAFT_FAB_SOURCES src/simulate.cpp)  # the shell model of a fabricated scene (issue 7)
-set(PAPERCRAFT_FAB_PRIVATE_DEPS CGAL::CGAL)
-# --- unfolding and layout (issue 6, §6.3) ---
-list(APPEND PAPERCRAFT_FAB_SOURCES src/unfold.cpp src/layout.cpp)
-list(APPEND PAPERCRAFT_FAB_PRIVATE_DEPS nlohmann_json::nlohmann_json)
-# --- end unfolding and layout ---
-# The Embree visibility engine (fab/src/visibility.cpp) adds itself here.
-include(${CMAKE_CURRENT_SOURCE_DIR}/visibility.cmake OPTIONAL)
-# The sheet renderer (fab/src/sheet_output.cpp) adds itself here.
-include(${CMAKE_CURRENT_SOURCE_DIR}/sheets.cmake OPTIONAL)
-# Assembly guides and the assembly order (fab/src/guides.cpp, assembly_order.cpp) add themselves here.
-include(${CMAKE_CURRENT_SOURCE_DIR}/guides.cmake OPTIONAL)
+# fab/: the two pipelines that turn a scene into something to build with paper (PaperCraft3D §5-6).
+#   support/  the support pipeline of §5-6.1: the scene for fabrication, the candidate pool,
+#             visibility (Embree, Eq. 7), stability (Eqs. 2-3), deformation (Eqs. 4-6), the greedy
+#             search of Eq. 11 and the supports as pinned components.
+#   print/    the print pipeline of §6.2-6.4: unfolding, layout, guides, sheets (Cairo, PNG through
+#             OpenImageIO), the assembly order, and fabricate_supported_scene chaining them.
+#   geometry/ the flat 2D geometry both pipelines use (convex hull, polygon clipping, orientations).
+#   fabricate.cpp  the library entry points: supports placed on a loaded scene, fabrication.
+# Uses model and sim; heavy libraries (CGAL, Embree, Cairo, OpenImageIO) stay private.
 papercraft_add_module(fab
-  SOURCES ${PAPERCRAFT_FAB_SOURCES}
-  PUBLIC_DEPS papercraft::model papercraft::sim papercraft::common
-  PRIVATE_DEPS ${PAPERCRAFT_FAB_PRIVATE_DEPS})
+  SOURCES
+    src/geometry/flat_geometry.cpp
+    src/support/fab_scene.cpp
+    src/support/candidates.cpp
+    src/support/visibility.cpp
+    src/support/supports.cpp
+    src/support/support_components.cpp
+    src/print/unfold.cpp
+    src/print/layout.cpp
+    src/print/guides.cpp
+    src/print/sheet_output.cpp
+    src/print/assembly_order.cpp
+    src/print/fabrication.cpp
+    src/fabricate.cpp
+  PUBLIC_DEPS papercraft::model papercraft::sim papercraft::common nlohmann_json::nlohmann_json
+  PRIVATE_DEPS CGAL::CGAL embree OpenImageIO::OpenImageIO
+    PkgConfig::CAIRO PkgConfig::CAIRO_FT)
+target_include_directories(papercraft_fab PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -17,12 +17,12 @@
 #include <memory>
 
 #include "papercraft/common/files.hpp"
-#include "papercraft/fab/assembly_order.hpp"
-#include "papercraft/fab/fab_scene.hpp"
-#include "papercraft/fab/fabrication.hpp"
-#include "papercraft/fab/sheet_output.hpp"
-#include "papercraft/fab/support_components.hpp"
-#include "papercraft/fab/supports.hpp"
+#include "papercraft/fab/print/assembly_order.hpp"
+#include "papercraft/fab/support/fab_scene.hpp"
+#include "papercraft/fab/print/fabrication.hpp"
+#include "papercraft/fab/print/sheet_output.hpp"
+#include "papercraft/fab/support/support_components.hpp"
+#include "papercraft/fab/support/supports.hpp"
 #include "papercraft/model/scene_io.hpp"
 #include "papercraft/sim/paper_type.hpp"
 

@@ -25,7 +25,7 @@
 #include <vector>
 
 #include "papercraft/common/files.hpp"
-#include "papercraft/fab/sheet_output.hpp"
+#include "papercraft/fab/print/sheet_output.hpp"
 
 extern char** environ;
 

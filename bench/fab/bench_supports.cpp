@@ -12,8 +12,8 @@
 #include <filesystem>
 #include <memory>
 
-#include "papercraft/fab/fab_scene.hpp"
-#include "papercraft/fab/supports.hpp"
+#include "papercraft/fab/support/fab_scene.hpp"
+#include "papercraft/fab/support/supports.hpp"
 #include "papercraft/model/scene_io.hpp"
 #include "papercraft/sim/paper_type.hpp"
 

@@ -8,8 +8,8 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "papercraft/fab/layout.hpp"
-#include "papercraft/fab/unfold.hpp"
+#include "papercraft/fab/print/layout.hpp"
+#include "papercraft/fab/print/unfold.hpp"
 #include "papercraft/model/mesh_io.hpp"
 #include "papercraft/model/operations.hpp"
 #include "papercraft/model/scene_io.hpp"

@@ -19,7 +19,7 @@
 #include <numbers>
 #include <random>
 
-#include "papercraft/fab/visibility.hpp"
+#include "papercraft/fab/support/visibility.hpp"
 #include "papercraft/model/scene_io.hpp"
 
 namespace {

@@ -1,299 +1,329 @@
-// `papercraft`: the command-line program of the PaperCraft3D testbed. Thin subcommands over the
-// libraries; this is the only file that includes CLI11.
+// `papercraft`: the command-line program of the PaperCraft3D testbed. Every subcommand is a thin
+// layer: its flags go into a plain options struct (cli/src/*_command(s).hpp), one run_* call does
+// the work through the library entry points, and the exit status says how it went (0 success,
+// 2 bad input, 3 done with a model short of a condition, 1 internal error). This is the only file
+// that includes CLI11 (slow to compile).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
+#include <memory>
 
+#include "calibrate_command.hpp"
+#include "fab_commands.hpp"
+#include "gesture_commands.hpp"
+#include "mesh_commands.hpp"
 #include "papercraft/common/errors.hpp"
 #include "scene_commands.hpp"
-// gestures (issue 3)
-#include "gesture_commands.hpp"
-// --- mesh commands (issue 3) ---
-#include "mesh_commands.hpp"
-// --- end mesh commands ---
-// --- sim commands (issue 4) ---
-#include "calibrate_command.hpp"
-// --- end sim commands ---
-// --- fab commands (issue 5) ---
-#include "fab_commands.hpp"
-// --- end fab commands ---
-// --- unfold command (issue 6) ---
-#include "unfold_command.hpp"
-// --- end unfold command ---
-// --- simulate command (issue 7) ---
 #include "simulate_command.hpp"
-// --- end simulate command ---
+#include "unfold_command.hpp"
 
-int main(int argc, char** argv) {
-  using namespace papercraft;
-  CLI::App app{"PaperCraft3D research testbed: paper-based 3D modeling and scene fabrication\n"
-               "(Paczkowski, Dorsey, Rushmeier, Kim, IEEE TVCG). Exit status: 0 success, 2 bad\n"
-               "input (the message names the file, element or value), 1 internal error."};
-  app.set_version_flag("--version", "papercraft 0.1.0 (scene format 1)");
-  app.require_subcommand(1);
-  int status = 0;
+namespace {
 
-  cli::BuildOptions build;
+using namespace papercraft;
+
+// The scene commands: build, render, info (scene_commands.hpp).
+void add_build_command(CLI::App& app, int& status) {
+  auto build = std::make_shared<cli::BuildOptions>();
   CLI::App* build_cmd = app.add_subcommand(
       "build", "Replay a scene's operation logs and write its meshes (OBJ with colours, VTK .vtp), "
                "a JSON summary and, with --render, a PNG of every key view");
-  build_cmd->add_option("scene", build.scene, "Scene file (JSON, docs/scene-format.md)")->required();
-  build_cmd->add_option("-o,--output", build.output_dir, "Output directory (created if missing)")
+  build_cmd->add_option("scene", build->scene, "Scene file (JSON, docs/scene-format.md)")->required();
+  build_cmd->add_option("-o,--output", build->output_dir, "Output directory (created if missing)")
       ->required();
-  build_cmd->add_flag("--render", build.render, "Also render the key views (needs X: xvfb-run -a)");
-  build_cmd->add_option("--view", build.views, "Render only these views (repeatable)");
-  build_cmd->add_option("--width", build.width_px, "Render width in pixels (default: the view's)");
-  build_cmd->add_option("--height", build.height_px, "Render height in pixels (default: the view's)");
-  build_cmd->callback([&] { status = cli::run_build(build); });
+  build_cmd->add_flag("--render", build->render, "Also render the key views (needs X: xvfb-run -a)");
+  build_cmd->add_option("--view", build->views, "Render only these views (repeatable)");
+  build_cmd->add_option("--width", build->width_px, "Render width in pixels (default: the view's)");
+  build_cmd->add_option("--height", build->height_px, "Render height in pixels (default: the view's)");
+  build_cmd->callback([build, &status] { status = cli::run_build(*build); });
+}
 
-  cli::RenderCommandOptions render;
+void add_render_command(CLI::App& app, int& status) {
+  auto render = std::make_shared<cli::RenderCommandOptions>();
   CLI::App* render_cmd = app.add_subcommand(
       "render", "Render the scene from one key view to PNG with VTK (offscreen; needs an X display, "
                 "e.g. xvfb-run -a)");
-  render_cmd->add_option("scene", render.scene, "Scene file")->required();
-  render_cmd->add_option("--view", render.view, "Name of a key view in the scene")->required();
-  render_cmd->add_option("-o,--output", render.output_png, "PNG file to write")->required();
-  render_cmd->add_option("--width", render.width_px, "Width in pixels (default: the view's)");
-  render_cmd->add_option("--height", render.height_px, "Height in pixels (default: the view's)");
-  bool no_edges = false, no_ground = false;
-  render_cmd->add_flag("--no-edges", no_edges, "Do not draw edges");
-  render_cmd->add_flag("--no-ground", no_ground, "Do not draw the ground plane");
-  render_cmd->callback([&] {
-    render.edges = !no_edges;
-    render.ground = !no_ground;
-    status = cli::run_render(render);
+  render_cmd->add_option("scene", render->scene, "Scene file")->required();
+  render_cmd->add_option("--view", render->view, "Name of a key view in the scene")->required();
+  render_cmd->add_option("-o,--output", render->output_png, "PNG file to write")->required();
+  render_cmd->add_option("--width", render->width_px, "Width in pixels (default: the view's)");
+  render_cmd->add_option("--height", render->height_px, "Height in pixels (default: the view's)");
+  auto no_edges = std::make_shared<bool>(false), no_ground = std::make_shared<bool>(false);
+  render_cmd->add_flag("--no-edges", *no_edges, "Do not draw edges");
+  render_cmd->add_flag("--no-ground", *no_ground, "Do not draw the ground plane");
+  render_cmd->callback([render, no_edges, no_ground, &status] {
+    render->edges = !*no_edges;
+    render->ground = !*no_ground;
+    status = cli::run_render(*render);
   });
+}
 
-  cli::InfoOptions info;
+void add_info_command(CLI::App& app, int& status) {
+  auto info = std::make_shared<cli::InfoOptions>();
   CLI::App* info_cmd = app.add_subcommand(
       "info", "Load a scene (replaying and checking every log) and print its components");
-  info_cmd->add_option("scene", info.scene, "Scene file")->required();
-  info_cmd->add_flag("--json", info.json, "Print JSON instead of text");
-  info_cmd->callback([&] { status = cli::run_info(info); });
+  info_cmd->add_option("scene", info->scene, "Scene file")->required();
+  info_cmd->add_flag("--json", info->json, "Print JSON instead of text");
+  info_cmd->callback([info, &status] { status = cli::run_info(*info); });
+}
 
-  // gestures (issue 3)
-  cli::ReplayOptions replay;
+// Gesture sessions (docs/gestures.md).
+void add_replay_command(CLI::App& app, int& status) {
+  auto replay = std::make_shared<cli::ReplayOptions>();
   CLI::App* replay_cmd = app.add_subcommand(
       "replay", "Replay a recorded gesture session (docs/gestures.md) and write the resulting scene "
                 "file; `build` also accepts a session directly");
-  replay_cmd->add_option("session", replay.session, "Gesture session (JSON, format papercraft3d-gestures)")
+  replay_cmd->add_option("session", replay->session, "Gesture session (JSON, format papercraft3d-gestures)")
       ->required();
-  replay_cmd->add_option("-o,--output", replay.output, "Scene file to write (JSON)")->required();
-  replay_cmd->add_flag("-v,--verbose", replay.verbose, "Print every event and what it did");
-  replay_cmd->callback([&] { status = cli::run_replay(replay); });
+  replay_cmd->add_option("-o,--output", replay->output, "Scene file to write (JSON)")->required();
+  replay_cmd->add_flag("-v,--verbose", replay->verbose, "Print every event and what it did");
+  replay_cmd->callback([replay, &status] { status = cli::run_replay(*replay); });
+}
 
-  // --- mesh commands (issue 3) ---
-  cli::ImportCommandOptions import_options;
+// Meshes and FOLD files (docs/mesh-formats.md).
+void add_import_command(CLI::App& app, int& status) {
+  auto import_options = std::make_shared<cli::ImportCommandOptions>();
   CLI::App* import_cmd = app.add_subcommand(
       "import", "Add a mesh (OBJ, OFF, PLY, STL) or a FOLD crease pattern to a scene as a new "
                 "component; the data goes into the scene file (an import_mesh log entry). Prints "
                 "the repairs made and the angle-defect report (docs/mesh-formats.md)");
-  import_cmd->add_option("file", import_options.input, "Mesh (.obj .off .ply .stl) or FOLD (.fold) file")
+  import_cmd->add_option("file", import_options->input, "Mesh (.obj .off .ply .stl) or FOLD (.fold) file")
       ->required();
-  import_cmd->add_option("--scene", import_options.scene, "Scene file to add the component to")->required();
-  import_cmd->add_option("--name", import_options.name, "Name of the new component")->required();
-  import_cmd->add_flag("--create", import_options.create, "Start a new scene file if it does not exist");
-  import_cmd->add_option("--scale", import_options.scale, "File units to metres (0.001 for millimetres; default 1)");
-  import_cmd->add_option("--translate", import_options.translate_m, "Translation X Y Z in metres, after scaling")
+  import_cmd->add_option("--scene", import_options->scene, "Scene file to add the component to")->required();
+  import_cmd->add_option("--name", import_options->name, "Name of the new component")->required();
+  import_cmd->add_flag("--create", import_options->create, "Start a new scene file if it does not exist");
+  import_cmd->add_option("--scale", import_options->scale, "File units to metres (0.001 for millimetres; default 1)");
+  import_cmd->add_option("--translate", import_options->translate_m, "Translation X Y Z in metres, after scaling")
       ->expected(3);
-  import_cmd->add_flag("--y-up", import_options.y_up, "The file is Y-up: turn it so +Y becomes +Z");
-  import_cmd->add_option("--merge", import_options.merge, "Weld identical vertices: auto (STL only), always, never")
+  import_cmd->add_flag("--y-up", import_options->y_up, "The file is Y-up: turn it so +Y becomes +Z");
+  import_cmd->add_option("--merge", import_options->merge, "Weld identical vertices: auto (STL only), always, never")
       ->check(CLI::IsMember({"auto", "always", "never"}));
-  import_cmd->add_flag("--drop-degenerate", import_options.drop_degenerate, "Skip zero-area faces instead of refusing the file");
-  import_cmd->add_flag("--cut-to-develop", import_options.cut_to_develop,
+  import_cmd->add_flag("--drop-degenerate", import_options->drop_degenerate, "Skip zero-area faces instead of refusing the file");
+  import_cmd->add_flag("--cut-to-develop", import_options->cut_to_develop,
                        "Cut a developable surface that is not a disc (an open cylinder) open along edges so it gets a sheet");
-  import_cmd->add_flag("--no-sheet", import_options.no_sheet, "Import without material coordinates (no flat sheet)");
-  import_cmd->add_option("--fold-fraction", import_options.fold_fraction,
+  import_cmd->add_flag("--no-sheet", import_options->no_sheet, "Import without material coordinates (no flat sheet)");
+  import_cmd->add_option("--fold-fraction", import_options->fold_fraction,
                          "FOLD: share of the crease pattern's fold angles to fold by, 0..1 (default 1)");
-  import_cmd->add_option("--frame", import_options.frame, "FOLD: frame holding the folded state (default: automatic)");
-  import_cmd->add_option("--color", import_options.color, "Paper colour R G B in [0, 1]")->expected(3);
-  import_cmd->callback([&] { status = cli::run_import(import_options); });
+  import_cmd->add_option("--frame", import_options->frame, "FOLD: frame holding the folded state (default: automatic)");
+  import_cmd->add_option("--color", import_options->color, "Paper colour R G B in [0, 1]")->expected(3);
+  import_cmd->callback([import_options, &status] { status = cli::run_import(*import_options); });
+}
 
-  cli::ExportCommandOptions export_options;
+void add_export_command(CLI::App& app, int& status) {
+  auto export_options = std::make_shared<cli::ExportCommandOptions>();
   CLI::App* export_cmd = app.add_subcommand(
       "export", "Write a scene's (or one component's) live faces as OBJ (+ MTL), PLY, STL or FOLD "
                 "(crease pattern and folded state); the format follows the extension");
-  export_cmd->add_option("scene", export_options.scene, "Scene file")->required();
-  export_cmd->add_option("-o,--output", export_options.output, "Output file: .obj, .ply, .stl or .fold")->required();
-  export_cmd->add_option("--component", export_options.component, "Only this component (FOLD: required if several)");
-  export_cmd->add_option("--scale", export_options.scale, "Metres to file units for PLY and STL (1000: millimetres)");
-  export_cmd->add_flag("--binary", export_options.binary, "Binary PLY or STL instead of ASCII");
-  export_cmd->callback([&] { status = cli::run_export(export_options); });
-  // --- end mesh commands ---
+  export_cmd->add_option("scene", export_options->scene, "Scene file")->required();
+  export_cmd->add_option("-o,--output", export_options->output, "Output file: .obj, .ply, .stl or .fold")->required();
+  export_cmd->add_option("--component", export_options->component, "Only this component (FOLD: required if several)");
+  export_cmd->add_option("--scale", export_options->scale, "Metres to file units for PLY and STL (1000: millimetres)");
+  export_cmd->add_flag("--binary", export_options->binary, "Binary PLY or STL instead of ASCII");
+  export_cmd->callback([export_options, &status] { status = cli::run_export(*export_options); });
+}
 
-  // --- sim commands (issue 4) ---
-  cli::CalibrateOptions calibrate;
+// Paper types from cantilever measurements (docs/physics.md).
+void add_calibrate_command(CLI::App& app, int& status) {
+  auto calibrate = std::make_shared<cli::CalibrateOptions>();
   CLI::App* calibrate_cmd = app.add_subcommand(
       "calibrate", "Fit bending stiffness and Young's modulus (MD/CD) to self-weight cantilever "
                    "measurements with Ceres; writes the fitted paper type, a JSON summary and a "
                    "plot of the data against the linear (Eq. 4) and elastica models");
-  calibrate_cmd->add_option("csv", calibrate.csv, "Measurements (CSV, data/measurements/README.md)")
+  calibrate_cmd->add_option("csv", calibrate->csv, "Measurements (CSV, data/measurements/README.md)")
       ->required();
-  calibrate_cmd->add_option("--model", calibrate.model,
+  calibrate_cmd->add_option("--model", calibrate->model,
                             "Model for the fitted paper type: linear (Eq. 4) or elastica "
                             "(default); both are always fitted and reported")
       ->check(CLI::IsMember({"linear", "elastica"}));
-  calibrate_cmd->add_flag("--robust", calibrate.robust, "Robust loss against outliers");
-  calibrate_cmd->add_option("--loss", calibrate.loss, "Robust loss: huber (default) or cauchy")
+  calibrate_cmd->add_flag("--robust", calibrate->robust, "Robust loss against outliers");
+  calibrate_cmd->add_option("--loss", calibrate->loss, "Robust loss: huber (default) or cauchy")
       ->check(CLI::IsMember({"huber", "cauchy"}));
-  calibrate_cmd->add_option("--loss-scale", calibrate.loss_scale,
+  calibrate_cmd->add_option("--loss-scale", calibrate->loss_scale,
                             "Robust loss scale in standard uncertainties (default 1.345 Huber, "
                             "2.385 Cauchy)");
-  calibrate_cmd->add_flag("--fit-clamp-offset", calibrate.fit_clamp_offset,
+  calibrate_cmd->add_flag("--fit-clamp-offset", calibrate->fit_clamp_offset,
                           "Also fit a clamp-angle offset (a clamp that is not quite level)");
-  calibrate_cmd->add_option("-o,--output", calibrate.output_dir,
+  calibrate_cmd->add_option("-o,--output", calibrate->output_dir,
                             "Output directory (default: calibration-<csv name>)");
-  calibrate_cmd->add_option("--paper-type", calibrate.paper_type,
+  calibrate_cmd->add_option("--paper-type", calibrate->paper_type,
                             "Reference paper type (name in data/papers or .json path): compared "
                             "with the fit, plotted, and its Poisson's ratios carried over");
-  calibrate_cmd->add_option("--papers-dir", calibrate.papers_dir,
+  calibrate_cmd->add_option("--papers-dir", calibrate->papers_dir,
                             "Directory searched for --paper-type names (default: data/papers)");
-  calibrate_cmd->add_option("--name", calibrate.name,
+  calibrate_cmd->add_option("--name", calibrate->name,
                             "Name of the fitted paper type (default: <paper_id>-calibrated)");
-  calibrate_cmd->add_flag("--no-png", calibrate.no_png, "Do not write calibration.png");
-  calibrate_cmd->add_flag("--no-svg", calibrate.no_svg, "Do not write calibration.svg");
-  calibrate_cmd->add_flag("-q,--quiet", calibrate.quiet, "No per-series results on stdout");
-  calibrate_cmd->callback([&] { status = cli::run_calibrate(calibrate); });
-  // --- end sim commands ---
+  calibrate_cmd->add_flag("--no-png", calibrate->no_png, "Do not write calibration.png");
+  calibrate_cmd->add_flag("--no-svg", calibrate->no_svg, "Do not write calibration.svg");
+  calibrate_cmd->add_flag("-q,--quiet", calibrate->quiet, "No per-series results on stdout");
+  calibrate_cmd->callback([calibrate, &status] { status = cli::run_calibrate(*calibrate); });
+}
 
-  // --- fab commands (issue 5) ---
-  // The support search's weights and thresholds, shared by fabricate and sweep (§6.1).
-  auto add_support_flags = [](CLI::App* cmd, cli::SupportFlags& f) {
-    cmd->add_option("--kI,--k-visibility", f.k_visibility, "Visibility weight kI of Eq. 9 (kI + kD = 1; default 0.3)");
-    cmd->add_option("--kD,--k-deformation", f.k_deformation, "Deformation weight kD of Eq. 9 (default 0.7, §6.1)");
-    cmd->add_option("--s-min", f.s_min_m, "Stability threshold S_min of Eq. 2, metres (default 0.01)");
-    cmd->add_option("--min-margin", f.min_margin_m, "Also require the centre of mass this far inside the support polygon "
-                                                    "to call a model stable, metres (0: over it at all; default: off, the "
-                                                    "paper's S criterion alone)");
-    cmd->add_option("--base", f.base, "Eq. 2's base: support_polygon (convex hull of the contacts, default) or "
-                                      "contact_area (the contact regions by area)")
-        ->check(CLI::IsMember({"support_polygon", "contact_area"}));
-    cmd->add_option("--d-m", f.d_m_m, "Largest acceptable sag d_m, metres, giving l_m by Eq. 4 (default 0.003)");
-    cmd->add_option("--views", f.views, "Key views to hide supports from (default: all)")->delimiter(',');
-    cmd->add_option("--spacing", f.candidate_spacing_m, "Candidate spacing: faces are segmented until edges are shorter, metres (default 0.04)");
-    cmd->add_option("--thicknesses", f.thicknesses_m, "Support prism sides, metres (default 0.008,0.012,0.016)")->delimiter(',');
-    cmd->add_option("--resolution", f.resolution_px, "Visibility render size, pixels along the longer side (default 512)");
-    cmd->add_flag("--geodesic", f.geodesic_distance, "D with distances along the surface instead of straight lines");
-    cmd->add_option("--max-supports", f.max_supports_per_model, "Most supports per model (default 60)");
-    cmd->add_flag("--no-pair-step", f.no_pair_step,
-                  "Only the paper's one-support steps: when no single candidate lowers S, stop (pool_exhausted) "
-                  "instead of taking a pair that does");
-    cmd->add_flag("--no-retry", f.no_retry,
-                  "One search in the scene's model order: do not search again with the models that ended "
-                  "short of stable first");
-    cmd->add_option("--paper-type", f.paper_type, "Paper type by name (data/papers) or file, e.g. one written by "
-                                                  "`papercraft calibrate` (default: the scene's settings.paper_type)");
-    cmd->add_option("--ring-views", f.ring_views, "Add N key views on a ring around the models (for the §5.4 study)");
-    cmd->add_option("--ring-elevation", f.ring_elevation_deg, "Elevation of the ring views, degrees (default 30)");
-  };
-  cli::FabricateOptions fabricate;
+// The support search's weights and thresholds (§6.1), one set for every command that places
+// supports: fabricate, sweep and simulate take the same flags (fab::resolve_support_options).
+void add_support_flags(CLI::App* cmd, cli::SupportFlags& f) {
+  cmd->add_option("--kI,--k-visibility", f.k_visibility, "Visibility weight kI of Eq. 9 (kI + kD = 1; default 0.3)");
+  cmd->add_option("--kD,--k-deformation", f.k_deformation, "Deformation weight kD of Eq. 9 (default 0.7, §6.1)");
+  cmd->add_option("--s-min", f.s_min_m, "Stability threshold S_min of Eq. 2, metres (default 0.01)");
+  cmd->add_option("--min-margin", f.min_margin_m, "Also require the centre of mass this far inside the support polygon "
+                                                  "to call a model stable, metres (0: over it at all; default: off, the "
+                                                  "paper's S criterion alone)");
+  cmd->add_option("--base", f.base, "Eq. 2's base: support_polygon (convex hull of the contacts, default) or "
+                                    "contact_area (the contact regions by area)")
+    ->check(CLI::IsMember({"support_polygon", "contact_area"}));
+  cmd->add_option("--d-m", f.d_m_m, "Largest acceptable sag d_m, metres, giving l_m by Eq. 4 (default 0.003)");
+  cmd->add_option("--views", f.views, "Key views to hide supports from (default: all)")->delimiter(',');
+  cmd->add_option("--spacing", f.candidate_spacing_m, "Candidate spacing: faces are segmented until edges are shorter, metres (default 0.04)");
+  cmd->add_option("--thicknesses", f.thicknesses_m, "Support prism sides, metres (default 0.008,0.012,0.016)")->delimiter(',');
+  cmd->add_option("--resolution", f.resolution_px, "Visibility render size, pixels along the longer side (default 512)");
+  cmd->add_flag("--geodesic", f.geodesic_distance, "D with distances along the surface instead of straight lines");
+  cmd->add_option("--max-supports", f.max_supports_per_model, "Most supports per model (default 60)");
+  cmd->add_flag("--no-pair-step", f.no_pair_step,
+                "Only the paper's one-support steps: when no single candidate lowers S, stop (pool_exhausted) "
+                "instead of taking a pair that does");
+  cmd->add_flag("--no-retry", f.no_retry,
+                "One search in the scene's model order: do not search again with the models that ended "
+                "short of stable first");
+  cmd->add_option("--paper-type", f.paper_type, "Paper type by name (data/papers) or file, e.g. one written by "
+                                                "`papercraft calibrate` (default: the scene's settings.paper_type)");
+  cmd->add_option("--ring-views", f.ring_views, "Add N key views on a ring around the models (for the §5.4 study)");
+  cmd->add_option("--ring-elevation", f.ring_elevation_deg, "Elevation of the ring views, degrees (default 30)");
+  }
+
+// Fabrication (§5-6.4) and sweeps of the support search (docs/supports.md).
+void add_fabricate_command(CLI::App& app, int& status) {
+  auto fabricate = std::make_shared<cli::FabricateOptions>();
   CLI::App* fabricate_cmd = app.add_subcommand(
       "fabricate", "Fabricate a scene (§5-6.4): place hidden support structures and write them (supports.json, a CSV "
                    "log per greedy step, the candidate pool, the scene with the supports as components, renders of every "
                    "key view with the supports in white), then unfold and lay out the supported scene, add assembly "
                    "guides, draw both sides of every sheet (PNG 300 dpi, PDF, SVG) and write the assembly order "
                    "(assembly.md, assembly.json) and fabricate.json. Exit status 3: done, but a model is not stable (see reasons)");
-  fabricate_cmd->add_option("scene", fabricate.scene, "Scene file (JSON)")->required()->check(CLI::ExistingFile);
-  fabricate_cmd->add_option("-o,--output", fabricate.output_dir, "Output directory")->required();
-  fabricate_cmd->add_flag("--supports-only", fabricate.supports_only, "Stop after the supports (no guides, unfolding, sheets or order)");
-  fabricate_cmd->add_option("--scale", fabricate.scale, "Printed size over model size (default: the scene's physical scale); "
+  fabricate_cmd->add_option("scene", fabricate->scene, "Scene file (JSON)")->required()->check(CLI::ExistingFile);
+  fabricate_cmd->add_option("-o,--output", fabricate->output_dir, "Output directory")->required();
+  fabricate_cmd->add_flag("--supports-only", fabricate->supports_only, "Stop after the supports (no guides, unfolding, sheets or order)");
+  fabricate_cmd->add_option("--scale", fabricate->scale, "Printed size over model size (default: the scene's physical scale); "
                                                         "the supports are placed for this size too");
-  fabricate_cmd->add_option("--paper", fabricate.paper, "letter (default), a4, a3, legal, tabloid, or WxHmm (e.g. 300x400mm)");
-  fabricate_cmd->add_option("--margin-mm", fabricate.margin_mm, "Margin on every side of the sheet, mm (default 10)");
-  fabricate_cmd->add_option("--spacing-mm", fabricate.spacing_mm, "Gap between pieces and their tabs, mm (default 2)");
-  add_support_flags(fabricate_cmd, fabricate.flags);
-  fabricate_cmd->add_flag("!--no-render", fabricate.render, "Do not render the key views (no X display needed)");
-  fabricate_cmd->add_flag("--visibility-png", fabricate.visibility_png, "Also write Fig. 8's colour-coded renders (model black, supports white)");
-  fabricate_cmd->add_option("--width", fabricate.width_px, "Render width in pixels (default: each view's)");
-  fabricate_cmd->add_option("--height", fabricate.height_px, "Render height in pixels (default: each view's)");
-  fabricate_cmd->add_flag("!--no-times", fabricate.times, "Write zero wall times, so reruns give identical files");
-  fabricate_cmd->callback([&] { status = cli::run_fabricate(fabricate); });
+  fabricate_cmd->add_option("--paper", fabricate->paper, "letter (default), a4, a3, legal, tabloid, or WxHmm (e.g. 300x400mm)");
+  fabricate_cmd->add_option("--margin-mm", fabricate->margin_mm, "Margin on every side of the sheet, mm (default 10)");
+  fabricate_cmd->add_option("--spacing-mm", fabricate->spacing_mm, "Gap between pieces and their tabs, mm (default 2)");
+  add_support_flags(fabricate_cmd, fabricate->flags);
+  fabricate_cmd->add_flag("!--no-render", fabricate->render, "Do not render the key views (no X display needed)");
+  fabricate_cmd->add_flag("--visibility-png", fabricate->visibility_png, "Also write Fig. 8's colour-coded renders (model black, supports white)");
+  fabricate_cmd->add_option("--width", fabricate->width_px, "Render width in pixels (default: each view's)");
+  fabricate_cmd->add_option("--height", fabricate->height_px, "Render height in pixels (default: each view's)");
+  fabricate_cmd->add_flag("!--no-times", fabricate->times, "Write zero wall times, so reruns give identical files");
+  fabricate_cmd->callback([fabricate, &status] { status = cli::run_fabricate(*fabricate); });
+}
 
-  cli::SweepOptions sweep;
+void add_sweep_command(CLI::App& app, int& status) {
+  auto sweep = std::make_shared<cli::SweepOptions>();
   CLI::App* sweep_cmd = app.add_subcommand(
       "sweep", "Run the support search over a grid of settings and write one CSV row per setting (supports, final "
                "I, D, S, status); settings that keep the candidate pool reuse it");
-  sweep_cmd->add_option("scene", sweep.scene, "Scene file (JSON)")->required()->check(CLI::ExistingFile);
-  sweep_cmd->add_option("--param", sweep.params,
+  sweep_cmd->add_option("scene", sweep->scene, "Scene file (JSON)")->required()->check(CLI::ExistingFile);
+  sweep_cmd->add_option("--param", sweep->params,
                         "NAME=START:STOP:STEP or NAME=V1,V2,... with NAME one of kI, kD, S_min, min_margin, d_m, spacing, "
                         "resolution, max_supports; repeat for a grid (kD alone sets kI = 1 - kD)")
       ->required();
-  sweep_cmd->add_option("-o,--output", sweep.output_csv, "CSV to write (default sweep-STEM.csv)");
-  add_support_flags(sweep_cmd, sweep.flags);
-  sweep_cmd->add_flag("!--no-times", sweep.times, "Write zero wall times, so reruns give identical files");
-  sweep_cmd->callback([&] { status = cli::run_sweep(sweep); });
-  // --- end fab commands ---
-  // --- unfold command (issue 6) ---
-  cli::UnfoldCommandOptions unfold;
+  sweep_cmd->add_option("-o,--output", sweep->output_csv, "CSV to write (default sweep-STEM.csv)");
+  add_support_flags(sweep_cmd, sweep->flags);
+  sweep_cmd->add_flag("!--no-times", sweep->times, "Write zero wall times, so reruns give identical files");
+  sweep_cmd->callback([sweep, &status] { status = cli::run_sweep(*sweep); });
+}
+
+// Unfolding of meshes and scenes (docs/unfolding.md).
+void add_unfold_command(CLI::App& app, int& status) {
+  auto unfold = std::make_shared<cli::UnfoldCommandOptions>();
   CLI::App* unfold_cmd = app.add_subcommand(
       "unfold", "Unfold a mesh (OBJ, OFF, PLY, STL) or a scene (JSON) into overlap-free pieces (§6.3) with numbered "
                 "glue tabs on the cut edges (§6.2 tape guides) and pack them onto sheets: layout.json, guides.json, "
                 "sheets.pdf and SVG (both sides), PNG at 300 dpi on request (docs/unfolding.md)");
-  unfold_cmd->add_option("input", unfold.input, "Mesh file (.obj .off .ply .stl; units read as metres) or scene (.json)")
+  unfold_cmd->add_option("input", unfold->input, "Mesh file (.obj .off .ply .stl; units read as metres) or scene (.json)")
       ->required();
-  unfold_cmd->add_option("-o,--output", unfold.output_dir, "Output directory")->required();
-  unfold_cmd->add_option("--scale", unfold.scale, "Printed size over model size (default: the scene's physical scale; meshes 1)");
-  unfold_cmd->add_option("--paper", unfold.paper, "letter (default), a4, a3, legal, tabloid, or WxHmm (e.g. 300x400mm)");
-  unfold_cmd->add_option("--margin-mm", unfold.margin_mm, "Margin on every side of the sheet, mm (default 10)");
-  unfold_cmd->add_option("--spacing-mm", unfold.spacing_mm, "Gap between pieces, mm (default 2)");
-  unfold_cmd->add_option("--tab-mm", unfold.tab_mm, "Glue tabs at most this wide, mm (default 6; narrowed where they would overlap)");
-  unfold_cmd->add_flag("--no-tabs", unfold.no_tabs, "Pieces only: no tabs or guides");
-  unfold_cmd->add_option("--flat-weight", unfold.flat_weight,
+  unfold_cmd->add_option("-o,--output", unfold->output_dir, "Output directory")->required();
+  unfold_cmd->add_option("--scale", unfold->scale, "Printed size over model size (default: the scene's physical scale; meshes 1)");
+  unfold_cmd->add_option("--paper", unfold->paper, "letter (default), a4, a3, legal, tabloid, or WxHmm (e.g. 300x400mm)");
+  unfold_cmd->add_option("--margin-mm", unfold->margin_mm, "Margin on every side of the sheet, mm (default 10)");
+  unfold_cmd->add_option("--spacing-mm", unfold->spacing_mm, "Gap between pieces, mm (default 2)");
+  unfold_cmd->add_option("--tab-mm", unfold->tab_mm, "Glue tabs at most this wide, mm (default 6; narrowed where they would overlap)");
+  unfold_cmd->add_flag("--no-tabs", unfold->no_tabs, "Pieces only: no tabs or guides");
+  unfold_cmd->add_option("--flat-weight", unfold->flat_weight,
                          "Meshes: how much more a flat edge costs to cut than a sharp one (default 2; docs/unfolding.md)");
-  unfold_cmd->add_option("--concave-weight", unfold.concave_weight,
+  unfold_cmd->add_option("--concave-weight", unfold->concave_weight,
                          "Meshes: how much more a concave edge costs to cut than a convex one (default 1)");
-  unfold_cmd->add_option("--format", unfold.formats, "Sheet files: comma-separated pdf, svg, png (default pdf,svg), or none");
-  unfold_cmd->add_option("--component", unfold.components, "Scenes: unfold only this component (repeatable)");
-  unfold_cmd->add_flag("-q,--quiet", unfold.quiet, "Print nothing on success");
-  unfold_cmd->callback([&] { status = cli::run_unfold(unfold); });
-  // --- end unfold command ---
+  unfold_cmd->add_option("--format", unfold->formats, "Sheet files: comma-separated pdf, svg, png (default pdf,svg), or none");
+  unfold_cmd->add_option("--component", unfold->components, "Scenes: unfold only this component (repeatable)");
+  unfold_cmd->add_flag("-q,--quiet", unfold->quiet, "Print nothing on success");
+  unfold_cmd->callback([unfold, &status] { status = cli::run_unfold(*unfold); });
+}
 
-
-  // --- simulate command (issue 7) ---
-  cli::SimulateCommandOptions simulate;
+// The shell model of a fabricated scene (docs/fem.md).
+void add_simulate_command(CLI::App& app, int& status) {
+  auto simulate = std::make_shared<cli::SimulateCommandOptions>();
   CLI::App* simulate_cmd = app.add_subcommand(
       "simulate", "Shell FEM of the fabricated scene (supports placed as fabricate --supports-only places them): "
                   "displacement and stress fields (.vtu), simulate.json (largest deflection and where, support loads "
                   "and buckling factors, mesh sizes, solve times), the per-sample comparison with D(m) and Eq. 4 "
                   "(CSV) and renders coloured by displacement (needs X: xvfb-run -a)");
-  simulate_cmd->add_option("scene", simulate.scene, "Scene file (JSON)")->required()->check(CLI::ExistingFile);
-  simulate_cmd->add_option("-o,--output", simulate.output_dir, "Output directory")->required();
-  simulate_cmd->add_flag("--as-is", simulate.as_is, "Do not place supports: simulate the components as they are "
+  simulate_cmd->add_option("scene", simulate->scene, "Scene file (JSON)")->required()->check(CLI::ExistingFile);
+  simulate_cmd->add_option("-o,--output", simulate->output_dir, "Output directory")->required();
+  simulate_cmd->add_flag("--as-is", simulate->as_is, "Do not place supports: simulate the components as they are "
                                                      "(e.g. a scene written by fabricate)");
-  simulate_cmd->add_option("--kI,--k-visibility", simulate.k_visibility, "Support search: visibility weight kI (Eq. 9)");
-  simulate_cmd->add_option("--kD,--k-deformation", simulate.k_deformation, "Support search: deformation weight kD");
-  simulate_cmd->add_option("--s-min", simulate.s_min_m, "Support search: S_min of Eq. 2, metres");
-  simulate_cmd->add_option("--d-m", simulate.d_m_m, "Largest acceptable sag d_m, metres (Eq. 4's l_m; default 0.003)");
-  simulate_cmd->add_option("--spacing", simulate.candidate_spacing_m, "Support search: candidate spacing, metres");
-  simulate_cmd->add_option("--views", simulate.views, "Support search: key views to hide supports from")->delimiter(',');
-  simulate_cmd->add_option("--thicknesses", simulate.thicknesses_m, "Support search: prism sides, metres")->delimiter(',');
-  simulate_cmd->add_option("--resolution", simulate.resolution_px, "Support search: visibility render size, pixels");
-  simulate_cmd->add_option("--max-supports", simulate.max_supports_per_model, "Support search: most supports per model");
-  simulate_cmd->add_option("--mesh-size", simulate.mesh_size_m, "Largest triangle edge on the components, metres (default 0.01)");
-  simulate_cmd->add_option("--support-mesh-factor", simulate.support_mesh_factor,
+  add_support_flags(simulate_cmd, simulate->flags);
+  simulate_cmd->add_option("--mesh-size", simulate->mesh_size_m, "Largest triangle edge on the components, metres (default 0.01)");
+  simulate_cmd->add_option("--support-mesh-factor", simulate->support_mesh_factor,
                            "Support parts: largest edge as a fraction of the prism side (default 0.5)");
-  simulate_cmd->add_flag("!--no-buckling", simulate.buckling, "Skip the buckling analysis of each support");
-  simulate_cmd->add_option("--buckling-mesh-factor", simulate.buckling_mesh_factor,
+  simulate_cmd->add_flag("!--no-buckling", simulate->buckling, "Skip the buckling analysis of each support");
+  simulate_cmd->add_option("--buckling-mesh-factor", simulate->buckling_mesh_factor,
                            "Buckling models: largest edge as a fraction of the prism side (default 0.25)");
-  simulate_cmd->add_option("--ground", simulate.ground, "Faces on the ground: glued (all DOFs, default) or sticking (translations)")
+  simulate_cmd->add_option("--ground", simulate->ground, "Faces on the ground: glued (all DOFs, default) or sticking (translations)")
       ->check(CLI::IsMember({"glued", "sticking"}));
-  simulate_cmd->add_flag("--glue-seams", simulate.glue_seams, "Also glue edges of a component that meet without a fold "
+  simulate_cmd->add_flag("--glue-seams", simulate->glue_seams, "Also glue edges of a component that meet without a fold "
                                                                 "(e.g. a box's corners), as if taped");
-  simulate_cmd->add_flag("--nonlinear", simulate.nonlinear, "Also solve with large rotations (co-rotational Newton): "
+  simulate_cmd->add_flag("--nonlinear", simulate->nonlinear, "Also solve with large rotations (co-rotational Newton): "
                                                               "a nonlinear displacement field and largest sag");
-  simulate_cmd->add_option("--young-modulus", simulate.young_modulus_pa, "Override the paper type's bending modulus, Pa");
-  simulate_cmd->add_option("--poisson", simulate.poisson_ratio, "Override Poisson's ratio");
-  simulate_cmd->add_option("--thickness", simulate.thickness_m, "Override the paper thickness, metres (the grammage stays)");
-  simulate_cmd->add_flag("!--no-render", simulate.render, "Do not render (no X display needed)");
-  simulate_cmd->add_option("--view", simulate.render_views, "Render only these key views (repeatable)");
-  simulate_cmd->add_option("--width", simulate.width_px, "Render width in pixels (default: each view's)");
-  simulate_cmd->add_option("--height", simulate.height_px, "Render height in pixels (default: each view's)");
-  simulate_cmd->add_option("--warp", simulate.warp, "Draw the surface displaced by this times u (default 0: as built)");
-  simulate_cmd->add_option("--colour-max", simulate.colour_max_mm, "Top of the colour range, mm (default: the largest |u|)");
-  simulate_cmd->add_flag("!--no-times", simulate.times, "Write no wall times, so reruns give identical files");
-  simulate_cmd->callback([&] { status = cli::run_simulate(simulate); });
-  // --- end simulate command ---
+  simulate_cmd->add_option("--young-modulus", simulate->young_modulus_pa, "Override the paper type's bending modulus, Pa");
+  simulate_cmd->add_option("--poisson", simulate->poisson_ratio, "Override Poisson's ratio");
+  simulate_cmd->add_option("--thickness", simulate->thickness_m, "Override the paper thickness, metres (the grammage stays)");
+  simulate_cmd->add_flag("!--no-render", simulate->render, "Do not render (no X display needed)");
+  simulate_cmd->add_option("--view", simulate->render_views, "Render only these key views (repeatable)");
+  simulate_cmd->add_option("--width", simulate->width_px, "Render width in pixels (default: each view's)");
+  simulate_cmd->add_option("--height", simulate->height_px, "Render height in pixels (default: each view's)");
+  simulate_cmd->add_option("--warp", simulate->warp, "Draw the surface displaced by this times u (default 0: as built)");
+  simulate_cmd->add_option("--colour-max", simulate->colour_max_mm, "Top of the colour range, mm (default: the largest |u|)");
+  simulate_cmd->add_flag("!--no-times", simulate->times, "Write no wall times, so reruns give identical files");
+  simulate_cmd->callback([simulate, &status] { status = cli::run_simulate(*simulate); });
+}
 
+// The program's exit status for an error: 2 for bad input (the message names the file, element
+// or value), 1 for an internal error (a bug).
+int report(const std::exception& e) {
+  if (dynamic_cast<const InputError*>(&e)) {
+    std::fprintf(stderr, "papercraft: error: %s\n", e.what());
+    return 2;
+  }
+  if (dynamic_cast<const InvariantError*>(&e)) {
+    std::fprintf(stderr, "papercraft: internal error (a bug; please report it): %s\n", e.what());
+    return 1;
+  }
+  std::fprintf(stderr, "papercraft: internal error: %s\n", e.what());
+  return 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"PaperCraft3D research testbed: paper-based 3D modeling and scene fabrication\n"
+               "(Paczkowski, Dorsey, Rushmeier, Kim, IEEE TVCG). Exit status: 0 success, 2 bad\n"
+               "input (the message names the file, element or value), 3 done but a model is short\n"
+               "of a support condition (fabricate), 1 internal error."};
+  app.set_version_flag("--version", "papercraft 0.1.0 (scene format 1)");
+  app.require_subcommand(1);
+  int status = 0;
+  for (auto* add : {add_build_command, add_render_command, add_info_command, add_replay_command, add_import_command,
+                    add_export_command, add_calibrate_command, add_fabricate_command, add_sweep_command,
+                    add_unfold_command, add_simulate_command}) {
+    add(app, status);
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -305,15 +335,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "papercraft: error: %s\nRun 'papercraft --help' for usage.\n", e.what());
     return 2;
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "papercraft: error: %s\n", e.what());
-    return 2;
-  } catch (const InvariantError& e) {
-    std::fprintf(stderr, "papercraft: internal error (a bug; please report it): %s\n", e.what());
-    return 1;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "papercraft: internal error: %s\n", e.what());
-    return 1;
+    return report(e);
   }
   return status;
 }

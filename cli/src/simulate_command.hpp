@@ -1,12 +1,14 @@
 #pragma once
-// `papercraft simulate` (issue 7): the shell model of a fabricated scene (fab/simulate.hpp), with
-// its supports placed as `fabricate --supports-only` places them. Plain options struct; CLI11
-// stays in main.cpp.
+// `papercraft simulate`: the shell model of a fabricated scene (check/simulation.hpp), with its
+// supports placed as `fabricate --supports-only` places them (the same support flags, resolved by
+// the same call). Plain options struct; CLI11 stays in main.cpp.
 
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "fab_commands.hpp"
 
 namespace papercraft::cli {
 
@@ -16,12 +18,10 @@ struct SimulateCommandOptions {
   /// Simulate the scene's components as they are, without placing supports (a scene written by
   /// `fabricate`, or one that stands on its own).
   bool as_is = false;
-  // Support search overrides (as `fabricate`; unset: the scene's settings.supports, then defaults).
-  std::optional<double> k_visibility, k_deformation, s_min_m, d_m_m, candidate_spacing_m;
-  std::vector<std::string> views;
-  std::vector<double> thicknesses_m;
-  std::optional<int> resolution_px, max_supports_per_model;
-  // The shell model (fab::SimulateOptions).
+  /// Support search overrides, as `fabricate` takes them (unset: the scene's settings.supports,
+  /// then the defaults).
+  SupportFlags flags;
+  // The shell model (check::SimulateOptions).
   double mesh_size_m = 0.01;
   double support_mesh_factor = 0.5;
   bool buckling = true;

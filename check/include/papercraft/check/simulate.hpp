@@ -1,0 +1,209 @@
+#pragma once
+// The finer physical model of a fabricated scene (issue 7, docs/fem.md §11): one shell model
+// (sim/fem) of every component and every chosen support, loaded by its own weight, and the
+// check of what the paper's D(m) and Eq. 4 assume against what that model predicts.
+//
+// The adapter: each non-ground component and each support component is one part (its live faces
+// as sim's PolygonSurface, meshed by CGAL with a size bound); pins glue the nodes of face a that
+// lie over face b to b's part (tie_to_part), tapes glue the nodes along edge a to b's part; faces
+// resting on the ground (§5.1 "any face of a model that is either pinned to or resting on the
+// ground") and faces pinned to a ground component have their nodes fixed. Self-weight from the
+// scene's paper type (grammage → density, thickness, the bending modulus of Eq. 4). Every
+// analysis first checks each connected group of parts for rigid-body motions its supports leave
+// free (sim/fem), so a free component is an InputError naming it, not a singular factorization.
+
+#include <Eigen/Core>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "papercraft/fab/support/fab_scene.hpp"
+#include "papercraft/fab/support/support_components.hpp"
+#include "papercraft/fab/support/supports.hpp"
+#include "papercraft/model/scene.hpp"
+#include "papercraft/sim/fem/meshing.hpp"
+#include "papercraft/sim/fem/shell_analysis.hpp"
+#include "papercraft/sim/fem/shell_model.hpp"
+#include "papercraft/sim/paper_type.hpp"
+
+namespace papercraft::check {
+
+// The check reads what the support pipeline made: its scene, pool, result and components.
+using fab::AddedSupport;
+using fab::Candidate;
+using fab::FabFace;
+using fab::FabScene;
+using fab::GroundOptions;
+using fab::SupportProblem;
+using fab::SupportResult;
+
+/// How faces on the ground are held.
+enum class GroundHold {
+  kGlued,     ///< all six DOFs of their nodes fixed (glued down, §5.1 "pinned to the ground")
+  kSticking,  ///< translations fixed (resting with friction; a face of nodes so held is still
+              ///< clamped as a whole, a single node is a hinge)
+};
+const char* to_string(GroundHold hold);
+/// "glued" or "sticking"; InputError naming the value otherwise.
+GroundHold parse_ground_hold(const std::string& text);
+
+struct SimulateOptions {
+  /// Upper bound on the triangles' edges of the components, metres (ours: 1 cm resolves the
+  /// sag of a sheet between supports a few centimetres apart; docs/fem.md §11 has the study).
+  double mesh_size_m = 0.01;
+  /// Support parts: edges at most this times the prism side (and at most mesh_size_m), so each
+  /// panel is crossed by a few elements.
+  double support_mesh_factor = 0.5;
+  /// Each prism support's buckling load from its own, finer model (edges ≤ factor × side):
+  /// docs/fem.md §9 measured 3.105 N at h = side/5 against 3.06 N converged on a 10 mm prism.
+  bool buckling = true;
+  double buckling_mesh_factor = 0.25;
+  int buckling_modes = 1;
+  GroundHold ground = GroundHold::kGlued;
+  /// A face is on the ground as fab_scene.hpp's GroundOptions says.
+  GroundOptions ground_options;
+  /// Nodes of a pinned face within the pin's gap plus this of the other face are glued to it;
+  /// taped edges likewise.
+  double tie_tolerance_m = 5e-4;
+  /// Also glue the coincident edges within each model component (boundary edges that meet in
+  /// space without a fold or tape between them, as a box folded from a cross has at its corners).
+  /// Off: the components as they are built (support tubes' seams are scene tapes, glued as tapes).
+  bool glue_component_seams = false;
+  /// Also the geometrically nonlinear static solution (co-rotational, docs/fem.md §2): the linear
+  /// one stays what the comparison with Eq. 4 (also linear) uses; the nonlinear one says how far a
+  /// floppy part really sags. Its outcome is a status (a limit point ends it), not an error.
+  bool nonlinear = false;
+  /// Material overrides (what-if studies); unset: the paper type's values.
+  std::optional<double> young_modulus_pa, poisson_ratio, thickness_m;
+  bool show_progress = true;
+  /// InputError naming the bad value.
+  void validate() const;
+};
+
+/// A chosen support as the simulation sees it (from SupportResult and add_supports_to_scene).
+struct SimSupport {
+  int candidate = -1;
+  Candidate::Kind kind = Candidate::Kind::Vertical;
+  std::string component;   ///< its component in the supported scene; "" for a tab (part of the model)
+  std::string attached_to;
+  double side_m = 0.0, length_m = 0.0;
+  Eigen::Vector3d top = Eigen::Vector3d::Zero(), bottom = Eigen::Vector3d::Zero();  // physical
+  double placement_load_n = 0.0;  ///< SupportResult::support_load_n (nearest-support shares)
+  double placement_critical_n = std::numeric_limits<double>::infinity();  ///< sim/column's check
+};
+std::vector<SimSupport> sim_supports(const SupportResult& result, const std::vector<AddedSupport>& added);
+
+/// The paper's isotropic shell material for a paper type (and the overrides): E the bending
+/// modulus of Eq. 4, ν the geometric mean √(ν_MD,CD ν_CD,MD) where both are known (an isotropic
+/// stand-in that respects ν₁₂/E₁ = ν₂₁/E₂ for E₁ ≈ E₂), else the one given, else 0.3; density =
+/// grammage / thickness. `source` says where each value came from.
+sim::fem::ShellMaterial paper_material(const sim::PaperType& paper, const SimulateOptions& options,
+                                       std::string* source = nullptr);
+
+/// One part of the model: a component of the supported scene.
+struct SimPart {
+  std::string component;
+  int scene_component = -1;
+  int support = -1;              ///< index into SimulationResult::supports, -1 for a model component
+  int part = -1;                 ///< ShellModel part
+  double mesh_size_m = 0.0;
+  sim::fem::SurfaceMesh mesh;    ///< physical metres
+  std::vector<model::VertexId> vertices;  ///< surface vertex k is the component's vertices[k]
+  int fixed_nodes = 0, tied_nodes = 0;
+};
+
+/// The isolated buckling check of one prism support: its component alone, its foot clamped, its
+/// top on a rigid plate that may only move along the axis (the paper's fixed-fixed column),
+/// loaded along the axis. support_components.hpp folds three panels into a tube, tapes the last
+/// panel's free edge to the first's (a scene tape: the seam) and glues one tab at each end, so
+/// three variants: the seam glued by its tape and only the tabs held (critical_load_n: the
+/// component as built); the seam glued and every node of the tube's end outlines held too (closed
+/// ends bearing on the face and the ground: the paper's fixed-fixed column); and the seam open,
+/// its tape left out (an open section whose free edges buckle early).
+struct SupportBuckling {
+  int support = -1;
+  std::string status;            ///< "ok", or why there is no factor ("tab", "no glued foot", ...)
+  double axial_load_n = 0.0;     ///< from the scene solution: the ground's reaction on its foot along its axis
+  double self_weight_n = 0.0;    ///< the support's own weight (included in axial_load_n)
+  double critical_load_n = std::numeric_limits<double>::infinity();  ///< FEM, lowest mode: seam glued, tabs held
+  double closed_critical_load_n = std::numeric_limits<double>::infinity();  ///< seam glued, closed ends
+  double open_seam_critical_load_n = std::numeric_limits<double>::infinity();  ///< seam open, tabs held
+  double factor = std::numeric_limits<double>::infinity();           ///< critical (as built) / axial load
+  bool cached = false;           ///< same geometry as an earlier support: its loads were reused
+  double euler_paper_n = 0.0;    ///< §5.3 as printed: 4π²EI/L², I = √3/32 (m_o⁴ − m_i⁴)
+  int triangles = 0, dofs = 0;
+  double seconds = 0.0;
+};
+
+struct SimulationResult {
+  sim::fem::ShellModel model;
+  sim::fem::ShellMaterial material;
+  std::string material_source;
+  std::vector<SimPart> parts;
+  std::vector<SimSupport> supports;
+  sim::fem::ShellStaticResult statics;
+  std::vector<SupportBuckling> buckling;  ///< one per support
+  int pin_ties = 0, tape_ties = 0, seam_ties = 0, fixed_nodes = 0;
+  /// Largest displacement magnitude and largest downward (−z) deflection: where.
+  struct Extreme {
+    double value_m = 0.0;
+    int node = -1;
+    int part = -1;
+    long face_id = -1;
+    Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  };
+  Extreme largest_displacement, largest_sag;
+  /// With SimulateOptions::nonlinear: the result (displacements at the load factor reached) and
+  /// its extremes.
+  bool has_nonlinear = false;
+  sim::fem::NonlinearStaticResult nonlinear;
+  Extreme nonlinear_largest_displacement, nonlinear_largest_sag;
+  double nonlinear_seconds = 0.0;
+  double mesh_seconds = 0.0, static_seconds = 0.0, buckling_seconds = 0.0, total_seconds = 0.0;
+  const SimPart* part_of_component(int scene_component) const;
+};
+
+/// Builds and solves the shell model of `scene` (the supported scene: add_supports_to_scene's
+/// output, or any scene taken as it is) with `supports` (may be empty). InputError for bad input:
+/// a free component (named, with its free motions), a bad face (named), bad material values, a
+/// pin or tape whose faces do not meet.
+SimulationResult simulate_scene(const model::Scene& scene, const sim::PaperType& paper,
+                                const std::vector<SimSupport>& supports, const SimulateOptions& options = {});
+
+/// One row of the comparison of the shell model with D(m) (Eqs. 5-6) and Eq. 4: a §5.3 sample
+/// point of a model (the V(m) that D averages over; face corners included).
+struct DeformationRow {
+  int model = 0;
+  std::string model_name;
+  std::string component;
+  int sample = 0;                ///< index among the model's samples (SupportProblem::sample_points)
+  long vertex_id = -1;           ///< the component vertex at this sample (a face corner), -1 if none
+  long face_id = -1;             ///< the face it lies on
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< physical metres
+  double tilt_deg = 0.0;         ///< of that face
+  double shell_sag_m = 0.0;      ///< −u_z (downward positive) of the shell model at the point
+  double shell_displacement_m = 0.0;  ///< |u|
+  double shell_sag_nonlinear_m = std::numeric_limits<double>::quiet_NaN();  ///< −u_z, nonlinear (NaN if not run)
+  double support_distance_m = 0.0;    ///< to the nearest c(m ∩ x) (Eq. 5's distance), infinite if none
+  int nearest_support = -1;      ///< candidate id
+  double l_m = 0.0;              ///< l_m(v) (Eq. 4 solved at d_m, capped by Greenhill)
+  double eq4_sag_m = 0.0;        ///< Eq. 4's vertical tip deflection of a cantilever of that length
+  double d_d_supports = 1.0;     ///< Eq. 6 over the contacts alone (the paper's D)
+  double d_d_fold = 1.0;         ///< Eq. 6 for the nearest fold line (SupportProblem::sample_baseline; 1 without)
+  double d_d = 1.0;              ///< the term the search's D averages: min of the two
+  double clamp_distance_m = 0.0; ///< straight distance to the nearest node the model fixes or glues to another part
+  double eq4_clamp_sag_m = 0.0;  ///< Eq. 4 at that distance
+};
+
+/// The comparison for every model of `original` (the scene before supports were added; its
+/// SupportProblem gives the samples and l_m) with the contacts of `result` (ground pieces and
+/// chosen supports). `sim` must be the simulation of the supported scene made from `original`.
+std::vector<DeformationRow> compare_deformation(const SimulationResult& sim, const FabScene& original,
+                                                const SupportProblem& problem, const SupportResult& result,
+                                                const sim::PaperType& paper);
+
+/// CSV (one header line, one line per row, shortest round-trip numbers, infinities as "inf").
+std::string deformation_csv(const std::vector<DeformationRow>& rows);
+
+}  // namespace papercraft::check

@@ -1,0 +1,104 @@
+#pragma once
+// From a supported scene to what a person prints and follows (PaperCraft3D §6.2-6.4): unfolding,
+// layout with room for the guides, the guides, a SheetDrawing per sheet and the assembly order.
+// `papercraft fabricate` places the supports (supports.hpp, support_components.hpp) and calls
+// fabricate_supported_scene; bench_fabricate times the whole chain.
+//
+// The sheets (draw_sheets), front: every face in its appearance's colour or texture (through the
+// material coordinates), cut lines along the piece outlines and around the tabs and fold guides,
+// valley and mountain folds (as seen from the front) and the hinges of tabs and fold guides as
+// folds, guides shaded green with their numbers on the side they are shaded on, transferred looks
+// on the other side; back: every face in its component's back colour, the piece label
+// (P<id + 1> and the component) at the centre of its largest face.
+
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "papercraft/fab/print/assembly_order.hpp"
+#include "papercraft/fab/print/guides.hpp"
+#include "papercraft/common/files.hpp"
+#include "papercraft/fab/print/layout.hpp"
+#include "papercraft/fab/print/sheet_drawing.hpp"
+#include "papercraft/fab/print/sheet_output.hpp"
+#include "papercraft/fab/print/unfold.hpp"
+#include "papercraft/model/scene.hpp"
+
+namespace papercraft::fab {
+
+struct FabricationSettings {
+  SheetSpec sheet;      // the user's paper, margins and spacing
+  double scale = 1.0;   // printed size over model size
+  GuideOptions guides;
+  double label_height_mm = 3.0;
+};
+
+struct FabricationTimes {
+  double unfold = 0.0, layout = 0.0, guides = 0.0, sheets = 0.0, order = 0.0;
+};
+
+struct Fabrication {
+  /// The spec the pieces were laid out with (the user's; the guides are packed with their pieces).
+  SheetSpec layout_spec;
+  Unfolding unfolding;
+  SheetLayout layout;
+  Guides guides;
+  std::vector<SheetDrawing> sheets;
+  AssemblyOrder order;
+  FabricationTimes seconds;
+};
+
+/// The printable area pieces are unfolded for: the user's less layout_margin_mm more on every side,
+/// described for messages as the user's sheet and margins "and 6 mm for the tabs". InputError
+/// naming the user's value (--paper, --margin-mm, --spacing-mm) if the margins leave nothing, or
+/// nothing once the guides' room is added.
+PrintableArea guided_printable_area(const FabricationSettings& settings);
+
+/// Pieces with their guides, packed: what unfold_and_pack returns.
+struct PackedPieces {
+  Unfolding unfolding;
+  Guides guides;  // empty without tabs
+  SheetLayout layout;
+  /// The share of the printable area's sides the pieces were limited to (1: the whole area) and
+  /// the limits tried, in order, with the sheets each gave.
+  double piece_limit = 1.0;
+  std::vector<std::pair<double, int>> trials;
+  double unfold_seconds = 0.0, guide_seconds = 0.0, layout_seconds = 0.0;
+};
+
+/// Unfolds (`unfold`, given the printable area a piece must fit), adds the guides (unless
+/// `with_guides` is false) and packs the pieces with their tabs on settings.sheet. If that takes
+/// more sheets than the paper's area needs (the lower bound: faces and tabs over one printable
+/// area, rounded up) and some piece's smallest box (with its tabs) takes more than half the
+/// printable area, unfolds again with pieces limited to 70 % and then 50 % of the printable area's
+/// sides - smaller pieces nest better - for as long as that saves a sheet, and keeps the fewest
+/// sheets (ties: the larger pieces). A limit at which a face no longer fits ends the search. Runs
+/// check_unfolding, check_guides and check_layout on the result (InvariantError if one fails).
+/// With two cores or more the 70 % trial is unfolded on a second thread while the full-size one
+/// runs, so `unfold` is called from two threads at once and must only read what it shares; the
+/// result is the same as one trial after the other.
+PackedPieces unfold_and_pack(const std::function<Unfolding(const PrintableArea&)>& unfold, const model::Scene& scene,
+                             const FabricationSettings& settings, bool with_guides = true);
+
+/// Unfolds, lays out, guides, draws and orders `scene` (with its supports as components).
+/// Runs check_unfolding, check_layout and check_guides (InvariantError if one fails).
+/// InputError from the unfolding (a face too large at this scale names itself and the largest
+/// scale that fits) or a bad setting.
+Fabrication fabricate_supported_scene(const model::Scene& scene, const std::vector<std::string>& ground_components,
+                                      const std::vector<AssemblySupport>& supports, const FabricationSettings& settings);
+
+/// The drawings of every sheet of a layout (names sheet_name(k)).
+std::vector<SheetDrawing> draw_sheets(const model::Scene& scene, const Unfolding& unfolding, const SheetLayout& layout,
+                                      const Guides& guides, double label_height_mm = 3.0);
+
+/// write_sheets (sheet_output.hpp) with the 300 dpi PNGs rasterised on `threads` threads (0: one per
+/// core) while the PDF and SVGs are drawn: the same files, byte for byte, staged into `out`. The PNGs
+/// are most of the time of a fabrication (Letter at 300 dpi is 8.4 Mpixels a side).
+SheetOutputFiles write_sheets_in_parallel(const std::vector<SheetDrawing>& sheets, OutputSet& out,
+                                          const SheetOutputOptions& options = {}, int threads = 0);
+
+/// "sheet-01", "sheet-02", ... (0-based index in).
+std::string sheet_name(int sheet);
+
+}  // namespace papercraft::fab

@@ -1,0 +1,70 @@
+#pragma once
+// Private 2D geometry of both fab pipelines (flat_geometry.cpp implements it, with CGAL's exact
+// orientation predicate; its users do not include CGAL): unfolding, layout, guides and sheets;
+// the support polygon of Eq. 2 and the visibility footprints.
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace papercraft::fab::detail {
+
+/// Pieces are placed this far inside the printable area, so that rounding of the placed
+/// coordinates cannot push a corner out; unfolding's size test leaves the same room.
+inline constexpr double kPlacementInsetMm = 1e-6;
+
+/// Exact: do the interiors of two convex polygons (counter-clockwise, possibly with collinear
+/// corners) intersect? Touching along an edge or at a corner is not an overlap. Separating-axis
+/// test on the edges of both, each side decided by CGAL::orientation on the given doubles.
+bool convex_interiors_overlap(const std::vector<Eigen::Vector2d>& a,
+                              const std::vector<Eigen::Vector2d>& b);
+
+/// Exact: do two convex polygons (closed sets) share any point? Used to check that pieces on a
+/// sheet stay apart.
+bool convex_closed_intersect(const std::vector<Eigen::Vector2d>& a,
+                             const std::vector<Eigen::Vector2d>& b);
+
+/// Signed area of a polygon (shoelace): positive when counter-clockwise.
+double signed_area(const std::vector<Eigen::Vector2d>& polygon);
+
+/// Sutherland-Hodgman: the part of convex `subject` inside the convex counter-clockwise `clip`
+/// (empty if none; repeated points are kept).
+std::vector<Eigen::Vector2d> clip_convex(std::vector<Eigen::Vector2d> subject,
+                                         const std::vector<Eigen::Vector2d>& clip);
+
+/// How the hull decides a turn: CGAL's exact orientation predicate, or the rounded cross product
+/// (the support polygon of Eq. 2 and the visibility footprints were always made so; near-collinear
+/// contacts can then keep or drop a corner, which moves S and its margin in the last digit).
+enum class HullTurns { Exact, Rounded };
+
+/// Convex hull, counter-clockwise, without collinear points (Andrew's monotone chain). Points
+/// closer than `merge_distance` count as one (0: only equal points); fewer than three distinct
+/// points come back as they are (one or two points).
+std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> points, double merge_distance = 0.0,
+                                         HullTurns turns = HullTurns::Exact);
+
+/// An orientation of a shape: turn it by `angle_rad` (counter-clockwise); its bounding box is then
+/// width x height.
+struct Orientation {
+  double angle_rad = 0.0;
+  double width = 0.0, height = 0.0;
+};
+
+/// The orientations tried for a convex hull: each hull edge laid along x, and each of those turned
+/// by 90 degrees (so both ways up of the minimum-area bounding rectangle are among them), plus the
+/// piece's own frame (angle 0 and 90). Sorted by angle, no duplicates.
+std::vector<Orientation> orientations(const std::vector<Eigen::Vector2d>& hull);
+
+/// The smallest-area orientation (ties: the smaller angle).
+Orientation min_area_orientation(const std::vector<Eigen::Vector2d>& hull);
+
+/// Does the hull fit in a width x height rectangle at one of its orientations?
+bool fits(const std::vector<Eigen::Vector2d>& hull, double width, double height);
+
+/// The largest factor by which the hull can be scaled and still fit (at one of its orientations).
+double largest_fit_factor(const std::vector<Eigen::Vector2d>& hull, double width, double height);
+
+inline Eigen::Vector2d rotate(const Eigen::Vector2d& p, double c, double s) {
+  return {c * p.x() - s * p.y(), s * p.x() + c * p.y()};
+}
+
+}  // namespace papercraft::fab::detail

@@ -1,0 +1,484 @@
+// The order of assembly (PaperCraft3D §6.4); see assembly_order.hpp.
+#include "papercraft/fab/print/assembly_order.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <numeric>
+#include <set>
+#include <sstream>
+#include <tuple>
+
+#include "papercraft/common/errors.hpp"
+#include "papercraft/common/files.hpp"
+
+namespace papercraft::fab {
+namespace {
+
+std::string join(const std::vector<std::string>& items, const std::string& sep) {
+  std::string out;
+  for (const std::string& s : items) out += (out.empty() ? "" : sep) + s;
+  return out;
+}
+
+std::string numbers(const std::vector<int>& guides) {
+  std::vector<std::string> s;
+  for (int g : guides) s.push_back(std::to_string(g));
+  return join(s, ", ");
+}
+
+class Builder {
+ public:
+  Builder(const model::Scene& scene, const Unfolding& unfolding, const SheetLayout& layout, const Guides& guides)
+      : scene_(scene), unfolding_(unfolding), layout_(layout), guides_(guides) {
+    pieces_of_.resize(scene.components().size());
+    for (const Piece& p : unfolding.pieces) {
+      if (p.component >= 0) pieces_of_[static_cast<std::size_t>(p.component)].push_back(p.id);
+    }
+    for (const Guide& g : guides.guides) {
+      if (g.scene_pin >= 0) pin_guides_[g.scene_pin].insert(g.number);
+      if (g.scene_tape >= 0) tape_guides_[g.scene_tape].insert(g.number);
+    }
+  }
+
+  int index(const std::string& name) const {
+    for (std::size_t i = 0; i < scene_.components().size(); ++i) {
+      if (scene_.components()[i].name == name) return static_cast<int>(i);
+    }
+    throw InputError("assembly order", "no component '" + name + "' in the scene");
+  }
+
+  double area(int component) const {
+    const model::Component& c = scene_.components()[static_cast<std::size_t>(component)].component;
+    double a = 0.0;
+    for (model::FaceId f : c.live_faces()) a += c.face_area(f);
+    return a;
+  }
+
+  std::vector<int> sheets_of(const std::vector<int>& pieces) const {
+    std::set<int> s;
+    for (int p : pieces) s.insert(layout_.placements[static_cast<std::size_t>(p)].sheet + 1);
+    return {s.begin(), s.end()};
+  }
+
+  std::string where(const std::vector<int>& pieces) const {
+    std::vector<std::string> labels;
+    for (int p : pieces) labels.push_back(piece_label(p));
+    std::vector<std::string> sheets;
+    for (int s : sheets_of(pieces)) sheets.push_back(std::to_string(s));
+    return (pieces.size() == 1 ? "piece " : "pieces ") + join(labels, ", ") + " (sheet" + (sheets.size() == 1 ? " " : "s ") +
+           join(sheets, ", ") + ")";
+  }
+
+  AssemblyStep& add(AssemblyStep::Kind kind, const std::string& component, std::string text) {
+    AssemblyStep s;
+    s.kind = kind;
+    s.component = component;
+    s.text = std::move(text);
+    s.number = static_cast<int>(steps_.size()) + 1;
+    steps_.push_back(std::move(s));
+    return steps_.back();
+  }
+
+  // Join flat cuts, fold record by record, tape the cuts that close when folded.
+  void build(int component, int model) {
+    const std::string& name = scene_.components()[static_cast<std::size_t>(component)].name;
+    const std::vector<int>& pieces = pieces_of_[static_cast<std::size_t>(component)];
+    if (pieces.empty()) return;
+    // Cut edges inside the component, by whether they lie flat; each pair once (its Inward guide).
+    // A pair with no room for a tab (Guide::behind) is two Inward strips: taken once, and named.
+    std::vector<int> flat, folded, behind_flat, behind_folded;
+    std::vector<int> flat_pieces, folded_pieces;
+    for (const Guide& g : guides_.guides) {
+      if (g.kind != GuideKind::Tape || g.scene_tape >= 0 || g.role != GuideRole::Inward) continue;
+      if (g.behind && g.pair < g.id) continue;
+      if (unfolding_.pieces[static_cast<std::size_t>(g.piece)].component != component) continue;
+      const Guide& tab = guides_.guides[static_cast<std::size_t>(g.pair)];
+      const bool is_flat = std::abs(g.hinge_angle_rad) < 1e-9;
+      (is_flat ? flat : folded).push_back(g.number);
+      if (g.behind) (is_flat ? behind_flat : behind_folded).push_back(g.number);
+      for (int p : {g.piece, tab.piece}) (is_flat ? flat_pieces : folded_pieces).push_back(p);
+    }
+    auto behind_note = [](const std::vector<int>& numbers_behind) {
+      if (numbers_behind.empty()) return std::string();
+      return std::string(numbers_behind.size() == 1 ? " (guide " : " (guides ") + numbers(numbers_behind) +
+             (numbers_behind.size() == 1 ? " has" : " have") + " no tab: tape those edges together from behind)";
+    };
+    auto unique_sorted = [](std::vector<int> v) {
+      std::sort(v.begin(), v.end());
+      v.erase(std::unique(v.begin(), v.end()), v.end());
+      return v;
+    };
+    if (!flat.empty()) {
+      flat_pieces = unique_sorted(flat_pieces);
+      AssemblyStep& s = add(AssemblyStep::Kind::JoinPieces, name,
+                            "Tape " + where(flat_pieces) + " of **" + name + "** together, flat: tape guides " + numbers(flat) +
+                                behind_note(behind_flat) + ".");
+      s.model = model;
+      s.pieces = flat_pieces;
+      s.sheets = sheets_of(flat_pieces);
+      s.guides = flat;
+    }
+    // Fold steps in the order of the records that set the fold angles: an origin's records (a
+    // duplicate's or split-off component's history before it existed) first, then its own.
+    const std::vector<FoldRecord> record = scene_fold_records(scene_, component);
+    using Key = std::tuple<int, int, std::uint32_t>;  // (own, history component, record)
+    std::map<Key, std::vector<std::pair<int, const FoldEdge*>>> by_record;
+    for (int p : pieces) {
+      for (const FoldEdge& f : unfolding_.pieces[static_cast<std::size_t>(p)].folds) {
+        if (f.angle_rad == 0.0) continue;  // creases stay flat
+        const FoldRecord& r = record[f.source.index()];
+        const int own = r.component < 0 ? 2 : r.component == component ? 1 : 0;
+        by_record[{own, r.component, r.record}].push_back({p, &f});
+      }
+    }
+    for (const auto& [key, folds] : by_record) {
+      const int history = std::get<1>(key);
+      const std::uint32_t r = std::get<2>(key);
+      std::vector<int> fold_pieces;
+      std::set<std::uint32_t> edges;
+      int valleys = 0, mountains = 0;
+      for (const auto& [p, f] : folds) {
+        fold_pieces.push_back(p);
+        edges.insert(f->source.value);
+        valleys += f->is_valley();
+        mountains += f->is_mountain();
+      }
+      fold_pieces = unique_sorted(fold_pieces);
+      std::vector<int> fold_guides;
+      for (const Guide& g : guides_.guides) {
+        if (g.kind == GuideKind::Fold && g.role == GuideRole::Outward && g.shaded == SheetSide::Front &&
+            unfolding_.pieces[static_cast<std::size_t>(g.piece)].component == component && edges.count(g.fold_edge.value)) {
+          fold_guides.push_back(g.number);
+        }
+      }
+      const model::Component* hc = history >= 0 ? &scene_.components()[static_cast<std::size_t>(history)].component : nullptr;
+      const bool known = hc != nullptr && r < hc->records().size();
+      const std::string op = known ? model::operation_name(hc->records()[r].operation) : "shape";
+      auto count = [](int k, const char* what) {
+        return k == 0 ? std::string() : std::to_string(k) + " " + what + " fold" + (k == 1 ? "" : "s");
+      };
+      const std::string kinds = valleys > 0 && mountains > 0 ? count(valleys, "valley") + " and " + count(mountains, "mountain")
+                                                             : count(valleys, "valley") + count(mountains, "mountain");
+      std::string as;
+      if (!known) {
+        as = "its shape";
+      } else if (history == component) {
+        as = "its operation " + std::to_string(r + 1) + " (" + op + ")";
+      } else {
+        as = "operation " + std::to_string(r + 1) + " (" + op + ") of **" + scene_.components()[static_cast<std::size_t>(history)].name + "**";
+      }
+      std::string text = "Fold **" + name + "** as " + as + " did: " + kinds + " on " + where(fold_pieces);
+      if (!fold_guides.empty()) {
+        text += fold_guides.size() == 1 ? "; set the angle with fold guide " + numbers(fold_guides) + ", then cut it off"
+                                        : "; set the angles with fold guides " + numbers(fold_guides) + ", then cut them off";
+      }
+      if (known && is_bend_record(*hc, r)) text += "; curve the strips smoothly, one strip after the other (a bend)";
+      AssemblyStep& s = add(AssemblyStep::Kind::Fold, name, text + ".");
+      s.model = model;
+      s.pieces = fold_pieces;
+      s.sheets = sheets_of(fold_pieces);
+      s.guides = fold_guides;
+      s.record = r;
+      s.operation = op;
+      s.record_component = known ? scene_.components()[static_cast<std::size_t>(history)].name : "";
+    }
+    if (!folded.empty()) {
+      folded_pieces = unique_sorted(folded_pieces);
+      AssemblyStep& s = add(AssemblyStep::Kind::TapeFolded, name,
+                            "Close **" + name + "** by taping the edges its folds bring together: tape guides " + numbers(folded) +
+                                " on " + where(folded_pieces) + behind_note(behind_folded) + ".");
+      s.model = model;
+      s.pieces = folded_pieces;
+      s.sheets = sheets_of(folded_pieces);
+      s.guides = folded;
+    }
+    built_.insert(component);
+  }
+
+  // The guide numbers of relations, and a phrase naming them.
+  std::vector<int> relation_guides(const std::vector<int>& pins, const std::vector<int>& tapes) const {
+    std::set<int> s;
+    for (int p : pins) {
+      if (const auto it = pin_guides_.find(p); it != pin_guides_.end()) s.insert(it->second.begin(), it->second.end());
+    }
+    for (int t : tapes) {
+      if (const auto it = tape_guides_.find(t); it != tape_guides_.end()) s.insert(it->second.begin(), it->second.end());
+    }
+    return {s.begin(), s.end()};
+  }
+
+  std::string guide_phrase(const std::vector<int>& g) const {
+    if (g.empty()) return "";
+    return g.size() == 1 ? " on guide " + numbers(g) : " on guides " + numbers(g);
+  }
+
+  AssemblyStep& relation_step(AssemblyStep::Kind kind, const std::string& component, const std::string& text,
+                              const std::vector<int>& pins, const std::vector<int>& tapes, int model) {
+    const std::vector<int> g = relation_guides(pins, tapes);
+    AssemblyStep& s = add(kind, component, text + guide_phrase(g) + ".");
+    s.guides = g;
+    s.scene_pins = pins;
+    s.scene_tapes = tapes;
+    s.model = model;
+    std::set<int> pieces;
+    for (int n : g) {
+      for (const Guide& x : guides_.guides) {
+        if (x.number == n) pieces.insert(x.piece);
+      }
+    }
+    s.pieces = {pieces.begin(), pieces.end()};
+    s.sheets = sheets_of(s.pieces);
+    return s;
+  }
+
+  std::vector<AssemblyStep> take() { return std::move(steps_); }
+  const std::set<int>& built() const { return built_; }
+
+ private:
+  const model::Scene& scene_;
+  const Unfolding& unfolding_;
+  const SheetLayout& layout_;
+  const Guides& guides_;
+  std::vector<std::vector<int>> pieces_of_;
+  std::map<int, std::set<int>> pin_guides_, tape_guides_;
+  std::vector<AssemblyStep> steps_;
+  std::set<int> built_;
+};
+
+}  // namespace
+
+std::string piece_label(int piece) { return "P" + std::to_string(piece + 1); }
+
+std::string to_string(AssemblyStep::Kind kind) {
+  switch (kind) {
+    case AssemblyStep::Kind::CutOut: return "cut_out";
+    case AssemblyStep::Kind::PlaceGround: return "place_ground";
+    case AssemblyStep::Kind::JoinPieces: return "join_pieces";
+    case AssemblyStep::Kind::Fold: return "fold";
+    case AssemblyStep::Kind::TapeFolded: return "tape_folded";
+    case AssemblyStep::Kind::PlaceSupport: return "place_support";
+    case AssemblyStep::Kind::JoinComponents: return "join_components";
+    case AssemblyStep::Kind::MountModel: return "mount_model";
+    case AssemblyStep::Kind::CurvatureSupport: return "curvature_support";
+  }
+  return "?";
+}
+
+AssemblyOrder assembly_order(const model::Scene& scene, const Unfolding& unfolding, const SheetLayout& layout,
+                             const Guides& guides, const std::vector<std::string>& ground_components,
+                             const std::vector<AssemblySupport>& supports) {
+  if (layout.placements.size() != unfolding.pieces.size()) {
+    throw InputError("assembly order", "the layout places " + std::to_string(layout.placements.size()) + " pieces, the unfolding has " +
+                                           std::to_string(unfolding.pieces.size()));
+  }
+  Builder b(scene, unfolding, layout, guides);
+  AssemblyOrder order;
+  order.ground = ground_components;
+  order.supports = supports;
+  const std::size_t n = scene.components().size();
+  // Role of every component: 0 model, 1 ground, 2 support, 3 curvature support.
+  std::vector<int> role(n, 0);
+  for (const std::string& g : ground_components) role[static_cast<std::size_t>(b.index(g))] = 1;
+  for (const AssemblySupport& s : supports) role[static_cast<std::size_t>(b.index(s.component))] = s.curvature ? 3 : 2;
+
+  // Models: components joined by pins and tapes among models (union-find), smallest area first.
+  std::vector<int> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](int x) {
+    while (parent[static_cast<std::size_t>(x)] != x) x = parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
+    return x;
+  };
+  struct Relation {
+    bool pin;
+    int index, a, b;
+  };
+  std::vector<Relation> relations;
+  for (std::size_t k = 0; k < scene.pins.size(); ++k) {
+    relations.push_back({true, static_cast<int>(k), b.index(scene.pins[k].a.component), b.index(scene.pins[k].b.component)});
+  }
+  for (std::size_t k = 0; k < scene.tapes.size(); ++k) {
+    relations.push_back({false, static_cast<int>(k), b.index(scene.tapes[k].a.component), b.index(scene.tapes[k].b.component)});
+  }
+  for (const Relation& r : relations) {
+    if (role[static_cast<std::size_t>(r.a)] == 0 && role[static_cast<std::size_t>(r.b)] == 0) {
+      const int x = find(r.a), y = find(r.b);
+      parent[static_cast<std::size_t>(std::max(x, y))] = std::min(x, y);
+    }
+  }
+  std::map<int, std::vector<int>> groups;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (role[i] == 0) groups[find(static_cast<int>(i))].push_back(static_cast<int>(i));
+  }
+  std::vector<std::pair<double, std::vector<int>>> models;
+  for (auto& [root, members] : groups) {
+    double area = 0.0;
+    for (int m : members) area += b.area(m);
+    std::stable_sort(members.begin(), members.end(), [&](int x, int y) { return b.area(x) < b.area(y); });
+    models.push_back({area, members});
+  }
+  std::stable_sort(models.begin(), models.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  std::vector<int> model_of(n, -1);
+  for (std::size_t m = 0; m < models.size(); ++m) {
+    AssemblyModel am;
+    am.area_m2 = models[m].first;
+    for (int c : models[m].second) {
+      am.components.push_back(scene.components()[static_cast<std::size_t>(c)].name);
+      model_of[static_cast<std::size_t>(c)] = static_cast<int>(m);
+    }
+    am.name = join(am.components, "+");
+    order.models.push_back(am);
+  }
+  const auto& comps = scene.components();
+  auto name = [&](int c) { return comps[static_cast<std::size_t>(c)].name; };
+
+  // 1. Cut out.
+  {
+    std::vector<int> all(unfolding.pieces.size());
+    std::iota(all.begin(), all.end(), 0);
+    AssemblyStep& s = b.add(AssemblyStep::Kind::CutOut, "",
+                            "Print the sheets on both sides (long-edge duplex) and cut out every piece along its solid lines, "
+                            "tabs and fold guides included: " + std::to_string(all.size()) + " pieces on " +
+                                std::to_string(layout.sheet_count) + " sheets.");
+    s.pieces = all;
+    s.sheets = b.sheets_of(all);
+  }
+  std::vector<bool> used(relations.size(), false);
+  // Relations between `c` and components in `done` (by role filter), not yet used.
+  auto take = [&](auto accept, std::vector<int>* pins, std::vector<int>* tapes) {
+    for (std::size_t k = 0; k < relations.size(); ++k) {
+      if (used[k] || !accept(relations[k])) continue;
+      used[k] = true;
+      (relations[k].pin ? pins : tapes)->push_back(relations[k].index);
+    }
+  };
+  std::set<int> placed;  // ground components laid, supports standing, models built
+  // 2. The ground components, and what is glued among them.
+  for (std::size_t i = 0; i < n; ++i) {
+    if (role[i] != 1) continue;
+    const int c = static_cast<int>(i);
+    b.build(c, -1);
+    placed.insert(c);
+    std::vector<int> pins, tapes;
+    take([&](const Relation& r) { return (r.a == c || r.b == c) && placed.count(r.a) && placed.count(r.b); }, &pins, &tapes);
+    b.relation_step(AssemblyStep::Kind::PlaceGround, name(c), "Lay **" + name(c) + "** on the ground" +
+                    (pins.empty() && tapes.empty() ? std::string() : ", glued to the ground pieces before it"), pins, tapes, -1);
+  }
+  // A support's seam (a tape of its own edges, closing its tube) right after it is folded.
+  auto close_seams = [&](int c) {
+    std::vector<int> pins, tapes;
+    take([&](const Relation& r) { return r.a == c && r.b == c; }, &pins, &tapes);
+    if (pins.empty() && tapes.empty()) return;
+    b.relation_step(AssemblyStep::Kind::JoinComponents, name(c), "Close the tube of **" + name(c) + "**: tape its seam", pins, tapes, -1);
+  };
+  // 3. Supports first: a scaffold on the ground.
+  for (std::size_t i = 0; i < n; ++i) {
+    if (role[i] != 2) continue;
+    const int c = static_cast<int>(i);
+    b.build(c, -1);
+    close_seams(c);
+    placed.insert(c);
+    std::vector<int> pins, tapes;
+    take([&](const Relation& r) {
+      const int other = r.a == c ? r.b : r.b == c ? r.a : -1;
+      return other >= 0 && (role[static_cast<std::size_t>(other)] == 1 || (role[static_cast<std::size_t>(other)] == 2 && placed.count(other)));
+    }, &pins, &tapes);
+    b.relation_step(AssemblyStep::Kind::PlaceSupport, name(c),
+                    pins.empty() && tapes.empty() ? "Stand support **" + name(c) + "** on the bare ground where the renders show it"
+                                                  : "Glue support **" + name(c) + "** onto the ground",
+                    pins, tapes, -1);
+  }
+  // 4. Models, smallest first; within a model each component, then what joins it to those before.
+  for (std::size_t m = 0; m < models.size(); ++m) {
+    std::set<int> done;
+    for (int c : models[m].second) {
+      b.build(c, static_cast<int>(m));
+      done.insert(c);
+      for (std::size_t k = 0; k < relations.size(); ++k) {
+        const Relation& r = relations[k];
+        if (used[k] || !(r.a == c || r.b == c) || !done.count(r.a) || !done.count(r.b)) continue;
+        used[k] = true;
+        std::vector<int> pins, tapes;
+        (r.pin ? pins : tapes).push_back(r.index);
+        const int other = r.a == c ? r.b : r.a;
+        b.relation_step(AssemblyStep::Kind::JoinComponents, name(c),
+                        std::string(r.pin ? "Pin (glue) " : "Tape ") + "**" + name(r.a) + "** " + (r.pin ? "onto" : "to") + " **" +
+                            name(r.b) + "**" + (other == c ? " (itself)" : ""),
+                        pins, tapes, static_cast<int>(m));
+      }
+    }
+    std::vector<int> pins, tapes;
+    take([&](const Relation& r) {
+      const bool in_a = done.count(r.a) > 0, in_b = done.count(r.b) > 0;
+      if (in_a == in_b) return false;
+      const int other = in_a ? r.b : r.a;
+      return role[static_cast<std::size_t>(other)] == 1 || role[static_cast<std::size_t>(other)] == 2;
+    }, &pins, &tapes);
+    b.relation_step(AssemblyStep::Kind::MountModel, order.models[m].name,
+                    pins.empty() && tapes.empty() ? "Set model **" + order.models[m].name + "** in its place"
+                                                  : "Glue model **" + order.models[m].name + "** onto its supports and the ground",
+                    pins, tapes, static_cast<int>(m));
+    for (int c : models[m].second) placed.insert(c);
+  }
+  // 5. Curvature supports last.
+  for (std::size_t i = 0; i < n; ++i) {
+    if (role[i] != 3) continue;
+    const int c = static_cast<int>(i);
+    b.build(c, -1);
+    close_seams(c);
+    std::vector<int> pins, tapes;
+    take([&](const Relation& r) { return r.a == c || r.b == c; }, &pins, &tapes);
+    b.relation_step(AssemblyStep::Kind::CurvatureSupport, name(c), "Glue curvature support **" + name(c) + "** between the end strips of its bend",
+                    pins, tapes, -1);
+    placed.insert(c);
+  }
+  // Anything left (relations among components of different models that are not ground or
+  // supports cannot exist: they would be one model).
+  order.steps = b.take();
+  return order;
+}
+
+std::string assembly_to_markdown(const AssemblyOrder& order, const std::string& title) {
+  std::ostringstream out;
+  out << "# Assembly of " << title << "\n\n";
+  out << order.steps.size() << " steps: supports first, then the models from the smallest to the largest ("
+      << order.models.size() << (order.models.size() == 1 ? " model" : " models") << "), curvature supports last (PaperCraft3D §6.4). Pieces are labelled P1, P2, ... "
+      << "on the back of the sheets; guides with the same number are glued together.\n\n";
+  for (const AssemblyStep& s : order.steps) out << s.number << ". " << s.text << "\n";
+  return out.str();
+}
+
+std::string assembly_to_json(const AssemblyOrder& order) {
+  using json = nlohmann::ordered_json;
+  json steps = json::array();
+  for (const AssemblyStep& s : order.steps) {
+    json j = {{"number", s.number}, {"kind", to_string(s.kind)}, {"component", s.component}};
+    j["model"] = s.model >= 0 ? json(order.models[static_cast<std::size_t>(s.model)].name) : json(nullptr);
+    json pieces = json::array();
+    for (int p : s.pieces) pieces.push_back(piece_label(p));
+    j["pieces"] = pieces;
+    j["sheets"] = s.sheets;
+    j["guides"] = s.guides;
+    if (s.kind == AssemblyStep::Kind::Fold) {
+      j["record"] = s.record == model::kNoOperation ? json(nullptr) : json(s.record);
+      j["operation"] = s.operation;
+      j["record_of"] = s.record_component.empty() ? json(nullptr) : json(s.record_component);
+    }
+    if (!s.scene_pins.empty()) j["scene_pins"] = s.scene_pins;
+    if (!s.scene_tapes.empty()) j["scene_tapes"] = s.scene_tapes;
+    j["text"] = s.text;
+    steps.push_back(j);
+  }
+  json models = json::array();
+  for (const AssemblyModel& m : order.models) {
+    models.push_back({{"name", m.name}, {"components", m.components}, {"area_m2", m.area_m2}});
+  }
+  json supports = json::array();
+  for (const AssemblySupport& s : order.supports) supports.push_back({{"component", s.component}, {"curvature", s.curvature}});
+  const json doc = {{"format", "papercraft3d-assembly"}, {"version", 1}, {"ground", order.ground},
+                    {"supports", supports}, {"models", models}, {"steps", steps}};
+  return doc.dump(1) + "\n";
+}
+
+}  // namespace papercraft::fab

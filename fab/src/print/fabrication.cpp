@@ -1,0 +1,561 @@
+// Unfolding, layout, guides, sheet drawings and assembly order of a supported scene; see
+// fabrication.hpp.
+#include "papercraft/fab/print/fabrication.hpp"
+
+#include "geometry/flat_geometry.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <map>
+#include <filesystem>
+#include <future>
+#include <optional>
+#include <thread>
+#include <unistd.h>
+
+#include "papercraft/common/errors.hpp"
+#include "papercraft/common/files.hpp"
+
+namespace papercraft::fab {
+namespace {
+
+using Eigen::Vector2d;
+using Polygon = std::vector<Vector2d>;
+
+double cross(const Vector2d& a, const Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+double area(const Polygon& p) {
+  double a = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) a += cross(p[i], p[(i + 1) % p.size()]);
+  return 0.5 * a;
+}
+
+Vector2d centroid(const Polygon& p) {
+  const double a = area(p);
+  if (std::abs(a) < 1e-12) {
+    Vector2d c = Vector2d::Zero();
+    for (const Vector2d& q : p) c += q / static_cast<double>(p.size());
+    return c;
+  }
+  Vector2d c = Vector2d::Zero();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vector2d& x = p[i];
+    const Vector2d& y = p[(i + 1) % p.size()];
+    c += (x + y) * cross(x, y);
+  }
+  return c / (6.0 * a);
+}
+
+SheetColour colour(const Eigen::Vector3d& c) {
+  auto clamp = [](double v) { return std::clamp(v, 0.0, 1.0); };
+  return {clamp(c.x()), clamp(c.y()), clamp(c.z()), 1.0};
+}
+
+// The hinge intervals of the Outward guides along one outline segment a -> b, as parameters.
+struct Interval {
+  double t0, t1;
+  double angle;
+};
+
+// The Outward guides' hinges of one piece, placed on the sheet, by their smallest x: an outline
+// segment looks only at those whose x-range can meet its own (a piece with hundreds of tabs and
+// outline edges would otherwise test every pair).
+class PlacedHinges {
+ public:
+  PlacedHinges(const std::vector<const Guide*>& outward, const Placement& place) {
+    for (const Guide* g : outward) {
+      const Vector2d h0 = place.apply(g->hinge_from), h1 = place.apply(g->hinge_to);
+      hinges_.push_back({h0, h1, g->hinge_angle_rad, std::min(h0.x(), h1.x()), std::max(h0.x(), h1.x())});
+      longest_x_ = std::max(longest_x_, hinges_.back().max_x - hinges_.back().min_x);
+    }
+    std::sort(hinges_.begin(), hinges_.end(), [](const Hinge& x, const Hinge& y) { return x.min_x < y.min_x; });
+  }
+
+  // The hinge intervals along the segment a -> b, as parameters, in order.
+  std::vector<Interval> on(const Vector2d& a, const Vector2d& b) const {
+    std::vector<Interval> out;
+    const Vector2d d = b - a;
+    const double len2 = d.squaredNorm();
+    if (len2 <= 0.0) return out;
+    const double len = std::sqrt(len2);
+    const double tol = 1e-6 * len + 1e-9;
+    // A hinge within tol of the segment's line and overlapping it in parameter has an x-range
+    // meeting the segment's, widened by tol (and the parameter slack).
+    const double slack = tol + 1e-9 * len + 1e-9;
+    const double lo = std::min(a.x(), b.x()) - slack, hi = std::max(a.x(), b.x()) + slack;
+    auto it = std::lower_bound(hinges_.begin(), hinges_.end(), lo - longest_x_,
+                               [](const Hinge& h, double x) { return h.min_x < x; });
+    for (; it != hinges_.end() && it->min_x <= hi; ++it) {
+      if (it->max_x < lo) continue;
+      const Vector2d h0 = it->from, h1 = it->to;
+      if (std::abs(cross(d, h0 - a)) / len > tol || std::abs(cross(d, h1 - a)) / len > tol) continue;
+      double t0 = (h0 - a).dot(d) / len2, t1 = (h1 - a).dot(d) / len2;
+      if (t0 > t1) std::swap(t0, t1);
+      if (t1 < -1e-9 || t0 > 1.0 + 1e-9) continue;
+      out.push_back({std::max(0.0, t0), std::min(1.0, t1), it->angle});
+    }
+    std::sort(out.begin(), out.end(), [](const Interval& x, const Interval& y) { return x.t0 < y.t0; });
+    return out;
+  }
+
+ private:
+  struct Hinge {
+    Vector2d from, to;
+    double angle;
+    double min_x, max_x;
+  };
+  std::vector<Hinge> hinges_;
+  double longest_x_ = 0.0;
+};
+
+SheetLine fold_style(double angle) { return angle > 0.0 ? SheetLine::Valley : SheetLine::Mountain; }
+
+}  // namespace
+
+SheetOutputFiles write_sheets_in_parallel(const std::vector<SheetDrawing>& sheets, OutputSet& out,
+                                          const SheetOutputOptions& options, int threads) {
+  options.validate();
+  for (const SheetDrawing& s : sheets) validate_sheet(s);
+  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const bool named = std::all_of(sheets.begin(), sheets.end(), [](const SheetDrawing& d) { return !d.name.empty(); });
+  if (!options.png || threads == 1 || sheets.size() < 2 || !named) return write_sheets(sheets, out, options);
+  threads = std::min(threads, static_cast<int>(sheets.size()));
+  // Each worker writes the PNGs of every threads-th sheet into a directory of its own; the vector
+  // files are written meanwhile here. Then the PNGs are staged into `out` in sheet order.
+  static int counter = 0;
+  const std::filesystem::path scratch = std::filesystem::temp_directory_path() /
+                                        ("papercraft-sheets-" + std::to_string(::getpid()) + "-" + std::to_string(++counter));
+  struct Work {
+    std::vector<SheetDrawing> sheets;
+    SheetOutputFiles files;
+    std::exception_ptr error;
+  };
+  std::vector<Work> work(static_cast<std::size_t>(threads));
+  for (std::size_t k = 0; k < sheets.size(); ++k) work[k % work.size()].sheets.push_back(sheets[k]);
+  SheetOutputOptions png_only = options;
+  png_only.pdf = png_only.svg = false;
+  for (std::size_t w = 0; w < work.size(); ++w) std::filesystem::create_directories(scratch / std::to_string(w));
+  std::vector<std::thread> pool;
+  for (std::size_t w = 0; w < work.size(); ++w) {
+    pool.emplace_back([&, w] {
+      try {
+        work[w].files = write_sheets(work[w].sheets, scratch / std::to_string(w), png_only);
+      } catch (...) {
+        work[w].error = std::current_exception();
+      }
+    });
+  }
+  SheetOutputOptions vectors = options;
+  vectors.png = false;
+  SheetOutputFiles files;
+  std::exception_ptr error;
+  try {
+    if (vectors.pdf || vectors.svg) files = write_sheets(sheets, out, vectors);
+  } catch (...) {
+    error = std::current_exception();
+  }
+  for (std::thread& t : pool) t.join();
+  for (const Work& w : work) {
+    if (!error && w.error) error = w.error;
+  }
+  if (!error) {
+    try {
+      // In sheet order, front then back, as write_sheets lists them.
+      std::map<std::string, std::size_t> worker_of;
+      for (std::size_t w = 0; w < work.size(); ++w) {
+        for (const std::string& name : work[w].files.png) worker_of[name] = w;
+      }
+      for (const SheetDrawing& sheet : sheets) {
+        for (const char* side : {"-front.png", "-back.png"}) {
+          const std::string name = sheet.name + side;
+          const auto it = worker_of.find(name);
+          if (it == worker_of.end()) continue;  // a side not written (write_empty_sides off)
+          const std::filesystem::path from = scratch / std::to_string(it->second) / name;
+          out.add_file(name, [&](const std::filesystem::path& to) {
+            std::filesystem::copy_file(from, to, std::filesystem::copy_options::overwrite_existing);
+          });
+          files.png.push_back(name);
+        }
+      }
+    } catch (...) {
+      error = std::current_exception();
+    }
+  }
+  std::error_code ec;
+  std::filesystem::remove_all(scratch, ec);
+  if (error) std::rethrow_exception(error);
+  return files;
+}
+
+std::string sheet_name(int sheet) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "sheet-%02d", sheet + 1);
+  return buffer;
+}
+
+PrintableArea guided_printable_area(const FabricationSettings& settings) {
+  settings.guides.validate();
+  settings.sheet.validate();
+  (void)settings.sheet.printable();  // names the user's margin if it leaves nothing
+  const SheetSpec& spec = settings.sheet;
+  const double room = layout_margin_mm(settings.guides);
+  const double margin = spec.margin_mm + room;
+  if (!(2.0 * margin < spec.paper.width_mm && 2.0 * margin < spec.paper.height_mm)) {
+    throw InputError("--margin-mm " + format_double(settings.sheet.margin_mm),
+                     "with the " + format_double(room) + " mm the tabs and fold guides need beyond the margins, nothing is left of the " +
+                         settings.sheet.paper.name + " sheet (" + format_double(settings.sheet.paper.width_mm) + " x " +
+                         format_double(settings.sheet.paper.height_mm) + " mm)");
+  }
+  return spec.printable(room);
+}
+
+std::vector<SheetDrawing> draw_sheets(const model::Scene& scene, const Unfolding& unfolding, const SheetLayout& layout,
+                                      const Guides& guides, double label_height_mm) {
+  std::vector<SheetDrawing> sheets(static_cast<std::size_t>(layout.sheet_count));
+  for (int s = 0; s < layout.sheet_count; ++s) {
+    SheetDrawing& d = sheets[static_cast<std::size_t>(s)];
+    d.name = sheet_name(s);
+    d.width_mm = layout.spec.paper.width_mm;
+    d.height_mm = layout.spec.paper.height_mm;
+  }
+  std::vector<std::vector<const Guide*>> by_piece(unfolding.pieces.size());
+  for (const Guide& g : guides.guides) by_piece[static_cast<std::size_t>(g.piece)].push_back(&g);
+  for (const Piece& piece : unfolding.pieces) {
+    const Placement& place = layout.placements[static_cast<std::size_t>(piece.id)];
+    SheetDrawing& d = sheets[static_cast<std::size_t>(place.sheet)];
+    auto placed = [&](const Polygon& p) {
+      Polygon out;
+      for (const Vector2d& q : p) out.push_back(place.apply(q));
+      return out;
+    };
+    const model::SceneComponent* sc =
+        piece.component >= 0 ? &scene.components()[static_cast<std::size_t>(piece.component)] : nullptr;
+    // Faces: front in their look, back in the component's back colour. A side whose faces all
+    // have one plain colour is filled as the piece's outline (its holes cut out): the same paper,
+    // with no seams between faces, and a fraction of the points (an elephant's 5,558 triangles
+    // are 133 outlines).
+    int largest = 0;
+    double largest_area = -1.0;
+    std::vector<SheetPolygon> fronts, backs;
+    for (std::size_t k = 0; k < piece.faces.size(); ++k) {
+      const Polygon poly = placed(piece.face_polygon(static_cast<int>(k)));
+      if (area(poly) > largest_area) largest_area = area(poly), largest = static_cast<int>(k);
+      SheetPolygon front;
+      front.points = poly;
+      SheetPolygon back;
+      back.points = poly;
+      if (sc != nullptr) {
+        front.colour = colour(sc->color);
+        back.colour = colour(sc->back_color);
+        const model::Face& face = sc->component.face(piece.faces[k].source);
+        if (face.appearance >= 0 && static_cast<std::size_t>(face.appearance) < scene.appearances.size()) {
+          const model::Appearance& a = scene.appearances[static_cast<std::size_t>(face.appearance)];
+          front.colour = colour(a.color);
+          if (!a.texture_path.empty() && sc->component.has_sheet()) {
+            front.fill = SheetFill::Texture;
+            front.texture = a.texture_path;
+            for (model::VertexId v : face.vertices) front.uvs.push_back(a.texture_coordinates(sc->component.material(v)));
+          }
+        }
+      }
+      fronts.push_back(std::move(front));
+      backs.push_back(std::move(back));
+    }
+    auto plain = [](const std::vector<SheetPolygon>& faces) {
+      return std::all_of(faces.begin(), faces.end(), [&](const SheetPolygon& f) {
+        return f.fill == SheetFill::Colour && f.colour == faces.front().colour;
+      });
+    };
+    for (auto [faces, side] : {std::pair{&fronts, &d.front}, std::pair{&backs, &d.back}}) {
+      if (faces->empty() || piece.outline.empty() || !plain(*faces)) {
+        for (SheetPolygon& f : *faces) side->polygons.push_back(std::move(f));
+        continue;
+      }
+      SheetPolygon whole;
+      whole.colour = faces->front().colour;
+      for (std::size_t l = 0; l < piece.outline.size(); ++l) {
+        Polygon ring;
+        for (int v : piece.outline[l]) ring.push_back(place.apply(piece.vertices[static_cast<std::size_t>(v)].position_mm));
+        if (l == 0) {
+          whole.points = std::move(ring);
+        } else {
+          whole.holes.push_back(std::move(ring));
+        }
+      }
+      side->polygons.push_back(std::move(whole));
+    }
+    // The piece's cut and fold lines, drawn after its guide outlines, grouped by style: a few
+    // strokes per piece rather than one per tab (which is what the PDF's size and time went on).
+    std::vector<SheetPolyline> cuts, valleys, mountains;
+    auto line = [&](Polygon points, bool closed, SheetLine style) {
+      std::vector<SheetPolyline>& to = style == SheetLine::Cut ? cuts : style == SheetLine::Valley ? valleys : mountains;
+      to.push_back({std::move(points), closed, style, 0.0});
+    };
+    std::vector<const Guide*> outward;
+    for (const Guide* g : by_piece[static_cast<std::size_t>(piece.id)]) {
+      if (g->role == GuideRole::Outward) outward.push_back(g);
+    }
+    // Guides: green with the number on the shaded side, the transferred look on the other.
+    for (const Guide* g : by_piece[static_cast<std::size_t>(piece.id)]) {
+      const Polygon poly = placed(g->outline_mm);
+      SheetSideDrawing& shaded = d.side(g->shaded);
+      SheetSideDrawing& other = d.side(g->shaded == SheetSide::Front ? SheetSide::Back : SheetSide::Front);
+      SheetPolygon green;
+      green.points = poly;
+      green.fill = SheetFill::Guide;
+      shaded.polygons.push_back(green);
+      shaded.polylines.push_back({poly, true, SheetLine::GuideOutline, 0.0});
+      SheetText number;
+      number.text = std::to_string(g->number);
+      number.position = centroid(poly);
+      // Small guides get smaller numbers: at most a third of the guide's size.
+      number.height_mm = std::clamp(std::sqrt(std::max(area(poly), 0.0)) / 3.0, 0.8, label_height_mm);
+      shaded.texts.push_back(number);
+      if (g->transferred) {
+        SheetPolygon look;
+        look.points = poly;
+        look.colour = g->transfer.colour;
+        if (!g->transfer.texture.empty()) {
+          look.fill = SheetFill::Texture;
+          look.texture = g->transfer.texture;
+          look.uvs = g->transfer.uvs;
+        }
+        other.polygons.push_back(look);
+      }
+      if (g->role == GuideRole::Outward) {
+        // Cut around it, except along its hinge.
+        const Vector2d h0 = place.apply(g->hinge_from), h1 = place.apply(g->hinge_to);
+        const double tol = 1e-6 * (h1 - h0).norm() + 1e-9;
+        auto on_hinge = [&](const Vector2d& p) {
+          const Vector2d d2 = h1 - h0;
+          const double t = (p - h0).dot(d2) / d2.squaredNorm();
+          return std::abs(cross(d2, p - h0)) / d2.norm() <= tol && t >= -1e-9 && t <= 1.0 + 1e-9;
+        };
+        // One line from the hinge's end round to its start.
+        const std::size_t n = poly.size();
+        std::vector<char> hinge_edge(n);
+        std::size_t start = n;
+        for (std::size_t k = 0; k < n; ++k) {
+          hinge_edge[k] = on_hinge(poly[k]) && on_hinge(poly[(k + 1) % n]);
+          if (hinge_edge[k] && start == n) start = (k + 1) % n;
+        }
+        if (start == n) {
+          line(poly, true, SheetLine::Cut);
+        } else {
+          Polygon run;
+          for (std::size_t i = 0; i < n; ++i) {
+            const std::size_t k = (start + i) % n;
+            if (hinge_edge[k]) {
+              if (run.size() >= 2) line(run, false, SheetLine::Cut);
+              run.clear();
+              continue;
+            }
+            if (run.empty()) run.push_back(poly[k]);
+            run.push_back(poly[(k + 1) % n]);
+          }
+          if (run.size() >= 2) line(run, false, SheetLine::Cut);
+        }
+      }
+    }
+    // The outline: cut, except where a tab or fold guide is hinged (folded there instead).
+    const PlacedHinges hinges(outward, place);
+    for (const std::vector<int>& loop : piece.outline) {
+      Polygon run;
+      bool broken = false;
+      const std::size_t n = loop.size();
+      for (std::size_t k = 0; k < n; ++k) {
+        const Vector2d a = place.apply(piece.vertices[static_cast<std::size_t>(loop[k])].position_mm);
+        const Vector2d b = place.apply(piece.vertices[static_cast<std::size_t>(loop[(k + 1) % n])].position_mm);
+        if (run.empty()) run.push_back(a);
+        double t = 0.0;
+        for (const Interval& h : hinges.on(a, b)) {
+          if (h.t0 > t) run.push_back(a + h.t0 * (b - a));
+          if (run.size() >= 2) line(run, false, SheetLine::Cut);
+          line({a + h.t0 * (b - a), a + h.t1 * (b - a)}, false, fold_style(h.angle));
+          run = {a + h.t1 * (b - a)};
+          t = std::max(t, h.t1);
+          broken = true;
+        }
+        if (t < 1.0) run.push_back(b);
+      }
+      if (!broken && run.size() > 2) {
+        run.pop_back();  // back at the start
+        line(run, true, SheetLine::Cut);
+      } else if (run.size() >= 2) {
+        line(run, false, SheetLine::Cut);
+      }
+    }
+    // Folds (creases stay flat and are not drawn).
+    for (const FoldEdge& f : piece.folds) {
+      if (f.angle_rad == 0.0) continue;
+      const PieceFace& face = piece.faces[static_cast<std::size_t>(f.face_a)];
+      const std::size_t m = face.corners.size();
+      const Vector2d a = place.apply(piece.vertices[static_cast<std::size_t>(face.corners[static_cast<std::size_t>(f.slot_a)])].position_mm);
+      const Vector2d b = place.apply(piece.vertices[static_cast<std::size_t>(face.corners[(static_cast<std::size_t>(f.slot_a) + 1) % m])].position_mm);
+      line({a, b}, false, fold_style(f.angle_rad));
+    }
+    for (std::vector<SheetPolyline>* group : {&cuts, &valleys, &mountains}) {
+      for (SheetPolyline& l : *group) d.front.polylines.push_back(std::move(l));
+    }
+    // The label on the back, at the centre of the largest face.
+    SheetText label;
+    label.text = piece_label(piece.id) + (piece.source.empty() ? "" : " " + piece.source);
+    label.position = centroid(placed(piece.face_polygon(largest)));
+    const double size = std::sqrt(std::max(largest_area, 0.0));
+    label.height_mm = std::clamp(size / 6.0, 0.8, label_height_mm);
+    d.back.texts.push_back(label);
+  }
+  return sheets;
+}
+
+PackedPieces unfold_and_pack(const std::function<Unfolding(const PrintableArea&)>& unfold, const model::Scene& scene,
+                             const FabricationSettings& settings, bool with_guides) {
+  using clock = std::chrono::steady_clock;
+  auto since = [](clock::time_point t) { return std::chrono::duration<double>(clock::now() - t).count(); };
+  const PrintableArea full = with_guides ? guided_printable_area(settings) : settings.sheet.printable();
+  const PrintableArea sheet_area = settings.sheet.printable();
+  // A trial's unfolding and guides, for pieces limited to `limit` of the printable area's sides;
+  // empty if a face does not fit that limit (the full area's error is the user's).
+  auto prepare = [&](double limit) -> std::optional<PackedPieces> {
+    PackedPieces trial;
+    trial.piece_limit = limit;
+    PrintableArea area = full;
+    area.width_mm *= limit;
+    area.height_mm *= limit;
+    if (limit < 1.0) {
+      char note[64];
+      std::snprintf(note, sizeof note, " (pieces limited to %.0f %% of it)", 100.0 * limit);
+      area.description += note;
+    }
+    auto t = clock::now();
+    try {
+      trial.unfolding = unfold(area);
+    } catch (const InputError&) {
+      if (limit == 1.0) throw;
+      return std::nullopt;
+    }
+    trial.unfold_seconds = since(t);
+    t = clock::now();
+    if (with_guides) {
+      trial.guides = add_guides(scene, trial.unfolding, settings.guides);
+    } else {
+      trial.guides.options = settings.guides;
+    }
+    trial.guide_seconds = since(t);
+    return trial;
+  };
+  // The 70 % trial is unfolded on a second core while the full-size one is unfolded and packed
+  // (both only read the scene): when it is needed, its unfolding is ready; when not, it cost the
+  // idle core. The choice and the result are those of one trial after the other.
+  std::future<std::optional<PackedPieces>> speculative;
+  if (std::thread::hardware_concurrency() > 1) speculative = std::async(std::launch::async, prepare, 0.7);
+  PackedPieces best;
+  std::size_t lower_bound = 0;
+  std::vector<std::pair<double, int>> trials;
+  double unfold_s = 0.0, guide_s = 0.0, layout_s = 0.0;
+  try {
+    for (const double limit : {1.0, 0.7, 0.5}) {
+      std::optional<PackedPieces> prepared =
+          limit == 0.7 && speculative.valid() ? speculative.get() : prepare(limit);
+      if (!prepared) break;  // a face does not fit the smaller limit: keep what we have
+      PackedPieces& trial = *prepared;
+      const auto t = clock::now();
+      trial.layout = layout_pieces(trial.unfolding, settings.sheet,
+                                   with_guides ? guide_attachments(trial.unfolding, trial.guides) : PieceAttachments{});
+      trial.layout_seconds = since(t);
+      const int sheets = trial.layout.sheet_count;
+      if (limit == 1.0) {
+        const double paper = trial.unfolding.total_area_mm2() + trial.layout.attachment_area_mm2();
+        lower_bound = static_cast<std::size_t>(std::ceil(paper / (sheet_area.width_mm * sheet_area.height_mm) - 1e-9));
+      }
+      // Every trial's time counts.
+      unfold_s += trial.unfold_seconds;
+      guide_s += trial.guide_seconds;
+      layout_s += trial.layout_seconds;
+      trials.emplace_back(limit, sheets);
+      const bool improved = limit == 1.0 || sheets < best.layout.sheet_count;
+      if (improved) best = std::move(trial);
+      // Done at the lower bound, or once a smaller limit stops helping.
+      if (static_cast<std::size_t>(best.layout.sheet_count) <= lower_bound || !improved) break;
+      // Smaller pieces help only where a large one blocks the packing: go on only if some piece's
+      // smallest bounding box (with its tabs) takes more than half the printable area.
+      if (limit == 1.0) {
+        double largest_box = 0.0;
+        for (const Piece& p : best.unfolding.pieces) {
+          std::vector<Eigen::Vector2d> pts = p.hull_mm;
+          if (!best.layout.attachments_mm.empty()) {
+            for (const auto& a : best.layout.attachments_mm[static_cast<std::size_t>(p.id)]) pts.insert(pts.end(), a.begin(), a.end());
+          }
+          const detail::Orientation o = detail::min_area_orientation(detail::convex_hull(pts));
+          largest_box = std::max(largest_box, o.width * o.height);
+        }
+        if (largest_box <= 0.5 * sheet_area.width_mm * sheet_area.height_mm) break;
+      }
+    }
+  } catch (...) {
+    if (speculative.valid()) speculative.wait();  // it reads what the caller owns
+    throw;
+  }
+  if (speculative.valid()) {
+    // Not needed; its own error (if any) does not matter then.
+    try {
+      (void)speculative.get();
+    } catch (...) {
+    }
+  }
+  best.trials = std::move(trials);
+  best.unfold_seconds = unfold_s;
+  best.guide_seconds = guide_s;
+  best.layout_seconds = layout_s;
+  if (const std::string problem = check_unfolding(best.unfolding); !problem.empty()) {
+    throw InvariantError("unfolding check failed: " + problem);
+  }
+  if (with_guides) {
+    if (const std::string problem = check_guides(best.unfolding, best.guides); !problem.empty()) {
+      throw InvariantError("guide check failed: " + problem);
+    }
+  }
+  if (const std::string problem = check_layout(best.unfolding, best.layout); !problem.empty()) {
+    throw InvariantError("layout check failed: " + problem);
+  }
+  return best;
+}
+
+Fabrication fabricate_supported_scene(const model::Scene& scene, const std::vector<std::string>& ground_components,
+                                      const std::vector<AssemblySupport>& supports, const FabricationSettings& settings) {
+  using clock = std::chrono::steady_clock;
+  auto since = [](clock::time_point t) { return std::chrono::duration<double>(clock::now() - t).count(); };
+  if (!(settings.scale > 0.0) || !std::isfinite(settings.scale)) {
+    throw InputError("--scale", "must be positive, not " + format_double(settings.scale));
+  }
+  Fabrication out;
+  // Pieces are unfolded for the printable area less the guides' room on every side, so each fits
+  // the real area with its tabs; the layout packs the tabs with their pieces.
+  out.layout_spec = settings.sheet;
+  PackedPieces packed = unfold_and_pack(
+      [&](const PrintableArea& area) {
+        UnfoldOptions uo;
+        uo.scale = settings.scale;
+        uo.printable = area;
+        return unfold_scene(scene, uo);
+      },
+      scene, settings);
+  out.unfolding = std::move(packed.unfolding);
+  out.guides = std::move(packed.guides);
+  out.layout = std::move(packed.layout);
+  out.seconds.unfold = packed.unfold_seconds;
+  out.seconds.guides = packed.guide_seconds;
+  out.seconds.layout = packed.layout_seconds;
+  auto t = clock::now();
+  out.sheets = draw_sheets(scene, out.unfolding, out.layout, out.guides, settings.label_height_mm);
+  out.seconds.sheets = since(t);
+  t = clock::now();
+  out.order = assembly_order(scene, out.unfolding, out.layout, out.guides, ground_components, supports);
+  out.seconds.order = since(t);
+  return out;
+}
+
+}  // namespace papercraft::fab

@@ -1,0 +1,6 @@
+# check/ tests: the shell model of fabricated scenes and its comparison with D(m) and Eq. 4, on
+# fixtures (fast) and on the example scenes (slow).
+papercraft_add_gtest(test_simulate SOURCES test_simulate.cpp
+  LIBS papercraft::check papercraft::fab papercraft::model papercraft::sim)
+papercraft_add_gtest(test_simulate_scenes SOURCES test_simulate_scenes.cpp
+  LIBS papercraft::check papercraft::fab papercraft::model papercraft::sim LABELS slow)
