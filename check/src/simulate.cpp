@@ -978,7 +978,7 @@ std::vector<DeformationRow> compare_deformation(const SimulationResult& sim, con
         if (x.kind == Candidate::Kind::Curvature) d = std::min(d, (points[i] - x.bottom).norm());
         if (d < r.support_distance_m) r.support_distance_m = d, r.nearest_support = id;
       }
-      r.d_d_supports = r.support_distance_m <= 2.0 * r.l_m ? r.support_distance_m / r.l_m - 1.0 : 1.0;
+      r.d_d_supports = fab::deformation_term(r.support_distance_m, r.l_m);
       r.d_d_fold = baseline.at(i);
       r.d_d = std::min(r.d_d_supports, r.d_d_fold);
       r.eq4_sag_m = std::isfinite(r.support_distance_m) ? sim::linear_tip_deflection_m(r.support_distance_m, sheet, f.tilt_rad) : INFINITY;

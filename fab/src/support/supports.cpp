@@ -191,10 +191,7 @@ struct Reach {
   std::vector<double> d_d;
 };
 
-double d_d(double distance, double l_m) {
-  // Eq. 6: l / l_m(v) - 1 if l <= 2 l_m(v), 1 otherwise.
-  return distance <= 2.0 * l_m ? distance / l_m - 1.0 : 1.0;
-}
+double d_d(double distance, double l_m) { return deformation_term(distance, l_m); }
 
 // The support polygon's hull (Eq. 2's base): contacts closer than 1e-12 m count as one.
 std::vector<Vector2d> convex_hull(std::vector<Vector2d> p) {
@@ -986,6 +983,11 @@ SupportResult SupportProblem::solve(const SupportOptions& options) const {
   }
   result.seconds_total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() + d.setup_seconds;
   return result;
+}
+
+double deformation_term(double distance_m, double l_m) {
+  // Eq. 6: l / l_m(v) - 1 if l <= 2 l_m(v), 1 otherwise.
+  return distance_m <= 2.0 * l_m ? distance_m / l_m - 1.0 : 1.0;
 }
 
 }  // namespace papercraft::fab

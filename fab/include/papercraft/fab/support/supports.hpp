@@ -212,4 +212,8 @@ const char* to_string(SupportOptions::Base base);
 SupportOptions::Base parse_base(const std::string& text);
 const char* to_string(ModelSupports::Status status);
 
+/// Eq. 6, d_D: l / l_m(v) - 1 for a sample `distance_m` from the nearest contact when that is
+/// within 2 l_m(v), else 1 (from -1, at a contact, to 1, too far from any).
+double deformation_term(double distance_m, double l_m);
+
 }  // namespace papercraft::fab
