@@ -25,7 +25,8 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(PapercraftDependencies)
 include(PapercraftWarnings)
 
-# Modules, in dependency order (DESIGN.md §2): common <- model, sim <- fab <- viz <- experiments, cli.
+# Modules, in dependency order (docs/architecture.md, "Modules"): common <- model, sim <- fab <-
+# check, experiments <- cli; viz uses model only.
 add_subdirectory(common)
 add_subdirectory(model)
 add_subdirectory(sim)

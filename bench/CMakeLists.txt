@@ -1,4 +1,4 @@
-# Google Benchmark programs (speed is measured here, never asserted in tests: DESIGN.md §6).
+# Google Benchmark programs (speed is measured here, never asserted in tests: docs/architecture.md, "Tests").
 # Binaries go to build/bin; run e.g. build/bin/bench_kernel.
 add_subdirectory(model)
 add_subdirectory(sim)

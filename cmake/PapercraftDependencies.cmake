@@ -28,7 +28,7 @@ if(NOT CGAL_FOUND)
   papercraft_missing("CGAL" "libcgal-dev")
 endif()
 
-# OpenImageIO's config needs openimageio-tools installed (DESIGN.md §7).
+# OpenImageIO's config needs openimageio-tools installed (docs/architecture.md, "Build pitfalls").
 find_package(OpenImageIO CONFIG QUIET)
 if(NOT OpenImageIO_FOUND)
   if(EXISTS /usr/lib/x86_64-linux-gnu/cmake/OpenImageIO/OpenImageIOConfig.cmake)
@@ -52,7 +52,7 @@ if(NOT VTK_FOUND)
   papercraft_missing("VTK 9 (${VTK_NOT_FOUND_MESSAGE})" "libvtk9-dev")
 endif()
 
-# TetGen ships neither a CMake config nor a pkg-config file (DESIGN.md §7).
+# TetGen ships neither a CMake config nor a pkg-config file (docs/architecture.md, "Build pitfalls").
 find_path(TETGEN_INCLUDE_DIR tetgen.h)
 find_library(TETGEN_LIBRARY NAMES tet)
 if(NOT TETGEN_INCLUDE_DIR OR NOT TETGEN_LIBRARY)

@@ -13,7 +13,7 @@ if(PAPERCRAFT_WERROR)
 endif()
 
 # papercraft_add_module(NAME SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
-# One library target per module, with the alias papercraft::NAME used in-tree (DESIGN.md §2).
+# One library target per module, with the alias papercraft::NAME used in-tree (docs/architecture.md, "Modules").
 function(papercraft_add_module name)
   cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(papercraft_${name} ${ARG_SOURCES})

@@ -1,4 +1,4 @@
-# GoogleTest suites mirroring the modules (DESIGN.md §6). Labels: unit, integration, slow.
+# GoogleTest suites mirroring the modules (docs/architecture.md, "Tests"). Labels: unit, integration, slow.
 # papercraft_add_gtest(NAME SOURCES ... LIBS ... [LABELS ...] [XVFB])
 # XVFB: the test renders with VTK and runs under `xvfb-run -a` (Debian's VTK needs an X server).
 find_program(PAPERCRAFT_XVFB_RUN xvfb-run)
@@ -32,7 +32,7 @@ function(papercraft_add_gtest name)
 endfunction()
 
 # A developer may build the suites of some modules only (CI builds them all).
-set(PAPERCRAFT_TEST_MODULES "common;model;sim;fab;check;viz;cli;cmake;notebooks" CACHE STRING "Test suites to build")
+set(PAPERCRAFT_TEST_MODULES "common;model;sim;fab;check;viz;cli;cmake;notebooks;style" CACHE STRING "Test suites to build")
 foreach(module IN LISTS PAPERCRAFT_TEST_MODULES)
   add_subdirectory(${module})
 endforeach()

@@ -1,7 +1,10 @@
-# viz/: VTK conversion, .vtp files and offscreen renders; images through OpenImageIO. Nothing
-# below viz includes VTK (DESIGN.md §2).
+# viz/: VTK conversion, .vtp/.vtu files, offscreen renders and result fields on meshes; images
+# through OpenImageIO. Nothing below viz includes VTK (docs/architecture.md, "Modules").
 papercraft_add_module(viz
-  SOURCES src/vtk_export.cpp src/render.cpp src/field_render.cpp  # field_render: issue 7
+  SOURCES
+    src/vtk_export.cpp
+    src/render.cpp
+    src/field_render.cpp
   PUBLIC_DEPS papercraft::model papercraft::common
   PRIVATE_DEPS ${VTK_LIBRARIES} OpenImageIO::OpenImageIO)
 vtk_module_autoinit(TARGETS papercraft_viz MODULES ${VTK_LIBRARIES})

@@ -1,6 +1,6 @@
 #pragma once
 // `papercraft calibrate`: fit paper bending stiffness and Young's modulus to cantilever
-// measurements (issue 4). Plain options struct; CLI11 stays in main.cpp.
+// measurements. Plain options struct; CLI11 stays in main.cpp.
 
 #include <string>
 

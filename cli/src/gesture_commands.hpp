@@ -1,5 +1,5 @@
 #pragma once
-// The gesture-session subcommand of `papercraft` (issue 3, docs/gestures.md), with a plain
+// The gesture-session subcommand of `papercraft` (docs/gestures.md), with a plain
 // options struct (no CLI11 here: only main.cpp includes it). Returns the exit status; bad input
 // throws papercraft::InputError, which main turns into "papercraft: error: ..." and status 2.
 

@@ -1,5 +1,5 @@
 #pragma once
-// The mesh and FOLD subcommands of `papercraft` (issue 3), with plain options structs (no CLI11
+// The mesh and FOLD subcommands of `papercraft`, with plain options structs (no CLI11
 // here: only main.cpp includes it). Each returns the exit status; bad input throws
 // papercraft::InputError, which main turns into "papercraft: error: ..." and status 2.
 

@@ -96,7 +96,7 @@ json scene_summary(const Scene& scene, const std::filesystem::path& source) {
   return out;
 }
 
-// `build` accepts a recorded gesture session (issue 3, docs/gestures.md) as well as a scene file:
+// `build` accepts a recorded gesture session (docs/gestures.md) as well as a scene file:
 // a session, told by its "format" field, is replayed into its scene.
 Scene load_scene_or_session(const std::filesystem::path& path) {
   if (model::is_gesture_session(read_text_file(path))) return model::load_session(path).scene;

@@ -3,16 +3,16 @@ papercraft_add_gtest(test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_
 add_dependencies(test_cli papercraft)
 papercraft_add_gtest(test_cli_render SOURCES test_cli_render.cpp LIBS papercraft::viz XVFB LABELS integration)
 add_dependencies(test_cli_render papercraft)
-# Gesture sessions through `papercraft replay` and `papercraft build` (issue 3).
+# Gesture sessions through `papercraft replay` and `papercraft build`.
 papercraft_add_gtest(test_gestures_cli SOURCES test_gestures_cli.cpp LIBS nlohmann_json::nlohmann_json LABELS integration)
 add_dependencies(test_gestures_cli papercraft)
-# `papercraft simulate`: the shell model of a fabricated scene (issue 7); renders, so under xvfb.
+# `papercraft simulate`: the shell model of a fabricated scene; renders, so under xvfb.
 papercraft_add_gtest(test_simulate_cli SOURCES test_simulate_cli.cpp LIBS papercraft::viz nlohmann_json::nlohmann_json XVFB LABELS integration)
 add_dependencies(test_simulate_cli papercraft)
-# `papercraft fabricate --supports-only` and `papercraft sweep` (issue 5); one test renders.
+# `papercraft fabricate --supports-only` and `papercraft sweep`; one test renders.
 papercraft_add_gtest(test_fab_cli SOURCES test_fab_cli.cpp LIBS papercraft::viz nlohmann_json::nlohmann_json XVFB LABELS integration)
 add_dependencies(test_fab_cli papercraft)
-# `papercraft fabricate` without --supports-only (issue 6): sheets, guides, order, fabricate.json.
+# `papercraft fabricate` without --supports-only: sheets, guides, order, fabricate.json.
 papercraft_add_gtest(test_fabricate_full_cli SOURCES test_fabricate_full_cli.cpp LIBS nlohmann_json::nlohmann_json
   LABELS integration)
 add_dependencies(test_fabricate_full_cli papercraft)

@@ -1,4 +1,4 @@
-// The `papercraft` program: usage, build outputs, and every bad input of issue 2 through the CLI
+// The `papercraft` program: usage, build outputs, and every bad input through the CLI
 // (exit status 2, a message naming file / operation / reason, and no partial output).
 #include <gtest/gtest.h>
 

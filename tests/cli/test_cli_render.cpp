@@ -1,4 +1,4 @@
-// The main job of issue 2 end to end: build a scene and render every key view
+// The main job (scripts/demo) end to end: build a scene and render every key view
 // (runs under xvfb-run).
 #include <gtest/gtest.h>
 

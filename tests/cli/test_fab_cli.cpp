@@ -1,4 +1,4 @@
-// `papercraft fabricate --supports-only` and `papercraft sweep` (issue 5), run as a user would:
+// `papercraft fabricate --supports-only` and `papercraft sweep`, run as a user would:
 // the files they write, reruns byte for byte, bad input named with exit status 2 and nothing
 // written, and the sweep's reuse of the candidate pool. Runs under xvfb (one test renders).
 
@@ -253,7 +253,7 @@ TEST(Fabricate, AKeyViewThatSeesNothingIsNamedWithItsFile) {
   EXPECT_FALSE(fs::exists(dir / "out"));
 }
 
-// A calibrated or other paper type from the command line (issue 4's types, used here).
+// A calibrated or other paper type from the command line (as `papercraft calibrate` writes them).
 TEST(Fabricate, PaperTypeFlagOverridesTheScenesByNameOrFile) {
   const fs::path dir = scratch("fab_paper");
   const CommandResult named =

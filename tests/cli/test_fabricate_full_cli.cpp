@@ -1,4 +1,4 @@
-// `papercraft fabricate SCENE -o DIR` without --supports-only (issue 6): supports, unfolding and
+// `papercraft fabricate SCENE -o DIR` without --supports-only: supports, unfolding and
 // layout, guides, both sides of every sheet, the assembly order and fabricate.json, run as a user
 // would. Renders of the key views are off (--no-render), so no X display is needed; the sheets are
 // drawn by Cairo.

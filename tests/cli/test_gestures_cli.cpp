@@ -1,5 +1,5 @@
-// `papercraft replay` and `papercraft build` on recorded gesture sessions (issue 3,
-// docs/gestures.md), run as a user would: the example session builds, its replayed scene file
+// `papercraft replay` and `papercraft build` on recorded gesture sessions (docs/gestures.md), run
+// as a user would: the example session builds, its replayed scene file
 // builds to the same model, and a bad session exits with status 2, names the file, the event and
 // the reason, and writes nothing.
 #include <gtest/gtest.h>

@@ -1,6 +1,6 @@
 # Configures the project with one dependency hidden and checks that configure fails with a
-# message naming the Debian package to install (issue 2: "Configure fails with a message that
-# names the missing package when something is absent").
+# message naming the Debian package to install (a fresh machine's first failure should say
+# what to install).
 # Usage: cmake -DSOURCE_DIR=... -DWORK_DIR=... -DPACKAGE=CGAL -DDEBIAN=libcgal-dev -P this.cmake
 file(REMOVE_RECURSE "${WORK_DIR}")
 execute_process(

@@ -1,7 +1,7 @@
 #pragma once
 // The outputs of `papercraft calibrate`: the fitted paper type file(s), a JSON summary, and a plot
 // (SVG and PNG) of the data against both models. All files of one run are committed together
-// through an OutputSet, so a failed run leaves nothing behind (DESIGN.md §4).
+// through an OutputSet, so a failed run leaves nothing behind (docs/architecture.md, "Errors").
 
 #include <filesystem>
 #include <string>

@@ -1,6 +1,6 @@
 #pragma once
 // Offscreen renders of a scene from a key view with VTK (OpenGL). Debian's VTK 9.1 renders only
-// with an X server: run under `xvfb-run -a` where there is no display (DESIGN.md §6).
+// with an X server: run under `xvfb-run -a` where there is no display (docs/architecture.md, "Build pitfalls").
 
 #include <Eigen/Core>
 #include <cstdint>
