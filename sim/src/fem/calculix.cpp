@@ -12,7 +12,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -22,6 +21,7 @@
 
 #include "papercraft/common/errors.hpp"
 #include "papercraft/common/files.hpp"
+#include "papercraft/common/format.hpp"
 
 namespace papercraft::sim::fem {
 namespace fs = std::filesystem;
@@ -34,10 +34,13 @@ constexpr double kDensity = 1e-12;     // kg/m³ → t/mm³
 constexpr double kAcceleration = 1e3;  // m/s² → mm/s²
 constexpr double kMoment = 1e3;        // N·m → N·mm
 
-std::string num(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.12g", v);
-  return buf;
+// Deck numbers: printf's %.12g.
+constexpr int kDigits = 12;
+
+// "x,y,z" of a vector (in deck units).
+std::string coordinates(const Eigen::Vector3d& p) {
+  return format_significant(p.x(), kDigits) + "," + format_significant(p.y(), kDigits) + "," +
+         format_significant(p.z(), kDigits);
 }
 
 std::string step_header(const CalculixOptions& o) {
@@ -48,11 +51,13 @@ std::string step_header(const CalculixOptions& o) {
       break;
     case CalculixAnalysis::kNonlinearStatic:
       s << "*STEP,NLGEOM,INC=" << o.max_increments << "\n*STATIC\n"
-        << num(o.initial_increment) << ",1.0," << num(o.min_increment) << ","
-        << num(o.max_increment) << "\n";
+        << format_significant(o.initial_increment, kDigits) << ",1.0,"
+        << format_significant(o.min_increment, kDigits) << ","
+        << format_significant(o.max_increment, kDigits) << "\n";
       break;
     case CalculixAnalysis::kBuckle:
-      s << "*STEP\n*BUCKLE\n" << o.buckling_modes << "," << num(o.buckling_accuracy) << "\n";
+      s << "*STEP\n*BUCKLE\n"
+        << o.buckling_modes << "," << format_significant(o.buckling_accuracy, kDigits) << "\n";
       break;
   }
   return s.str();
@@ -61,6 +66,271 @@ std::string step_header(const CalculixOptions& o) {
 void write_boundary(std::ostringstream& s, int id, DofMask mask) {
   for (int k = 0; k < 6; ++k)
     if (mask & (1u << k)) s << id << "," << k + 1 << "," << k + 1 << "\n";
+}
+
+// The shell deck, section by section: calculix_shell_deck runs the steps in order (ids are handed
+// out as the sections are written, so the order fixes the deck).
+class ShellDeckWriter {
+ public:
+  ShellDeckWriter(const ShellModel& model, const CalculixOptions& options)
+      : model_(model),
+        options_(options),
+        n_(model.node_count()),
+        s6_(options.shell_element == CalculixShellElement::kS6) {}
+
+  CalculixDeck write() {
+    classify_ties();
+    write_nodes();
+    collect_supports();
+    write_elements_and_sections();
+    write_rigid_bodies();
+    deck_.ccx_node_count = next_id_;
+    write_reference_node_prints();
+    write_boundary_conditions();
+    write_loads();
+    std::ostringstream deck_text;
+    deck_text << "** PaperCraft3D shell model (sim/fem/calculix.cpp); units mm, N, MPa, t\n"
+              << nodes_.str() << elements_.str() << sections_.str() << rigid_.str()
+              << boundary_.str() << step_header(options_) << loads_.str()
+              << "*NODE FILE,OUTPUT=2D\nU\n"
+              << print_refs_.str() << "*END STEP\n";
+    deck_.input = deck_text.str();
+    return std::move(deck_);
+  }
+
+ private:
+  int ccx(int model_node) const { return deck_.model_node_to_ccx[static_cast<size_t>(model_node)]; }
+  int root(int i) const;
+  void classify_ties();
+  void write_nodes();
+  void collect_supports();
+  void write_element(int e);
+  void write_elements_and_sections();
+  void write_rigid_bodies();
+  void write_reference_node_prints();
+  void write_boundary_conditions();
+  void write_loads();
+
+  const ShellModel& model_;
+  const CalculixOptions& options_;
+  const int n_;
+  const bool s6_;
+  CalculixDeck deck_;
+  int next_id_ = 0;
+  int element_id_ = 0;
+  std::vector<int> merged_into_;
+  std::map<int, std::vector<int>> rigid_bodies_;  // reference node → nodes
+  std::vector<std::pair<int, int>> hinge_pairs_;  // coincident hinge ties: slave, master
+  std::vector<DofMask> fixed_;                    // by CalculiX id
+  std::map<std::pair<int, int>, int> midside_;
+  std::vector<std::pair<int, int>> midside_ends_;  // by midside id - first_mid_
+  int first_mid_ = 0;
+  std::map<int, int> rot_node_;  // reference node → its rotation node's id
+  std::ostringstream nodes_, elements_, sections_, rigid_, print_refs_, boundary_, loads_;
+};
+
+int ShellDeckWriter::root(int i) const {
+  int guard = 0;
+  while (merged_into_[static_cast<size_t>(i)] >= 0) {
+    i = merged_into_[static_cast<size_t>(i)];
+    PAPERCRAFT_ASSERT(++guard <= n_, "cycle of merged nodes");
+  }
+  return i;
+}
+
+// Classify the ties: merges, rigid bodies, translation equations.
+void ShellDeckWriter::classify_ties() {
+  double size = 0.0;
+  for (int i = 0; i < n_; ++i) size = std::max(size, model_.position(i).norm());
+  const double coincident = 1e-12 * std::max(size, 1.0);
+  merged_into_.assign(static_cast<size_t>(n_), -1);
+  for (const Tie& t : model_.ties()) {
+    const bool single = t.masters.size() == 1 && std::abs(t.weights[0] - 1.0) < 1e-12;
+    const int m = single ? t.masters[0] : -1;
+    const bool same_place =
+        single && (model_.position(t.slave) - model_.position(m)).norm() <= coincident;
+    if (single && t.kind == TieKind::kRigid && model_.is_reference_node(m) &&
+        !model_.is_reference_node(t.slave)) {
+      rigid_bodies_[m].push_back(t.slave);
+    } else if (same_place && t.kind == TieKind::kRigid) {
+      merged_into_[static_cast<size_t>(t.slave)] = m;
+    } else if (same_place && t.kind == TieKind::kHinge) {
+      hinge_pairs_.emplace_back(t.slave, m);
+    } else {
+      throw InputError("calculix deck", "tie '" + t.label + "' of " +
+                                            model_.describe_node(t.slave) +
+                                            " is neither a coincident tie nor a rigid body");
+    }
+  }
+}
+
+// The surviving (unmerged) nodes, numbered from 1; merged nodes take their root's id.
+void ShellDeckWriter::write_nodes() {
+  deck_.model_node_to_ccx.assign(static_cast<size_t>(n_), 0);
+  nodes_ << "*NODE,NSET=NALL\n";
+  std::vector<int> id_of(static_cast<size_t>(n_), 0);
+  for (int i = 0; i < n_; ++i) {
+    if (merged_into_[static_cast<size_t>(i)] >= 0) continue;
+    id_of[static_cast<size_t>(i)] = ++next_id_;
+    const Eigen::Vector3d p = model_.position(i) * kLength;
+    nodes_ << next_id_ << "," << coordinates(p) << "\n";
+  }
+  for (int i = 0; i < n_; ++i)
+    deck_.model_node_to_ccx[static_cast<size_t>(i)] = id_of[static_cast<size_t>(root(i))];
+}
+
+// Effective supports (model fixes plus bilateral ground contact), on the surviving nodes.
+void ShellDeckWriter::collect_supports() {
+  fixed_.assign(static_cast<size_t>(next_id_) + 1, 0);
+  for (int i = 0; i < n_; ++i)
+    fixed_[static_cast<size_t>(ccx(i))] |= model_.fixed_dofs()[static_cast<size_t>(i)];
+  std::set<int> slaves;
+  for (const Tie& t : model_.ties()) slaves.insert(t.slave);
+  const DofMask mask = held_dofs(model_.ground_contact().kind);
+  for (int c : model_.ground_contact_nodes())
+    if (!slaves.count(c)) fixed_[static_cast<size_t>(ccx(c))] |= mask;
+}
+
+// One element line; with S6, its mid-side nodes (new ones are written to the node section).
+void ShellDeckWriter::write_element(int e) {
+  const auto& t = model_.element(e);
+  std::array<int, 3> c;
+  for (int k = 0; k < 3; ++k) c[static_cast<size_t>(k)] = ccx(t[static_cast<size_t>(k)]);
+  elements_ << ++element_id_ << "," << c[0] << "," << c[1] << "," << c[2];
+  if (s6_) {
+    for (int k = 0; k < 3; ++k) {
+      const int a = c[static_cast<size_t>(k)], b = c[static_cast<size_t>((k + 1) % 3)];
+      const std::pair<int, int> key{std::min(a, b), std::max(a, b)};
+      auto it = midside_.find(key);
+      if (it == midside_.end()) {
+        it = midside_.emplace(key, ++next_id_).first;
+        midside_ends_.push_back(key);
+        const Eigen::Vector3d pm = 0.5 *
+                                   (model_.position(t[static_cast<size_t>(k)]) +
+                                    model_.position(t[static_cast<size_t>((k + 1) % 3)])) *
+                                   kLength;
+        nodes_ << next_id_ << "," << coordinates(pm) << "\n";
+      }
+      elements_ << "," << it->second;
+    }
+  }
+  elements_ << "\n";
+}
+
+// Elements, with S6 mid-side nodes shared between neighbours (by their corner ids), and each
+// part's material and shell section.
+void ShellDeckWriter::write_elements_and_sections() {
+  first_mid_ = next_id_ + 1;
+  for (int p = 0; p < model_.part_count(); ++p) {
+    const ShellModel::Part& part = model_.part(p);
+    elements_ << "*ELEMENT,TYPE=" << (s6_ ? "S6" : "S3") << ",ELSET=P" << p << "\n";
+    for (int e = part.first_element; e < part.first_element + part.element_count; ++e)
+      write_element(e);
+    const ShellMaterial& m = part.material;
+    sections_ << "*MATERIAL,NAME=M" << p << "\n*ELASTIC\n"
+              << format_significant(m.young_modulus_pa * kStress, kDigits) << ","
+              << format_significant(m.poisson_ratio, kDigits) << "\n*DENSITY\n"
+              << format_significant(std::max(m.density_kg_m3, 1e-30) * kDensity, kDigits)
+              << "\n*SHELL SECTION,ELSET=P" << p << ",MATERIAL=M" << p << "\n"
+              << format_significant(m.thickness_m * kLength, kDigits) << "\n";
+  }
+}
+
+// Rigid bodies: a reference node (translations) and a rotation node; coincident hinge ties as
+// equations on the translations.
+void ShellDeckWriter::write_rigid_bodies() {
+  for (const auto& [ref, members] : rigid_bodies_) {
+    const int rot = ++next_id_;
+    rot_node_[ref] = rot;
+    const Eigen::Vector3d pr = model_.position(ref) * kLength;
+    nodes_ << rot << "," << coordinates(pr) << "\n";
+    rigid_ << "*NSET,NSET=RB" << ref << "\n";
+    std::set<int> ids;
+    for (int m : members) ids.insert(ccx(m));
+    for (int id : ids) rigid_ << id << "\n";
+    rigid_ << "*RIGID BODY,NSET=RB" << ref << ",REF NODE=" << ccx(ref) << ",ROT NODE=" << rot
+           << "\n";
+  }
+  for (const auto& [slave, master] : hinge_pairs_)
+    for (int k = 1; k <= 3; ++k)
+      rigid_ << "*EQUATION\n2\n"
+             << ccx(slave) << "," << k << ",1," << ccx(master) << "," << k << ",-1\n";
+}
+
+// Reference nodes belong to no element: CalculiX writes them to the .frd only with the
+// elements' nodes, so they are printed to the .dat as well.
+void ShellDeckWriter::write_reference_node_prints() {
+  std::vector<int> refs;
+  for (int i = 0; i < n_; ++i)
+    if (model_.is_reference_node(i)) refs.push_back(ccx(i));
+  if (!refs.empty()) {
+    rigid_ << "*NSET,NSET=REFNODES\n";
+    for (int id : refs) rigid_ << id << "\n";
+    print_refs_ << "*NODE PRINT,NSET=REFNODES\nU\n";
+  }
+}
+
+// *BOUNDARY: the supports of the surviving nodes; a mid-side node is held in what both its ends
+// are held in.
+void ShellDeckWriter::write_boundary_conditions() {
+  boundary_ << "*BOUNDARY\n";
+  for (int id = 1; id < first_mid_; ++id) {
+    DofMask f = fixed_[static_cast<size_t>(id)];
+    if (!f) continue;
+    // A rigid body's reference node: rotations live on its rotation node.
+    int model_node = -1;
+    for (const auto& [ref, rot] : rot_node_)
+      if (ccx(ref) == id) model_node = ref;
+    if (model_node >= 0) {
+      write_boundary(boundary_, id, f & kTranslations);
+      write_boundary(boundary_, rot_node_[model_node], (f & kRotations) >> 3);
+    } else {
+      write_boundary(boundary_, id, f);
+    }
+  }
+  if (s6_)
+    for (size_t k = 0; k < midside_ends_.size(); ++k) {
+      const DofMask f = fixed_[static_cast<size_t>(midside_ends_[k].first)] &
+                        fixed_[static_cast<size_t>(midside_ends_[k].second)];
+      write_boundary(boundary_, first_mid_ + static_cast<int>(k), f);
+    }
+}
+
+// Loads: nodal forces and moments (*CLOAD; a reference node's moments on its rotation node),
+// and gravity as *DLOAD GRAV per part when asked.
+void ShellDeckWriter::write_loads() {
+  ShellModel without_gravity = model_;
+  if (options_.gravity_as_dload) without_gravity.set_gravity(Eigen::Vector3d::Zero());
+  const Eigen::VectorXd f = without_gravity.load_vector();
+  std::map<std::pair<int, int>, double> cload;
+  for (int i = 0; i < n_; ++i) {
+    const int id = ccx(i);
+    const bool is_ref = rot_node_.count(i) > 0;
+    for (int k = 0; k < 6; ++k) {
+      const double v = f(6 * i + k);
+      if (v == 0.0) continue;
+      if (k < 3)
+        cload[{id, k + 1}] += v;
+      else if (is_ref)
+        cload[{rot_node_[i], k - 2}] += v * kMoment;
+      else
+        cload[{id, k + 1}] += v * kMoment;
+    }
+  }
+  if (!cload.empty()) {
+    loads_ << "*CLOAD\n";
+    for (const auto& [key, v] : cload)
+      loads_ << key.first << "," << key.second << "," << format_significant(v, kDigits) << "\n";
+  }
+  const Eigen::Vector3d g = model_.gravity();
+  if (options_.gravity_as_dload && g.norm() > 0.0)
+    for (int p = 0; p < model_.part_count(); ++p)
+      if (model_.part(p).material.density_kg_m3 > 0.0) {
+        const Eigen::Vector3d d = g.normalized();
+        loads_ << "*DLOAD\nP" << p << ",GRAV,"
+               << format_significant(g.norm() * kAcceleration, kDigits) << "," << coordinates(d)
+               << "\n";
+      }
 }
 
 }  // namespace
@@ -85,226 +355,7 @@ CalculixDeck calculix_shell_deck(const ShellModel& model, const CalculixOptions&
   model.validate();
   if (model.ground_contact().enabled && model.ground_contact().unilateral)
     throw InputError("calculix deck", "unilateral ground contact has no CalculiX equivalent here");
-  const int n = model.node_count();
-  double size = 0.0;
-  for (int i = 0; i < n; ++i) size = std::max(size, model.position(i).norm());
-  const double coincident = 1e-12 * std::max(size, 1.0);
-
-  // Classify the ties: merges, rigid bodies, translation equations.
-  std::vector<int> merged_into(static_cast<size_t>(n), -1);
-  std::map<int, std::vector<int>> rigid_bodies;  // reference node → nodes
-  std::vector<std::pair<int, int>> hinge_pairs;  // coincident hinge ties: slave, master
-  for (const Tie& t : model.ties()) {
-    const bool single = t.masters.size() == 1 && std::abs(t.weights[0] - 1.0) < 1e-12;
-    const int m = single ? t.masters[0] : -1;
-    const bool same_place =
-        single && (model.position(t.slave) - model.position(m)).norm() <= coincident;
-    if (single && t.kind == TieKind::kRigid && model.is_reference_node(m) &&
-        !model.is_reference_node(t.slave)) {
-      rigid_bodies[m].push_back(t.slave);
-    } else if (same_place && t.kind == TieKind::kRigid) {
-      merged_into[static_cast<size_t>(t.slave)] = m;
-    } else if (same_place && t.kind == TieKind::kHinge) {
-      hinge_pairs.emplace_back(t.slave, m);
-    } else {
-      throw InputError("calculix deck", "tie '" + t.label + "' of " + model.describe_node(t.slave) +
-                                            " is neither a coincident tie nor a rigid body");
-    }
-  }
-  auto root = [&](int i) {
-    int guard = 0;
-    while (merged_into[static_cast<size_t>(i)] >= 0) {
-      i = merged_into[static_cast<size_t>(i)];
-      PAPERCRAFT_ASSERT(++guard <= n, "cycle of merged nodes");
-    }
-    return i;
-  };
-
-  CalculixDeck deck;
-  deck.model_node_to_ccx.assign(static_cast<size_t>(n), 0);
-  int next_id = 0;
-  std::ostringstream nodes;
-  nodes << "*NODE,NSET=NALL\n";
-  std::vector<int> id_of(static_cast<size_t>(n), 0);
-  for (int i = 0; i < n; ++i) {
-    if (merged_into[static_cast<size_t>(i)] >= 0) continue;
-    id_of[static_cast<size_t>(i)] = ++next_id;
-    const Eigen::Vector3d p = model.position(i) * kLength;
-    nodes << next_id << "," << num(p.x()) << "," << num(p.y()) << "," << num(p.z()) << "\n";
-  }
-  for (int i = 0; i < n; ++i)
-    deck.model_node_to_ccx[static_cast<size_t>(i)] = id_of[static_cast<size_t>(root(i))];
-
-  // Effective supports (model fixes plus bilateral ground contact), on the surviving nodes.
-  std::vector<DofMask> fixed(static_cast<size_t>(next_id) + 1, 0);
-  for (int i = 0; i < n; ++i)
-    fixed[static_cast<size_t>(deck.model_node_to_ccx[static_cast<size_t>(i)])] |=
-        model.fixed_dofs()[static_cast<size_t>(i)];
-  {
-    std::set<int> slaves;
-    for (const Tie& t : model.ties()) slaves.insert(t.slave);
-    DofMask mask = 0;
-    switch (model.ground_contact().kind) {
-      case GroundContactKind::kGlued:
-        mask = kAllDofs;
-        break;
-      case GroundContactKind::kSticking:
-        mask = kTranslations;
-        break;
-      case GroundContactKind::kFrictionless:
-        mask = kUz;
-        break;
-    }
-    for (int c : model.ground_contact_nodes())
-      if (!slaves.count(c))
-        fixed[static_cast<size_t>(deck.model_node_to_ccx[static_cast<size_t>(c)])] |= mask;
-  }
-
-  // Elements, with S6 mid-side nodes shared between neighbours (by their corner ids).
-  std::ostringstream elements, sections;
-  std::map<std::pair<int, int>, int> midside;
-  std::vector<std::pair<int, int>> midside_ends;  // by midside id - first_mid
-  const int first_mid = next_id + 1;
-  const bool s6 = options.shell_element == CalculixShellElement::kS6;
-  int element_id = 0;
-  for (int p = 0; p < model.part_count(); ++p) {
-    const ShellModel::Part& part = model.part(p);
-    elements << "*ELEMENT,TYPE=" << (s6 ? "S6" : "S3") << ",ELSET=P" << p << "\n";
-    for (int e = part.first_element; e < part.first_element + part.element_count; ++e) {
-      const auto& t = model.element(e);
-      std::array<int, 3> c;
-      for (int k = 0; k < 3; ++k)
-        c[static_cast<size_t>(k)] =
-            deck.model_node_to_ccx[static_cast<size_t>(t[static_cast<size_t>(k)])];
-      elements << ++element_id << "," << c[0] << "," << c[1] << "," << c[2];
-      if (s6) {
-        for (int k = 0; k < 3; ++k) {
-          const int a = c[static_cast<size_t>(k)], b = c[static_cast<size_t>((k + 1) % 3)];
-          const std::pair<int, int> key{std::min(a, b), std::max(a, b)};
-          auto it = midside.find(key);
-          if (it == midside.end()) {
-            it = midside.emplace(key, ++next_id).first;
-            midside_ends.push_back(key);
-            const Eigen::Vector3d pm = 0.5 *
-                                       (model.position(t[static_cast<size_t>(k)]) +
-                                        model.position(t[static_cast<size_t>((k + 1) % 3)])) *
-                                       kLength;
-            nodes << next_id << "," << num(pm.x()) << "," << num(pm.y()) << "," << num(pm.z())
-                  << "\n";
-          }
-          elements << "," << it->second;
-        }
-      }
-      elements << "\n";
-    }
-    const ShellMaterial& m = part.material;
-    sections << "*MATERIAL,NAME=M" << p << "\n*ELASTIC\n"
-             << num(m.young_modulus_pa * kStress) << "," << num(m.poisson_ratio) << "\n*DENSITY\n"
-             << num(std::max(m.density_kg_m3, 1e-30) * kDensity) << "\n*SHELL SECTION,ELSET=P" << p
-             << ",MATERIAL=M" << p << "\n"
-             << num(m.thickness_m * kLength) << "\n";
-  }
-  // Rigid bodies: a reference node (translations) and a rotation node.
-  std::ostringstream rigid;
-  std::map<int, int> rot_node;
-  for (const auto& [ref, members] : rigid_bodies) {
-    const int rot = ++next_id;
-    rot_node[ref] = rot;
-    const Eigen::Vector3d pr = model.position(ref) * kLength;
-    nodes << rot << "," << num(pr.x()) << "," << num(pr.y()) << "," << num(pr.z()) << "\n";
-    rigid << "*NSET,NSET=RB" << ref << "\n";
-    std::set<int> ids;
-    for (int m : members) ids.insert(deck.model_node_to_ccx[static_cast<size_t>(m)]);
-    for (int id : ids) rigid << id << "\n";
-    rigid << "*RIGID BODY,NSET=RB" << ref
-          << ",REF NODE=" << deck.model_node_to_ccx[static_cast<size_t>(ref)] << ",ROT NODE=" << rot
-          << "\n";
-  }
-  for (const auto& [slave, master] : hinge_pairs)
-    for (int k = 1; k <= 3; ++k)
-      rigid << "*EQUATION\n2\n"
-            << deck.model_node_to_ccx[static_cast<size_t>(slave)] << "," << k << ",1,"
-            << deck.model_node_to_ccx[static_cast<size_t>(master)] << "," << k << ",-1\n";
-  deck.ccx_node_count = next_id;
-
-  // Reference nodes belong to no element: CalculiX writes them to the .frd only with the
-  // elements' nodes, so they are printed to the .dat as well.
-  std::ostringstream print_refs;
-  {
-    std::vector<int> refs;
-    for (int i = 0; i < n; ++i)
-      if (model.is_reference_node(i))
-        refs.push_back(deck.model_node_to_ccx[static_cast<size_t>(i)]);
-    if (!refs.empty()) {
-      rigid << "*NSET,NSET=REFNODES\n";
-      for (int id : refs) rigid << id << "\n";
-      print_refs << "*NODE PRINT,NSET=REFNODES\nU\n";
-    }
-  }
-  std::ostringstream boundary;
-  boundary << "*BOUNDARY\n";
-  for (int id = 1; id < first_mid; ++id) {
-    DofMask f = fixed[static_cast<size_t>(id)];
-    if (!f) continue;
-    // A rigid body's reference node: rotations live on its rotation node.
-    int model_node = -1;
-    for (const auto& [ref, rot] : rot_node)
-      if (deck.model_node_to_ccx[static_cast<size_t>(ref)] == id) model_node = ref;
-    if (model_node >= 0) {
-      write_boundary(boundary, id, f & kTranslations);
-      write_boundary(boundary, rot_node[model_node], (f & kRotations) >> 3);
-    } else {
-      write_boundary(boundary, id, f);
-    }
-  }
-  if (s6)
-    for (size_t k = 0; k < midside_ends.size(); ++k) {
-      const DofMask f = fixed[static_cast<size_t>(midside_ends[k].first)] &
-                        fixed[static_cast<size_t>(midside_ends[k].second)];
-      write_boundary(boundary, first_mid + static_cast<int>(k), f);
-    }
-
-  // Loads.
-  ShellModel without_gravity = model;
-  if (options.gravity_as_dload) without_gravity.set_gravity(Eigen::Vector3d::Zero());
-  const Eigen::VectorXd f = without_gravity.load_vector();
-  std::map<std::pair<int, int>, double> cload;
-  for (int i = 0; i < n; ++i) {
-    const int id = deck.model_node_to_ccx[static_cast<size_t>(i)];
-    const bool is_ref = rot_node.count(i) > 0;
-    for (int k = 0; k < 6; ++k) {
-      const double v = f(6 * i + k);
-      if (v == 0.0) continue;
-      if (k < 3)
-        cload[{id, k + 1}] += v;
-      else if (is_ref)
-        cload[{rot_node[i], k - 2}] += v * kMoment;
-      else
-        cload[{id, k + 1}] += v * kMoment;
-    }
-  }
-  std::ostringstream loads;
-  if (!cload.empty()) {
-    loads << "*CLOAD\n";
-    for (const auto& [key, v] : cload)
-      loads << key.first << "," << key.second << "," << num(v) << "\n";
-  }
-  const Eigen::Vector3d g = model.gravity();
-  if (options.gravity_as_dload && g.norm() > 0.0)
-    for (int p = 0; p < model.part_count(); ++p)
-      if (model.part(p).material.density_kg_m3 > 0.0) {
-        const Eigen::Vector3d d = g.normalized();
-        loads << "*DLOAD\nP" << p << ",GRAV," << num(g.norm() * kAcceleration) << "," << num(d.x())
-              << "," << num(d.y()) << "," << num(d.z()) << "\n";
-      }
-
-  std::ostringstream deck_text;
-  deck_text << "** PaperCraft3D shell model (sim/fem/calculix.cpp); units mm, N, MPa, t\n"
-            << nodes.str() << elements.str() << sections.str() << rigid.str() << boundary.str()
-            << step_header(options) << loads.str() << "*NODE FILE,OUTPUT=2D\nU\n"
-            << print_refs.str() << "*END STEP\n";
-  deck.input = deck_text.str();
-  return deck;
+  return ShellDeckWriter(model, options).write();
 }
 
 CalculixDeck calculix_solid_deck(const SolidModel& model, const CalculixOptions& options) {
@@ -315,7 +366,7 @@ CalculixDeck calculix_solid_deck(const SolidModel& model, const CalculixOptions&
   s << "** PaperCraft3D solid model (sim/fem/calculix.cpp); units mm, N, MPa, t\n*NODE,NSET=NALL\n";
   for (size_t i = 0; i < mesh.nodes.size(); ++i) {
     const Eigen::Vector3d p = mesh.nodes[i] * kLength;
-    s << i + 1 << "," << num(p.x()) << "," << num(p.y()) << "," << num(p.z()) << "\n";
+    s << i + 1 << "," << coordinates(p) << "\n";
     deck.model_node_to_ccx.push_back(static_cast<int>(i) + 1);
   }
   deck.ccx_node_count = static_cast<int>(mesh.nodes.size());
@@ -327,8 +378,9 @@ CalculixDeck calculix_solid_deck(const SolidModel& model, const CalculixOptions&
   }
   const SolidMaterial& m = model.material();
   s << "*MATERIAL,NAME=M\n*ELASTIC\n"
-    << num(m.young_modulus_pa * kStress) << "," << num(m.poisson_ratio) << "\n*DENSITY\n"
-    << num(std::max(m.density_kg_m3, 1e-30) * kDensity)
+    << format_significant(m.young_modulus_pa * kStress, kDigits) << ","
+    << format_significant(m.poisson_ratio, kDigits) << "\n*DENSITY\n"
+    << format_significant(std::max(m.density_kg_m3, 1e-30) * kDensity, kDigits)
     << "\n*SOLID SECTION,ELSET=SOLID,MATERIAL=M\n*BOUNDARY\n";
   for (size_t i = 0; i < mesh.nodes.size(); ++i)
     write_boundary(s, static_cast<int>(i) + 1, model.fixed_dofs()[i] & kTranslations);
@@ -337,13 +389,15 @@ CalculixDeck calculix_solid_deck(const SolidModel& model, const CalculixOptions&
     s << "*CLOAD\n";
     for (const auto& [node, force] : model.nodal_loads())
       for (int k = 0; k < 3; ++k)
-        if (force(k) != 0.0) s << node + 1 << "," << k + 1 << "," << num(force(k)) << "\n";
+        if (force(k) != 0.0)
+          s << node + 1 << "," << k + 1 << "," << format_significant(force(k), kDigits) << "\n";
   }
   const Eigen::Vector3d g = model.gravity();
   if (g.norm() > 0.0 && m.density_kg_m3 > 0.0) {
     const Eigen::Vector3d d = g.normalized();
-    s << "*DLOAD\nSOLID,GRAV," << num(g.norm() * kAcceleration) << "," << num(d.x()) << ","
-      << num(d.y()) << "," << num(d.z()) << "\n";
+    s << "*DLOAD\nSOLID,GRAV," << format_significant(g.norm() * kAcceleration, kDigits) << ","
+      << format_significant(d.x(), kDigits) << "," << format_significant(d.y(), kDigits) << ","
+      << format_significant(d.z(), kDigits) << "\n";
   }
   s << "*NODE FILE\nU\n*END STEP\n";
   deck.input = s.str();

@@ -7,10 +7,10 @@
 #include <cstdint>
 #include <map>
 #include <numeric>
-#include <sstream>
 
 #include "papercraft/common/errors.hpp"
 #include "papercraft/common/files.hpp"
+#include "papercraft/common/format.hpp"
 
 namespace papercraft::sim::fem::detail {
 namespace {
@@ -34,13 +34,10 @@ struct UnionFind {
   }
 };
 
+// "(x, y, z)" at 3 significant digits, components below 5e-4 shown as 0.
 std::string vector_text(const Eigen::Vector3d& v) {
-  std::ostringstream s;
-  s.precision(3);
-  s << "(" << (std::abs(v.x()) < 5e-4 ? 0.0 : v.x()) << ", "
-    << (std::abs(v.y()) < 5e-4 ? 0.0 : v.y()) << ", " << (std::abs(v.z()) < 5e-4 ? 0.0 : v.z())
-    << ")";
-  return s.str();
+  auto component = [](double c) { return format_significant(std::abs(c) < 5e-4 ? 0.0 : c, 3); };
+  return "(" + component(v.x()) + ", " + component(v.y()) + ", " + component(v.z()) + ")";
 }
 
 // Linear tie equations of one slave DOF k (0..5) as (full master DOF, coefficient) pairs:
@@ -98,18 +95,7 @@ std::vector<DofMask> effective_fixes(const ShellModel& model,
   if (contact_nodes.empty()) return fixed;
   std::vector<char> slave(static_cast<size_t>(model.node_count()), 0);
   for (const Tie& t : model.ties()) slave[static_cast<size_t>(t.slave)] = 1;
-  DofMask mask = 0;
-  switch (model.ground_contact().kind) {
-    case GroundContactKind::kGlued:
-      mask = kAllDofs;
-      break;
-    case GroundContactKind::kSticking:
-      mask = kTranslations;
-      break;
-    case GroundContactKind::kFrictionless:
-      mask = kUz;
-      break;
-  }
+  const DofMask mask = held_dofs(model.ground_contact().kind);
   for (int n : contact_nodes)
     if (!slave[static_cast<size_t>(n)]) fixed[static_cast<size_t>(n)] |= mask;
   return fixed;

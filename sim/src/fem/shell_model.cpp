@@ -96,6 +96,29 @@ const char* to_string(GroundContactKind kind) {
   return "unknown";
 }
 
+DofMask held_dofs(GroundContactKind kind) {
+  switch (kind) {
+    case GroundContactKind::kGlued:
+      return kAllDofs;
+    case GroundContactKind::kSticking:
+      return kTranslations;
+    case GroundContactKind::kFrictionless:
+      return kUz;
+  }
+  return 0;
+}
+
+GroundContactKind parse_ground_contact(const std::string& text,
+                                       const std::vector<GroundContactKind>& accepted) {
+  std::string names;
+  for (size_t i = 0; i < accepted.size(); ++i) {
+    if (text == to_string(accepted[i])) return accepted[i];
+    names += (i == 0 ? "" : i + 1 == accepted.size() ? " or " : ", ");
+    names += to_string(accepted[i]);
+  }
+  throw InputError("ground hold '" + text + "'", "must be " + names);
+}
+
 const char* to_string(TieKind kind) { return kind == TieKind::kRigid ? "rigid" : "hinge"; }
 
 void GroundContact::validate() const {

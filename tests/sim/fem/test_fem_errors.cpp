@@ -1,6 +1,6 @@
-// Bad input gets clear errors (DESIGN.md §4): unsupported parts named with their free motions,
-// mechanisms named at the failing DOF, bad materials and degenerate triangles, bad ties; expected
-// outcomes (memory bound, lift-off) come back as statuses. Plus ground contact.
+// Bad input gets clear errors (docs/architecture.md, "Errors"): unsupported parts named with their
+// free motions, mechanisms named at the failing DOF, bad materials and degenerate triangles, bad
+// ties; expected outcomes (memory bound, lift-off) come back as statuses. Plus ground contact.
 
 #include <gtest/gtest.h>
 
@@ -230,6 +230,24 @@ TEST(FemErrors, UnilateralGroundContactLetsACornerLiftOff) {
   EXPECT_LT((r.total_load_n + r.total_reaction_n).norm(), 1e-9 * r.total_load_n.norm() + 1e-15);
   const ShellStaticResult bilateral = solve_linear_static(sheet(false));
   EXPECT_EQ(bilateral.displacements_m[static_cast<size_t>(corner)].z(), 0.0);
+}
+
+// Ground contact by name: to_string's names read back, held_dofs says what each kind fixes, and
+// an unknown name (or one not accepted) is an InputError naming it and the accepted names.
+TEST(FemErrors, GroundContactKindsByName) {
+  for (GroundContactKind kind :
+       {GroundContactKind::kGlued, GroundContactKind::kSticking, GroundContactKind::kFrictionless})
+    EXPECT_EQ(parse_ground_contact(to_string(kind)), kind);
+  EXPECT_EQ(held_dofs(GroundContactKind::kGlued), kAllDofs);
+  EXPECT_EQ(held_dofs(GroundContactKind::kSticking), kTranslations);
+  EXPECT_EQ(held_dofs(GroundContactKind::kFrictionless), kUz);
+  EXPECT_EQ(error_of([] { parse_ground_contact("tacky"); }),
+            "ground hold 'tacky': must be glued, sticking or frictionless");
+  const std::vector<GroundContactKind> glued_or_sticking = {GroundContactKind::kGlued,
+                                                            GroundContactKind::kSticking};
+  EXPECT_EQ(parse_ground_contact("sticking", glued_or_sticking), GroundContactKind::kSticking);
+  EXPECT_EQ(error_of([&] { parse_ground_contact("frictionless", glued_or_sticking); }),
+            "ground hold 'frictionless': must be glued or sticking");
 }
 
 }  // namespace

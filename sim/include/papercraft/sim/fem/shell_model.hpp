@@ -6,7 +6,7 @@
 //
 // Units are SI: metres, newtons, pascals, kilograms, radians. Every node has six degrees of freedom
 // in global axes: the translations ux, uy, uz and the rotation-vector components rx, ry, rz.
-// Z is up (DESIGN.md §3); the ground, when enabled, is the plane z = height_m.
+// Z is up (docs/architecture.md, "Data model"); the ground, when enabled, is the plane z = height_m.
 //
 // A scene-level driver (fabrication side) adds one part per component and per support, ties the
 // supports' top faces to the components they carry (tie_to_part) and enables ground contact;
@@ -65,7 +65,18 @@ enum class GroundContactKind {
   kSticking,      ///< translations fixed, rotations free (paper resting on a table, with friction)
   kFrictionless,  ///< only uz fixed; the model must be held horizontally in some other way
 };
+/// "glued", "sticking" or "frictionless".
 const char* to_string(GroundContactKind kind);
+/// The degrees of freedom that ground contact of this kind fixes at a node on the ground: all six
+/// (kGlued), the translations (kSticking) or uz alone (kFrictionless).
+DofMask held_dofs(GroundContactKind kind);
+/// The kind that to_string names `text`, among `accepted` (all three by default). Otherwise
+/// InputError("ground hold '<text>'", "must be glued, sticking or frictionless"), naming only the
+/// accepted kinds: {kGlued, kSticking} gives "must be glued or sticking".
+GroundContactKind parse_ground_contact(const std::string& text,
+                                       const std::vector<GroundContactKind>& accepted = {
+                                           GroundContactKind::kGlued, GroundContactKind::kSticking,
+                                           GroundContactKind::kFrictionless});
 
 struct GroundContact {
   bool enabled = false;
