@@ -7,11 +7,11 @@
 #include <map>
 #include <memory>
 #include <numeric>
-#include <sstream>
 
 #include "calibration_detail.hpp"
 #include "papercraft/common/errors.hpp"
 #include "papercraft/common/files.hpp"
+#include "papercraft/common/format.hpp"
 #include "papercraft/sim/constants.hpp"
 
 namespace papercraft::sim {
@@ -425,14 +425,6 @@ std::string lines_text(const std::vector<int>& lines) {
   return t;
 }
 
-std::string fixed(double v, int digits) {
-  std::ostringstream ss;
-  ss.setf(std::ios::fixed);
-  ss.precision(digits);
-  ss << v;
-  return ss.str();
-}
-
 void add_linear_check(SeriesCalibration& s, const std::vector<Observation>& observations,
                       const CalibrationOptions& options) {
   const SeriesFit& reference =
@@ -478,26 +470,26 @@ void add_linear_check(SeriesCalibration& s, const std::vector<Observation>& obse
                      " of " + std::to_string(strips.size()) + " strips the linear model (Eq. 4) " +
                      (underestimates ? "misestimates" : "overestimates") +
                      " the tip deflection by more than " +
-                     fixed(100.0 * options.linear_warning_overestimate, 1) + " %";
+                     format_fixed(100.0 * options.linear_warning_overestimate, 1) + " %";
   if (s.linear_limit_length_m > 0.0)
-    text += " (strips longer than " + fixed(s.linear_limit_length_m * 1e3, 1) + " mm, kappa > " +
-            fixed(s.linear_limit_kappa, 3) + ")";
-  text += "; at the longest strip (" + fixed(worst_length * 1e3, 1) + " mm, kappa = " +
-          fixed(worst_kappa, 2) + ") it is off by " +
-          fixed(100.0 * s.max_linear_overestimate, 1) + " %.";
+    text += " (strips longer than " + format_fixed(s.linear_limit_length_m * 1e3, 1) +
+            " mm, kappa > " + format_fixed(s.linear_limit_kappa, 3) + ")";
+  text += "; at the longest strip (" + format_fixed(worst_length * 1e3, 1) + " mm, kappa = " +
+          format_fixed(worst_kappa, 2) + ") it is off by " +
+          format_fixed(100.0 * s.max_linear_overestimate, 1) + " %.";
   if (s.linear.status != FitStatus::kNoConvergence &&
       s.elastica.status != FitStatus::kNoConvergence) {
     const double bias = s.linear.young_modulus_pa / s.elastica.young_modulus_pa - 1.0;
-    text += " The linear fit's E (" + fixed(s.linear.young_modulus_pa * 1e-9, 3) +
-            " GPa) is " + fixed(100.0 * std::abs(bias), 1) + " % " +
+    text += " The linear fit's E (" + format_fixed(s.linear.young_modulus_pa * 1e-9, 3) +
+            " GPa) is " + format_fixed(100.0 * std::abs(bias), 1) + " % " +
             (bias >= 0 ? "above" : "below") + " the elastica fit's (" +
-            fixed(s.elastica.young_modulus_pa * 1e-9, 3) + " GPa).";
+            format_fixed(s.elastica.young_modulus_pa * 1e-9, 3) + " GPa).";
   }
   if (options.model == BendingModel::kLinear) {
     text += " The linear model is biased here: use --model elastica";
     text += s.linear_limit_length_m > 0.0
-                ? ", or only strips shorter than " + fixed(s.linear_limit_length_m * 1e3, 1) +
-                      " mm."
+                ? ", or only strips shorter than " +
+                      format_fixed(s.linear_limit_length_m * 1e3, 1) + " mm."
                 : ".";
   } else {
     text += " (The selected elastica model is valid at these lengths.)";
@@ -531,8 +523,8 @@ void add_fit_warnings(SeriesCalibration& s, const SeriesFit& fit,
   if (fit.residual_variance > options.reduced_chi_square_warning)
     s.warnings.push_back(label + ": " +
                          (robust ? "robust residual variance " : "reduced chi-square ") +
-                         fixed(fit.residual_variance, 2) + " > " +
-                         fixed(options.reduced_chi_square_warning, 1) +
+                         format_fixed(fit.residual_variance, 2) + " > " +
+                         format_fixed(options.reduced_chi_square_warning, 1) +
                          ": the residuals are larger than the stated uncertainties; the standard "
                          "errors are scaled up accordingly. Check for outliers" +
                          (robust ? "" : " (--robust)") + " or model error.");
@@ -550,7 +542,7 @@ void add_fit_warnings(SeriesCalibration& s, const SeriesFit& fit,
         flagged.push_back(x.line);
     if (!flagged.empty())
       s.warnings.push_back(label + ": possible outliers (residual beyond " +
-                           fixed(options.outlier_sigma, 1) +
+                           format_fixed(options.outlier_sigma, 1) +
                            " robust standard deviations) on line(s) " + lines_text(flagged) +
                            (options.loss == RobustLoss::kNone ? "; consider --robust" : ""));
   }

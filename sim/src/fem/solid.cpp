@@ -21,6 +21,7 @@
 
 #include "papercraft/common/errors.hpp"
 #include "papercraft/common/files.hpp"
+#include "papercraft/common/format.hpp"
 #include "sparse_solver.hpp"
 
 namespace papercraft::sim::fem {
@@ -404,14 +405,9 @@ TetMeshingResult tetrahedralize(const ClosedSurface& surface, const TetMeshingOp
   std::vector<int> triangles;
   for (const auto& t : surface.triangles)
     for (int v : t) triangles.push_back(v);
-  char ratio[32];
-  std::snprintf(ratio, sizeof ratio, "%.4g", options.radius_edge_ratio);
-  std::string switches = std::string("pq") + ratio;
-  if (options.max_volume_m3 > 0.0) {
-    char vol[40];
-    std::snprintf(vol, sizeof vol, "a%.6g", options.max_volume_m3 * kScale * kScale * kScale);
-    switches += vol;
-  }
+  std::string switches = "pq" + format_significant(options.radius_edge_ratio, 4);
+  if (options.max_volume_m3 > 0.0)
+    switches += "a" + format_significant(options.max_volume_m3 * kScale * kScale * kScale, 6);
   switches += "Q";
   int fds[2];
   if (::pipe(fds) != 0)
@@ -730,8 +726,9 @@ SolidStaticResult solve_solid_static(const SolidModel& model, const SolverOption
   const Eigen::VectorXd u = solver.solve(f, &residual);
   solver.add_to(result.stats);
   if (!(residual <= options.max_relative_residual))
-    throw InputError("solid model", "the stiffness matrix is numerically singular (relative residual " +
-                                        format_double(residual) + " after refinement): the model is a mechanism");
+    throw InputError("solid model",
+                     "the stiffness matrix is numerically singular (relative residual " +
+                         format_double(residual) + " after refinement): the model is a mechanism");
   result.displacements_m.assign(static_cast<size_t>(n), Eigen::Vector3d::Zero());
   for (int i = 0; i < n; ++i)
     for (int k = 0; k < 3; ++k)

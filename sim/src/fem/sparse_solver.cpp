@@ -12,6 +12,7 @@
 #include <mutex>
 
 #include "papercraft/common/errors.hpp"
+#include "papercraft/common/format.hpp"
 
 namespace papercraft::sim::fem::detail {
 namespace {
@@ -129,7 +130,7 @@ FactorOutcome SparseSymmetricSolver::factorize(SparseUpper& upper, FactorKind ki
     const bool bad = kind == FactorKind::kPositiveDefinite ? !(diag > 0.0) : !(diag != 0.0);
     if (bad || !std::isfinite(diag)) {
       failed_column_ = j;
-      message_ = "no stiffness (diagonal " + std::to_string(diag) + ")";
+      message_ = "no stiffness (diagonal " + format_fixed(diag, 6) + ")";
       return FactorOutcome::kZeroDiagonal;
     }
     if (options_.equilibrate) scale_(j) = 1.0 / std::sqrt(std::abs(diag));
@@ -183,8 +184,9 @@ FactorOutcome SparseSymmetricSolver::factorize(SparseUpper& upper, FactorKind ki
   // store dense blocks with compact index lists.
   predicted_bytes_ = entries * (l->is_super ? 8.0 : 12.0);
   if (predicted_bytes_ > options_.max_factor_bytes) {
-    message_ = "the factor would need " + std::to_string(predicted_bytes_ / 1048576.0) +
-               " MiB, above the bound of " + std::to_string(options_.max_factor_bytes / 1048576.0) +
+    message_ = "the factor would need " + format_fixed(predicted_bytes_ / 1048576.0, 6) +
+               " MiB, above the bound of " +
+               format_fixed(options_.max_factor_bytes / 1048576.0, 6) +
                " MiB (SolverOptions::max_factor_bytes)";
     return FactorOutcome::kMemoryLimit;
   }
@@ -216,8 +218,8 @@ FactorOutcome SparseSymmetricSolver::factorize(SparseUpper& upper, FactorKind ki
       if (x[p[j]] < 0.0) ++negative_pivots_;
   }
   if (!(rcond_ >= options_.min_rcond)) {
-    message_ = "reciprocal condition estimate " + std::to_string(rcond_) + " below " +
-               std::to_string(options_.min_rcond);
+    message_ = "reciprocal condition estimate " + format_fixed(rcond_, 6) + " below " +
+               format_fixed(options_.min_rcond, 6);
     // The smallest pivot marks where the near-singularity shows.
     if (!l->is_super) {
       const int* p = static_cast<const int*>(l->p);
