@@ -1,5 +1,5 @@
-// Benchmarks of the shell/solid FEM (issue 7). Speed is measured here, never asserted in tests
-// (DESIGN.md §6). Wall-clock times (UseRealTime): CHOLMOD runs a few OpenMP threads in parts of
+// Benchmarks of the shell/solid FEM. Speed is measured here, never asserted in tests
+// (docs/architecture.md, "Tests"). Wall-clock times (UseRealTime): CHOLMOD runs a few OpenMP threads in parts of
 // its factorization and CalculiX runs as a child process.
 //
 //   BM_LinearStatic/<cells>        solve_linear_static end to end (checks, assembly, CHOLMOD,

@@ -1,5 +1,14 @@
-# Tests of sim/ (issue 4): analytic models against REFERENCES.md values, the paper-type and CSV
-# loaders' error paths, and the calibration (synthetic data with known E).
+# tests/sim/: tests of sim/. The analytic models against REFERENCES.md values, the paper-type and
+# CSV loaders' error paths, the calibration (synthetic data with known E) and its report, the
+# `papercraft calibrate` command end to end, and the shell/solid FEM in fem/ (white-box tests that
+# include sim/src/fem, internal; the CalculiX cross-checks are labelled slow).
+set(PAPERCRAFT_FEM_INTERNAL ${PROJECT_SOURCE_DIR}/sim/src/fem)
+function(papercraft_fem_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LABELS" ${ARGN})
+  papercraft_add_gtest(${name} SOURCES ${ARG_SOURCES} LIBS papercraft::sim LABELS ${ARG_LABELS})
+  target_include_directories(${name} PRIVATE ${PAPERCRAFT_FEM_INTERNAL} ${CMAKE_CURRENT_SOURCE_DIR}/fem)
+endfunction()
+
 papercraft_add_gtest(sim_elastica SOURCES test_elastica.cpp LIBS papercraft::sim LABELS unit)
 papercraft_add_gtest(sim_cantilever_column SOURCES test_cantilever_column.cpp
   LIBS papercraft::sim LABELS unit)
@@ -9,7 +18,7 @@ papercraft_add_gtest(sim_measurements SOURCES test_measurements.cpp LIBS papercr
 papercraft_add_gtest(sim_calibration SOURCES test_calibration.cpp
   LIBS papercraft::sim nlohmann_json::nlohmann_json
   LABELS unit)
-# experiments/ parts of issue 4: the calibration report (Cairo plots) and the synthetic data files.
+# The calibration report (experiments/, Cairo plots) and the synthetic data files.
 papercraft_add_gtest(sim_calibration_report SOURCES test_calibration_report.cpp
   LIBS papercraft::experiments papercraft::sim nlohmann_json::nlohmann_json
   LABELS unit)
@@ -19,15 +28,6 @@ if(TARGET papercraft)
   add_dependencies(sim_calibrate_cli papercraft)
 endif()
 
-# ---------------------------------------------------------------------------------------------
-# Shell/solid FEM (issue 7): tests/sim/fem/. White-box tests include sim/src/fem (internal).
-# ---------------------------------------------------------------------------------------------
-set(PAPERCRAFT_FEM_INTERNAL ${PROJECT_SOURCE_DIR}/sim/src/fem)
-function(papercraft_fem_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LABELS" ${ARGN})
-  papercraft_add_gtest(${name} SOURCES ${ARG_SOURCES} LIBS papercraft::sim LABELS ${ARG_LABELS})
-  target_include_directories(${name} PRIVATE ${PAPERCRAFT_FEM_INTERNAL} ${CMAKE_CURRENT_SOURCE_DIR}/fem)
-endfunction()
 papercraft_fem_test(sim_fem_element SOURCES fem/test_fem_element.cpp LABELS unit)
 papercraft_fem_test(sim_fem_plates SOURCES fem/test_fem_plates.cpp LABELS unit)
 papercraft_fem_test(sim_fem_shells SOURCES fem/test_fem_shells.cpp LABELS unit)

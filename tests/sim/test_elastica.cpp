@@ -45,8 +45,9 @@ TEST(Elastica, PeirceInclineAngleAtTwiceTheBendingLength) {
   EXPECT_NEAR(std::cbrt(elastica_kappa_for(TipObservable::kChordAngle, deg(41.5))), 2.0, 1e-3);
 }
 
-// Issue 4: 1e-6 relative accuracy in tip deflection, tip angle and chord angle, with a
-// convergence check; the estimate must be met and must be honest against an independent method.
+// 1e-6 relative accuracy (the default required_relative_accuracy) in tip deflection, tip angle
+// and chord angle, with a convergence check; the estimate must be met and must be honest against
+// an independent method.
 TEST(Elastica, AccuracyEstimateMetAndHonest) {
   for (double kappa : {0.3, 1.0, 2.0, 5.0, 20.0}) {
     for (double a : {-60.0, 0.0, 30.0, 80.0}) {

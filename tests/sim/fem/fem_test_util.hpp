@@ -1,5 +1,5 @@
 #pragma once
-// Helpers shared by the FEM tests (issue 7): benchmark geometries built in code.
+// Helpers shared by the FEM tests: benchmark geometries built in code.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>

@@ -1,5 +1,5 @@
 #pragma once
-// Calibration of paper types from self-weight cantilever measurements (issue 4; §5.3: "we can
+// Calibration of paper types from self-weight cantilever measurements (§5.3: "we can
 // experimentally determine Young's modulus by observing beam deflections at different lengths").
 //
 // Per series (one paper_id and grain direction) the fit estimates the bending stiffness per width

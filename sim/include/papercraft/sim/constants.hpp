@@ -1,5 +1,6 @@
 #pragma once
-// Physical constants shared by the physics code. SI units throughout (DESIGN.md §3).
+// Physical constants shared by the physics code. SI units throughout
+// (docs/architecture.md, "Data model").
 
 namespace papercraft::sim {
 

@@ -47,7 +47,7 @@ struct ElasticaOptions {
   /// report the difference as the error estimate (convergence check).
   bool estimate_error = true;
   /// The solution is `kConverged` only when the estimated relative error of the tip deflection,
-  /// tip angle and chord angle is below this (issue 4 asks for 1e-6).
+  /// tip angle and chord angle is below this.
   double required_relative_accuracy = 1e-6;
 
   /// Throws InputError naming the first bad field.

@@ -1,6 +1,6 @@
 #pragma once
-// Paper types: the material data every command that needs a paper takes by name or by file
-// (issue 4). Stored as JSON in data/papers/<name>.json; every value carries its source and date.
+// Paper types: the material data every command that needs a paper takes by name or by file.
+// Stored as JSON in data/papers/<name>.json; every value carries its source and date.
 //
 // File format (format "papercraft.paper-type", version 1); units are in the key names:
 //

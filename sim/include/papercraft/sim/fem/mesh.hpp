@@ -1,6 +1,6 @@
 #pragma once
-// Plain triangle meshes: what the shell model takes (DESIGN.md §2: sim takes plain meshes and
-// boundary conditions, never model/ components). Units: metres.
+// Plain triangle meshes: what the shell model takes (sim takes plain meshes and boundary
+// conditions, never model/ components: docs/architecture.md, "Modules"). Units: metres.
 
 #include <Eigen/Core>
 #include <array>

@@ -2,13 +2,13 @@
 // Meshing polygon surfaces into triangles with a size bound (CGAL's 2D constrained Delaunay
 // mesher, one planar face at a time). docs/fem.md §5.
 //
-// Input is plain data (DESIGN.md §2: sim never sees model/ components): 3D vertices and faces as
-// convex planar polygons over shared vertex ids, as a component's faces are. Every polygon edge is
-// subdivided once into equal segments no longer than the size bound, and both faces that share it
-// use that same subdivision, so the mesh is conforming across folds and creases. A vertex of one
-// face lying inside an edge of another (a T-junction) splits that edge, so it is conforming there
-// too. Optional interior points and segments (e.g. where a support's top outline or a point load
-// sits) become mesh nodes and edges.
+// Input is plain data (sim never sees model/ components: docs/architecture.md, "Modules"): 3D
+// vertices and faces as convex planar polygons over shared vertex ids, as a component's faces are.
+// Every polygon edge is subdivided once into equal segments no longer than the size bound, and
+// both faces that share it use that same subdivision, so the mesh is conforming across folds and
+// creases. A vertex of one face lying inside an edge of another (a T-junction) splits that edge,
+// so it is conforming there too. Optional interior points and segments (e.g. where a support's top
+// outline or a point load sits) become mesh nodes and edges.
 
 #include <Eigen/Core>
 #include <array>

@@ -3,7 +3,7 @@
 // nonlinear statics (co-rotational, large rotations) and linear buckling (eigenvalues with the
 // geometric stiffness of the prestress). docs/fem.md gives the formulations and the validation.
 //
-// Errors (DESIGN.md §4): a model that is bad input — a connected group of parts with a free
+// Errors (docs/architecture.md, "Errors"): a model that is bad input — a connected group of parts with a free
 // rigid-body motion, a mechanism the factorization finds singular, a material or mesh that fails
 // validation — throws InputError naming the part or node. Outcomes of the computation (a Newton
 // iteration that does not converge, a factor that would exceed the memory bound, eigenvalues that
