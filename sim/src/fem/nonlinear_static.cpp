@@ -40,6 +40,19 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
+// Each element's co-rotational reference configuration, at the model's positions.
+std::vector<detail::CorotReference> corotational_references(const ShellModel& model) {
+  std::vector<detail::CorotReference> refs;
+  refs.reserve(static_cast<size_t>(model.element_count()));
+  for (int e = 0; e < model.element_count(); ++e) {
+    const auto& t = model.element(e);
+    refs.push_back(detail::corotational_reference(model.position(t[0]), model.position(t[1]),
+                                                  model.position(t[2]),
+                                                  model.part(model.element_part(e)).material));
+  }
+  return refs;
+}
+
 }  // namespace
 
 NonlinearStaticResult solve_nonlinear_static(const ShellModel& model,
@@ -52,14 +65,7 @@ NonlinearStaticResult solve_nonlinear_static(const ShellModel& model,
   detail::check_supported(model, fixed);
   const detail::DofSystem dofs = detail::build_dof_system(model, fixed);
   const int n = model.node_count();
-  std::vector<detail::CorotReference> refs;
-  refs.reserve(static_cast<size_t>(model.element_count()));
-  for (int e = 0; e < model.element_count(); ++e) {
-    const auto& t = model.element(e);
-    refs.push_back(detail::corotational_reference(model.position(t[0]), model.position(t[1]),
-                                                  model.position(t[2]),
-                                                  model.part(model.element_part(e)).material));
-  }
+  const std::vector<detail::CorotReference> refs = corotational_references(model);
   double size = 0.0;
   for (int i = 0; i < n; ++i) size = std::max(size, (model.position(i) - model.position(0)).norm());
   const Eigen::VectorXd fext_full = model.load_vector();
