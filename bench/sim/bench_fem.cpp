@@ -1,6 +1,6 @@
 // Benchmarks of the shell/solid FEM. Speed is measured here, never asserted in tests
-// (docs/architecture.md, "Tests"). Wall-clock times (UseRealTime): CHOLMOD runs a few OpenMP threads in parts of
-// its factorization and CalculiX runs as a child process.
+// (docs/architecture.md, "Tests"). Wall-clock times (UseRealTime): CHOLMOD runs a few OpenMP
+// threads in parts of its factorization and CalculiX runs as a child process.
 //
 //   BM_LinearStatic/<cells>        solve_linear_static end to end (checks, assembly, CHOLMOD,
 //                                  refinement, reactions and resultants) on a square printer-paper

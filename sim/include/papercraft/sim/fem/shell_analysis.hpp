@@ -3,11 +3,11 @@
 // nonlinear statics (co-rotational, large rotations) and linear buckling (eigenvalues with the
 // geometric stiffness of the prestress). docs/fem.md gives the formulations and the validation.
 //
-// Errors (docs/architecture.md, "Errors"): a model that is bad input — a connected group of parts with a free
-// rigid-body motion, a mechanism the factorization finds singular, a material or mesh that fails
-// validation — throws InputError naming the part or node. Outcomes of the computation (a Newton
-// iteration that does not converge, a factor that would exceed the memory bound, eigenvalues that
-// do not converge) are reported in the result's status and reason.
+// Errors (docs/architecture.md, "Errors"): a model that is bad input — a connected group of parts
+// with a free rigid-body motion, a mechanism the factorization finds singular, a material or mesh
+// that fails validation — throws InputError naming the part or node. Outcomes of the computation (a
+// Newton iteration that does not converge, a factor that would exceed the memory bound, eigenvalues
+// that do not converge) are reported in the result's status and reason.
 
 #include <Eigen/Core>
 #include <cstdint>

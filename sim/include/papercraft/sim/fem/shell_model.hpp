@@ -6,7 +6,8 @@
 //
 // Units are SI: metres, newtons, pascals, kilograms, radians. Every node has six degrees of freedom
 // in global axes: the translations ux, uy, uz and the rotation-vector components rx, ry, rz.
-// Z is up (docs/architecture.md, "Data model"); the ground, when enabled, is the plane z = height_m.
+// Z is up (docs/architecture.md, "Data model"); the ground, when enabled, is the plane
+// z = height_m.
 //
 // A scene-level driver (fabrication side) adds one part per component and per support, ties the
 // supports' top faces to the components they carry (tie_to_part) and enables ground contact;
