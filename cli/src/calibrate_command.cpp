@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "papercraft/common/format.hpp"
 #include "papercraft/common/errors.hpp"
 #include "papercraft/common/files.hpp"
 #include "papercraft/experiments/calibration_report.hpp"
@@ -13,12 +14,6 @@
 
 namespace papercraft::cli {
 namespace {
-
-std::string fixed(double v, int digits) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", digits, v);
-  return buffer;
-}
 
 }  // namespace
 
@@ -83,16 +78,16 @@ int run_calibrate(const CalibrateOptions& options) {
       }
       std::printf("E = %s +/- %s GPa (fit alone +/- %s), S_b = %s mN m, c = %s mm, "
                   "chi2/dof = %s, %d observations, strips %s-%s mm",
-                  fixed(f.young_modulus_pa * 1e-9, 3).c_str(),
-                  fixed(f.young_modulus_se_pa * 1e-9, 3).c_str(),
-                  fixed(f.young_modulus_se_fit_pa * 1e-9, 3).c_str(),
-                  fixed(f.bending_stiffness_n_m * 1e3, 4).c_str(),
-                  fixed(f.bending_length_m * 1e3, 2).c_str(),
-                  fixed(f.reduced_chi_square, 2).c_str(), f.observations,
-                  fixed(s.min_length_m * 1e3, 0).c_str(), fixed(s.max_length_m * 1e3, 0).c_str());
+                  format_fixed(f.young_modulus_pa * 1e-9, 3).c_str(),
+                  format_fixed(f.young_modulus_se_pa * 1e-9, 3).c_str(),
+                  format_fixed(f.young_modulus_se_fit_pa * 1e-9, 3).c_str(),
+                  format_fixed(f.bending_stiffness_n_m * 1e3, 4).c_str(),
+                  format_fixed(f.bending_length_m * 1e3, 2).c_str(),
+                  format_fixed(f.reduced_chi_square, 2).c_str(), f.observations,
+                  format_fixed(s.min_length_m * 1e3, 0).c_str(), format_fixed(s.max_length_m * 1e3, 0).c_str());
       if (other.status != sim::FitStatus::kNoConvergence)
         std::printf("; %s model: E = %s GPa", sim::to_string(other.model),
-                    fixed(other.young_modulus_pa * 1e-9, 3).c_str());
+                    format_fixed(other.young_modulus_pa * 1e-9, 3).c_str());
       if (f.status == sim::FitStatus::kCovarianceFailed) std::printf(" (NO STANDARD ERROR)");
       std::printf("\n");
     }

@@ -139,8 +139,9 @@ int run_export(const ExportCommandOptions& o) {
     OutputSet out(dir);  // the OBJ and its MTL appear together or not at all
     out.add_text(o.output.filename().string(), obj.obj);
     out.add_text(stem + ".mtl", obj.mtl);
-    for (const auto& [image, name] : obj.textures) {  // the images the MTL names, beside the OBJ
-      out.add_file(name, [&](const std::filesystem::path& p) { std::filesystem::copy_file(image, p); });
+    for (const auto& texture : obj.textures) {  // the images the MTL names, beside the OBJ
+      const auto& image = texture.first;  // lambdas capture no structured bindings before clang 16
+      out.add_file(texture.second, [&](const std::filesystem::path& p) { std::filesystem::copy_file(image, p); });
     }
     out.commit();
   } else if (ext == ".ply") {

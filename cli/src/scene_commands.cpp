@@ -138,8 +138,9 @@ int run_build(const BuildOptions& options) {
   const model::ObjText obj = model::scene_to_obj(scene, stem + ".mtl");
   out.add_text(stem + ".obj", obj.obj);
   out.add_text(stem + ".mtl", obj.mtl);
-  for (const auto& [source, name] : obj.textures) {
-    out.add_file(name, [&](const std::filesystem::path& p) { std::filesystem::copy_file(source, p); });
+  for (const auto& texture : obj.textures) {
+    const auto& source = texture.first;  // a named copy: lambdas capture no structured bindings before clang 16
+    out.add_file(texture.second, [&](const std::filesystem::path& p) { std::filesystem::copy_file(source, p); });
   }
   out.add_file(stem + ".vtp", [&](const std::filesystem::path& p) { viz::write_faces_vtp(scene, p); });
   out.add_file(stem + "_edges.vtp", [&](const std::filesystem::path& p) { viz::write_edges_vtp(scene, p); });

@@ -18,7 +18,8 @@ std::string format_double(double value) {
 }
 
 std::string format_rounded(double value, int significant) {
-  if (value == 0.0 || !std::isfinite(value)) return format_double(value);
+  if (value == 0.0) return "0";  // and -0
+  if (!std::isfinite(value)) return format_double(value);
   const double scale = std::pow(10.0, significant - 1 - std::floor(std::log10(std::abs(value))));
   return format_double(std::round(value * scale) / scale);
 }

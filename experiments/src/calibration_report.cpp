@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <map>
 
+#include "papercraft/common/format.hpp"
 #include "papercraft/common/errors.hpp"
 #include "papercraft/common/files.hpp"
 #include "papercraft/sim/constants.hpp"
@@ -21,12 +22,6 @@ const Rgb kDataColor{0.10, 0.10, 0.10};
 const Rgb kElasticaColor{0.00, 0.35, 0.70};
 const Rgb kLinearColor{0.80, 0.33, 0.00};
 const Rgb kReferenceColor{0.45, 0.45, 0.45};
-
-std::string fixed(double v, int digits) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", digits, v);
-  return buffer;
-}
 
 // Display unit of an observable: mm for deflections, degrees for angles.
 double display(TipObservable o, double si) {
@@ -47,10 +42,10 @@ const char* axis_label(TipObservable o) {
 
 std::string fit_note(const char* label, const sim::SeriesFit& f) {
   if (f.status == FitStatus::kNoConvergence) return std::string(label) + ": fit failed";
-  return std::string(label) + ": E = " + fixed(f.young_modulus_pa * 1e-9, 3) + " +/- " +
-         fixed(f.young_modulus_se_pa * 1e-9, 3) + " GPa (fit " +
-         fixed(f.young_modulus_se_fit_pa * 1e-9, 3) + "), c = " +
-         fixed(f.bending_length_m * 1e3, 1) + " mm, chi2/dof = " + fixed(f.reduced_chi_square, 2);
+  return std::string(label) + ": E = " + format_fixed(f.young_modulus_pa * 1e-9, 3) + " +/- " +
+         format_fixed(f.young_modulus_se_pa * 1e-9, 3) + " GPa (fit " +
+         format_fixed(f.young_modulus_se_fit_pa * 1e-9, 3) + "), c = " +
+         format_fixed(f.bending_length_m * 1e3, 1) + " mm, chi2/dof = " + format_fixed(f.reduced_chi_square, 2);
 }
 
 PlotSeries model_curve(BendingModel model, TipObservable observable, double max_length_m,
@@ -104,7 +99,7 @@ Figure calibration_figure(const sim::MeasurementSet& data, const sim::Calibratio
   fig.footnotes.push_back("Error bars: the uncertainties used in the fit. Curves: the series' mean "
                           "grammage and the clamp angle of its first row.");
   fig.footnotes.push_back("Shaded: where Eq. 4 overestimates the tip deflection by more than " +
-                          fixed(100.0 * result.options.linear_warning_overestimate, 0) +
+                          format_fixed(100.0 * result.options.linear_warning_overestimate, 0) +
                           " % (from the elastica fit's bending length).");
   const double g = result.options.gravity_m_s2;
   for (const auto& s : result.series) {
@@ -160,15 +155,15 @@ Figure calibration_figure(const sim::MeasurementSet& data, const sim::Calibratio
         const double s_b = e * std::pow(s.thickness_m, 3) / 12.0;
         panel.series.push_back(model_curve(
             BendingModel::kElastica, o, max_length, s.grammage_kg_m2, clamp, s_b, 0.0,
-            reference->name + " (E = " + fixed(e * 1e-9, 2) + " GPa), elastica",
+            reference->name + " (E = " + format_fixed(e * 1e-9, 2) + " GPa), elastica",
             SeriesStyle::kDottedLine, kReferenceColor, g));
       }
       panel.series.push_back(points);
       if (s.linear_limit_length_m > 0.0) {
         panel.shade_from_x = s.linear_limit_length_m * 1e3;
         panel.shade_label = "Eq. 4 off by > " +
-                            fixed(100.0 * result.options.linear_warning_overestimate, 0) +
-                            " % beyond " + fixed(s.linear_limit_length_m * 1e3, 1) + " mm";
+                            format_fixed(100.0 * result.options.linear_warning_overestimate, 0) +
+                            " % beyond " + format_fixed(s.linear_limit_length_m * 1e3, 1) + " mm";
       }
       panel.notes.push_back(fit_note("elastica", fit_e));
       panel.notes.push_back(fit_note("linear", fit_l));

@@ -38,11 +38,7 @@ double round_to(double value, double resolution) {
 
 // Shortest round-trip text of a value already rounded to a decimal resolution; trims the binary
 // noise that division leaves (e.g. 12.300000000000001) by rounding to 12 significant digits.
-std::string number(double value) {
-  if (value == 0.0) return "0";
-  const double scale = std::pow(10.0, 11 - std::floor(std::log10(std::abs(value))));
-  return format_double(std::round(value * scale) / scale);
-}
+std::string number(double value) { return format_rounded(value, 12); }
 
 std::string gpa(double pa) { return number(pa * 1e-9) + " GPa"; }
 

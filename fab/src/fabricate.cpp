@@ -121,6 +121,33 @@ SupportOptions resolve_support_options(const model::Scene& scene, const SupportO
   return o;
 }
 
+LoadedScene::LoadedScene(const LoadedScene& other)
+    : path(other.path), scene(other.scene), paper(other.paper), fab(other.fab) {
+  fab.scene = &scene;
+}
+
+LoadedScene::LoadedScene(LoadedScene&& other) noexcept
+    : path(std::move(other.path)),
+      scene(std::move(other.scene)),
+      paper(std::move(other.paper)),
+      fab(std::move(other.fab)) {
+  fab.scene = &scene;
+}
+
+LoadedScene& LoadedScene::operator=(const LoadedScene& other) {
+  if (this != &other) *this = LoadedScene(other);
+  return *this;
+}
+
+LoadedScene& LoadedScene::operator=(LoadedScene&& other) noexcept {
+  path = std::move(other.path);
+  scene = std::move(other.scene);
+  paper = std::move(other.paper);
+  fab = std::move(other.fab);
+  fab.scene = &scene;
+  return *this;
+}
+
 std::vector<std::string> LoadedScene::ground_components() const {
   std::vector<std::string> ground;
   for (std::size_t i = 0; i < scene.components().size(); ++i) {

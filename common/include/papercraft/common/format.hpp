@@ -12,7 +12,7 @@ namespace papercraft {
 std::string format_double(double value);
 
 /// `value` rounded to `significant` significant digits first, then format_double: hides the noise
-/// that arithmetic leaves (12.300000000000001 at 12 digits prints 12.3). 0 prints "0".
+/// that arithmetic leaves (12.300000000000001 at 12 digits prints 12.3). 0 and -0 print "0".
 std::string format_rounded(double value, int significant);
 
 /// printf's "%.*g": at most `digits` significant digits, trailing zeros dropped (what an

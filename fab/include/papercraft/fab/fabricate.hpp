@@ -47,6 +47,14 @@ SupportOptions resolve_support_options(const model::Scene& scene, const SupportO
 /// A scene as fabrication sees it: the scene, its paper type and its fabrication view (physical
 /// units), with any ring views added to both.
 struct LoadedScene {
+  LoadedScene() = default;
+  /// Copies and moves keep fab.scene pointing at this object's own scene.
+  LoadedScene(const LoadedScene& other);
+  LoadedScene(LoadedScene&& other) noexcept;
+  LoadedScene& operator=(const LoadedScene& other);
+  LoadedScene& operator=(LoadedScene&& other) noexcept;
+  ~LoadedScene() = default;
+
   std::filesystem::path path;
   model::Scene scene;
   sim::PaperType paper;
