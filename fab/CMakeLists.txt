@@ -17,6 +17,7 @@ papercraft_add_module(fab
     src/support/support_components.cpp
     src/print/unfold.cpp
     src/print/layout.cpp
+    src/print/layout_json.cpp
     src/print/guides.cpp
     src/print/sheet_output.cpp
     src/print/assembly_order.cpp

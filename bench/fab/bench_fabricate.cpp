@@ -1,9 +1,10 @@
-// Issue 6's end-to-end budget: "The jungle scene fabricates end to end (supports, guides,
+// The end-to-end budget of fabrication: "The jungle scene fabricates end to end (supports, guides,
 // unfolding, sheets, order) in under 5 s here." One iteration does what `papercraft fabricate
-// data/scenes/jungle.json --scale 0.25 --no-render -o DIR` does after reading the scene: the
-// fabrication view and the support search at the printed size (physical scale 0.25: the jungle's
-// 82 cm floor is one face, and 0.25 is the largest round scale at which it fits a letter sheet
-// with the guides' room), the supports as components, unfolding, layout, guides, the sheet
+// data/scenes/jungle.json --scale 0.25 --no-render -o DIR` does after reading the scene and
+// building its fabrication view at the printed size (fab::load_for_fabrication; physical scale 0.25:
+// the jungle's 82 cm floor is one face, and 0.25 is the largest round scale at which it fits a
+// letter sheet with the guides' room): the support search and the supports as components
+// (fab::place_supports), then (fab::print_supported_scene) unfolding, layout, guides, the sheet
 // drawings, the assembly order, and every file written (layout, guides and order JSON/Markdown,
 // both sides of every sheet as PNG at 300 dpi, SVG and one PDF) into a temporary directory.
 // Args: PNGs on (1) or off (0: the vector files only, to show their share); PNG threads (0: one per
@@ -17,14 +18,12 @@
 #include <memory>
 
 #include "papercraft/common/files.hpp"
+#include "papercraft/fab/fabricate.hpp"
 #include "papercraft/fab/print/assembly_order.hpp"
-#include "papercraft/fab/support/fab_scene.hpp"
 #include "papercraft/fab/print/fabrication.hpp"
+#include "papercraft/fab/print/guides.hpp"
+#include "papercraft/fab/print/layout.hpp"
 #include "papercraft/fab/print/sheet_output.hpp"
-#include "papercraft/fab/support/support_components.hpp"
-#include "papercraft/fab/support/supports.hpp"
-#include "papercraft/model/scene_io.hpp"
-#include "papercraft/sim/paper_type.hpp"
 
 namespace {
 
@@ -33,9 +32,9 @@ using clock_type = std::chrono::steady_clock;
 
 constexpr double kScale = 0.25;
 
+// The jungle loaded for fabrication at the printed size (fabricate --scale 0.25), once.
 struct Loaded {
-  model::Scene scene;
-  sim::PaperType paper;
+  fab::LoadedScene loaded;
   double load_s = 0.0;
 };
 
@@ -44,9 +43,7 @@ const Loaded& jungle() {
     auto out = std::make_unique<Loaded>();
     const auto t = clock_type::now();
     const std::filesystem::path path = std::filesystem::path(PAPERCRAFT_SOURCE_DIR) / "data/scenes/jungle.json";
-    out->scene = model::load_scene(path);
-    out->scene.settings.physical_scale = kScale;  // fabricate --scale 0.25
-    out->paper = sim::resolve_scene_paper_type(out->scene.settings.paper_type, path);
+    out->loaded = fab::load_for_fabrication(path, {}, kScale);
     out->load_s = std::chrono::duration<double>(clock_type::now() - t).count();
     return out;
   }();
@@ -65,31 +62,12 @@ void BM_JungleFabricateEndToEnd(benchmark::State& state) {
   std::size_t pieces = 0, sheet_count = 0, pairs = 0, steps = 0, placed = 0;
   for (auto _ : state) {
     auto t = clock_type::now();
-    const fab::FabScene fab = fab::build_fab_scene(j.scene, j.paper.grammage_kg_m2.value);
-    const fab::SupportOptions options = fab::apply_scene_settings(j.scene.settings.supports);
-    fab::SupportResult result;
-    {
-      const fab::SupportProblem problem(fab, j.paper, options);
-      result = problem.solve();
-    }
-    model::Scene supported = j.scene;
-    const std::vector<fab::AddedSupport> added = fab::add_supports_to_scene(supported, fab, result, j.paper.thickness_m.value);
+    const fab::SupportOptions options = fab::resolve_support_options(j.loaded.scene, {});
+    const fab::PlacedSupports placed_supports = fab::place_supports(j.loaded, options);
     supports_s += seconds_since(t);
 
     t = clock_type::now();
-    std::vector<std::string> ground;
-    for (std::size_t i = 0; i < j.scene.components().size(); ++i) {
-      if (fab.ground_component[i]) ground.push_back(j.scene.components()[i].name);
-    }
-    std::vector<fab::AssemblySupport> supports;
-    for (const fab::AddedSupport& a : added) {
-      if (!a.component.empty()) {
-        supports.push_back({a.component, result.candidates[static_cast<std::size_t>(a.candidate)].kind == fab::Candidate::Kind::Curvature});
-      }
-    }
-    fab::FabricationSettings settings;
-    settings.scale = kScale;
-    const fab::Fabrication f = fab::fabricate_supported_scene(supported, ground, supports, settings);
+    const fab::Fabrication f = fab::print_supported_scene(j.loaded, placed_supports, fab::FabricationSettings{});
     fabricate_s += seconds_since(t);
 
     t = clock_type::now();
@@ -114,12 +92,11 @@ void BM_JungleFabricateEndToEnd(benchmark::State& state) {
     sheet_count = static_cast<std::size_t>(f.layout.sheet_count);
     pairs = static_cast<std::size_t>(f.guides.pair_count());
     steps = f.order.steps.size();
-    placed = 0;
-    for (const fab::ModelSupports& m : result.models) placed += m.chosen.size();
+    placed = placed_supports.support_count();
   }
   std::filesystem::remove_all(dir);
   const double n = static_cast<double>(state.iterations());
-  state.counters["load_s"] = j.load_s;  // reading and replaying the scene, once (not in the time)
+  state.counters["load_s"] = j.load_s;  // reading and replaying the scene and its fabrication view, once (not in the time)
   state.counters["supports_s"] = supports_s / n;
   state.counters["unfold_s"] = unfold_s / n;
   state.counters["layout_s"] = layout_s / n;

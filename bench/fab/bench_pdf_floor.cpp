@@ -1,5 +1,5 @@
 // What a vector PDF costs with Cairo on this machine, the floor under `papercraft unfold`'s time
-// on small meshes (issue 6's Blender comparison: the add-on takes 3.5-7 ms for the whole cube or
+// on small meshes (the Blender comparison of docs/unfolding.md: the add-on takes 3.5-7 ms for the whole cube or
 // icosahedron, so "10x faster" would mean 0.35-0.7 ms including the PDF). Run
 // build/bin/bench_pdf_floor.
 //

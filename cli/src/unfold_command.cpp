@@ -13,6 +13,7 @@
 
 #include "papercraft/common/errors.hpp"
 #include "papercraft/common/files.hpp"
+#include "papercraft/common/format.hpp"
 #include "papercraft/fab/print/fabrication.hpp"
 #include "papercraft/fab/print/guides.hpp"
 #include "papercraft/fab/print/layout.hpp"
@@ -49,36 +50,26 @@ fab::SheetOutputOptions parse_formats(const std::string& text) {
   return o;
 }
 
-}  // namespace
-
-int run_unfold(const UnfoldCommandOptions& o) {
-  const auto start = clock_type::now();
+// The paper, margins and tabs of the flags, checked in the order the user reads them.
+fab::FabricationSettings unfold_settings(const UnfoldCommandOptions& o) {
   fab::FabricationSettings settings;
   settings.sheet.paper = fab::parse_paper(o.paper);
   settings.sheet.margin_mm = o.margin_mm;
   settings.sheet.spacing_mm = o.spacing_mm;
-  const fab::PrintableArea printable = settings.sheet.printable();  // validates
+  (void)settings.sheet.printable();  // validates
   if (o.scale < 0.0 || !std::isfinite(o.scale)) throw InputError("--scale", "must be positive");
   if (!o.no_tabs) {
     settings.guides.width_mm = o.tab_mm;
     if (!(o.tab_mm >= settings.guides.min_width_mm) || !std::isfinite(o.tab_mm)) {
-      char value[64], least[64];
-      std::snprintf(value, sizeof value, "%g", o.tab_mm);
-      std::snprintf(least, sizeof least, "%g", settings.guides.min_width_mm);
-      throw InputError(std::string("--tab-mm ") + value, std::string("must be at least ") + least + " mm (or use --no-tabs)");
+      throw InputError("--tab-mm " + format_significant(o.tab_mm, 6),
+                       "must be at least " + format_significant(settings.guides.min_width_mm, 6) + " mm (or use --no-tabs)");
     }
   }
-  const fab::SheetOutputOptions formats = parse_formats(o.formats);
+  return settings;
+}
 
-  std::string ext = o.input.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(o.input, ec))
-    throw InputError(o.input.string(), "no such file");
-
-  // The printable area pieces are unfolded for (less the tabs' room on every side with tabs, so
-  // each still fits with its tabs) is unfold_and_pack's.
+// The edge weights of the flags (docs/unfolding.md); the scale is the input's.
+fab::UnfoldOptions unfold_options(const UnfoldCommandOptions& o) {
   fab::UnfoldOptions uo;
   for (const auto& [flag, given, weight] :
        {std::tuple{"--flat-weight", o.flat_weight, &uo.flat_weight},
@@ -89,50 +80,50 @@ int run_unfold(const UnfoldCommandOptions& o) {
     }
     *weight = *given;
   }
+  return uo;
+}
+
+// The scene to unfold: a scene file as it is, or a mesh as a one-component scene (so that guides,
+// which work on scenes, can add the tabs; its pieces are of scene component 0). Sets the scale.
+model::Scene load_input(const UnfoldCommandOptions& o, bool is_scene, fab::UnfoldOptions& uo) {
   model::Scene scene;
-  std::vector<std::string> only = o.components;
-  if (ext == ".json") {
+  if (is_scene) {
     scene = model::load_scene(o.input);
     uo.scale = o.scale > 0.0 ? o.scale : scene.settings.physical_scale;
-  } else {
-    if (!o.components.empty()) throw InputError("--component", "applies to scene files only");
-    uo.scale = o.scale > 0.0 ? o.scale : 1.0;
-    // The mesh's own checks name the file and the first bad polygon, edge or vertex.
-    model::MeshImportOptions mo;
-    const model::MeshImport m = model::import_mesh_file(o.input, mo);
-    // What the import changed (welded duplicates aside) decides what is printed: say so.
-    const std::string repairs = m.report.repairs_text();
-    if (!o.quiet && !repairs.empty()) std::printf("repaired %s: %s\n", o.input.string().c_str(), repairs.c_str());
-    scene.name = o.input.stem().string();
-    // A one-component scene, so that guides (which work on scenes) can add the tabs; its pieces
-    // are of scene component 0.
-    model::SceneComponent& sc = scene.add_component(o.input.filename().string());
-    try {
-      model::apply(sc.component, m.mesh);
-    } catch (const InputError& e) {
-      throw e.within(o.input.string());
-    }
+    return scene;
   }
-  const double read_seconds = since(start);
-
-  fab::PackedPieces packed;
+  if (!o.components.empty()) throw InputError("--component", "applies to scene files only");
+  uo.scale = o.scale > 0.0 ? o.scale : 1.0;
+  // The mesh's own checks name the file and the first bad polygon, edge or vertex.
+  model::MeshImportOptions mo;
+  const model::MeshImport m = model::import_mesh_file(o.input, mo);
+  // What the import changed (welded duplicates aside) decides what is printed: say so.
+  const std::string repairs = m.report.repairs_text();
+  if (!o.quiet && !repairs.empty()) std::printf("repaired %s: %s\n", o.input.string().c_str(), repairs.c_str());
+  scene.name = o.input.stem().string();
+  model::SceneComponent& sc = scene.add_component(o.input.filename().string());
   try {
-    packed = fab::unfold_and_pack(
-        [&](const fab::PrintableArea& area) {
-          fab::UnfoldOptions limited = uo;
-          limited.printable = area;
-          if (ext == ".json") return fab::unfold_scene(scene, limited, only);
-          return fab::unfold_component(scene.components().front().component, scene.components().front().name, 0,
-                                       limited);
-        },
-        scene, settings, !o.no_tabs);
+    model::apply(sc.component, m.mesh);
   } catch (const InputError& e) {
     throw e.within(o.input.string());
   }
+  return scene;
+}
+
+// How long writing took: all of it, the sheets (drawn and written here) and the JSON texts (made
+// on a second thread at the same time).
+struct WriteTimes {
+  double write = 0.0, sheets = 0.0, json = 0.0;
+};
+
+// layout.json, guides.json and the sheets into o.output_dir, staged and renamed together.
+WriteTimes write_outputs(const UnfoldCommandOptions& o, const model::Scene& scene, const fab::PackedPieces& packed,
+                         const fab::FabricationSettings& settings, const fab::SheetOutputOptions& formats,
+                         fab::SheetOutputFiles& written, std::string& removed_message) {
   const fab::Unfolding& unfolding = packed.unfolding;
   const fab::Guides& guides = packed.guides;
   const fab::SheetLayout& layout = packed.layout;
-
+  WriteTimes times;
   auto t = clock_type::now();
   OutputSet out(o.output_dir);
   // An earlier run's sheets (more of them, or other formats) and, without tabs, its guides would
@@ -142,24 +133,21 @@ int run_unfold(const UnfoldCommandOptions& o) {
   });
   // The two JSON texts are made on a second thread while the sheets are drawn and written here
   // (Cairo's PDF is the longest part); both only read the unfolding, layout and guides.
-  double json_seconds = 0.0;  // the second thread's own time, read after json.get()
   std::future<std::pair<std::string, std::string>> json = std::async(std::launch::async, [&] {
     const auto json_start = clock_type::now();
     std::pair<std::string, std::string> texts;
     texts.first = fab::layout_to_json(unfolding, layout, o.input.filename().string());
     if (!o.no_tabs) texts.second = fab::guides_to_json(unfolding, guides);
-    json_seconds = since(json_start);
+    times.json = since(json_start);  // the second thread's own time, read after json.get()
     return texts;
   });
-  fab::SheetOutputFiles written;
-  double sheets_seconds = 0.0;
   try {
     if (formats.png || formats.pdf || formats.svg) {
       const std::vector<fab::SheetDrawing> sheets =
           fab::draw_sheets(scene, unfolding, layout, guides, settings.label_height_mm);
       written = fab::write_sheets_in_parallel(sheets, out, formats);
     }
-    sheets_seconds = since(t);
+    times.sheets = since(t);
   } catch (...) {
     json.wait();  // the thread reads what this frame owns
     throw;
@@ -168,44 +156,92 @@ int run_unfold(const UnfoldCommandOptions& o) {
   out.add_text("layout.json", texts.first);
   if (!o.no_tabs) out.add_text("guides.json", texts.second);
   out.commit();
-  const double write_seconds = since(t);
+  times.write = since(t);
+  removed_message = out.removed_message();
+  return times;
+}
+
+// What was unfolded, tabbed, packed and written, and the times.
+void print_summary(const UnfoldCommandOptions& o, const fab::PackedPieces& packed, const fab::PrintableArea& printable,
+                   const fab::SheetOutputFiles& written, const std::string& removed_message, double read_seconds,
+                   const WriteTimes& times, double seconds) {
+  const fab::Unfolding& unfolding = packed.unfolding;
+  const fab::Guides& guides = packed.guides;
+  const fab::SheetLayout& layout = packed.layout;
+  std::size_t cuts = 0;
+  for (const fab::Piece& p : unfolding.pieces) cuts += p.cut_edges.size();
+  std::printf(
+      "unfolded %s at scale %g: %zu faces -> %zu pieces (%zu cut edges: %zu overlap, %zu size, "
+      "%zu development)\n",
+      o.input.string().c_str(), unfolding.scale, unfolding.stats.faces, unfolding.pieces.size(),
+      cuts / 2, unfolding.stats.cuts_overlap, unfolding.stats.cuts_size,
+      unfolding.stats.cuts_development);
+  if (!o.no_tabs) {
+    const fab::GuideOverlapCount overlaps = fab::count_guide_overlaps(unfolding, guides);
+    std::printf("%d guide pairs (%zu on cut edges, %zu fold), %zu tabs and guide faces: %zu over a face of their piece, "
+                "%zu over another tab; %zu edges with no room for a tab, taped from behind\n",
+                guides.pair_count(), guides.stats.cut_edge_pairs, guides.stats.fold_pairs, overlaps.outward,
+                overlaps.over_faces, overlaps.over_guides, guides.stats.taped_behind);
+  }
+  std::string tried;
+  for (const auto& [limit, sheets] : packed.trials) {
+    tried += (tried.empty() ? "" : ", ") + format_fixed(100.0 * limit, 0) + " % -> " + std::to_string(sheets);
+  }
+  std::printf("%d sheets of %s, paper use %.1f %% (pieces %.0f mm2, tabs %.0f mm2; %s; piece size limits tried: %s)\n",
+              layout.sheet_count, printable.description.c_str(), 100.0 * layout.paper_use(unfolding),
+              unfolding.total_area_mm2(), layout.attachment_area_mm2(), layout.heuristic.c_str(), tried.c_str());
+  std::printf("wrote %s: layout.json%s, %zu PNG, %zu SVG%s\n", o.output_dir.string().c_str(),
+              o.no_tabs ? "" : ", guides.json", written.png.size(), written.svg.size(),
+              written.pdf.empty() ? "" : (", " + written.pdf).c_str());
+  std::fputs(removed_message.c_str(), stdout);
+  // The last figure is the time after reading the input (what the Blender comparison reports).
+  // "write" is the wall time of the sheets (drawn and written here) and the JSON texts (made on
+  // the second thread at the same time), then staging and renaming the files.
+  std::printf("times: read %.3f s, unfold %.3f s, tabs %.3f s, layout %.3f s, write %.3f s (sheets %.3f s, JSON %.3f s); "
+              "after reading %.3f s\n",
+              read_seconds, packed.unfold_seconds, packed.guide_seconds, packed.layout_seconds, times.write,
+              times.sheets, times.json, seconds - read_seconds);
+}
+
+}  // namespace
+
+int run_unfold(const UnfoldCommandOptions& o) {
+  const auto start = clock_type::now();
+  const fab::FabricationSettings settings = unfold_settings(o);
+  const fab::SheetOutputOptions formats = parse_formats(o.formats);
+  std::string ext = o.input.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(o.input, ec))
+    throw InputError(o.input.string(), "no such file");
+  // The printable area pieces are unfolded for (less the tabs' room on every side with tabs, so
+  // each still fits with its tabs) is unfold_and_pack's.
+  fab::UnfoldOptions uo = unfold_options(o);
+  const bool is_scene = ext == ".json";
+  const model::Scene scene = load_input(o, is_scene, uo);
+  const double read_seconds = since(start);
+
+  fab::PackedPieces packed;
+  try {
+    packed = fab::unfold_and_pack(
+        [&](const fab::PrintableArea& area) {
+          fab::UnfoldOptions limited = uo;
+          limited.printable = area;
+          if (is_scene) return fab::unfold_scene(scene, limited, o.components);
+          return fab::unfold_component(scene.components().front().component, scene.components().front().name, 0,
+                                       limited);
+        },
+        scene, settings, !o.no_tabs);
+  } catch (const InputError& e) {
+    throw e.within(o.input.string());
+  }
+  fab::SheetOutputFiles written;
+  std::string removed_message;
+  const WriteTimes times = write_outputs(o, scene, packed, settings, formats, written, removed_message);
   const double seconds = since(start);
   if (!o.quiet) {
-    std::size_t cuts = 0;
-    for (const fab::Piece& p : unfolding.pieces) cuts += p.cut_edges.size();
-    std::printf(
-        "unfolded %s at scale %g: %zu faces -> %zu pieces (%zu cut edges: %zu overlap, %zu size, "
-        "%zu development)\n",
-        o.input.string().c_str(), unfolding.scale, unfolding.stats.faces, unfolding.pieces.size(),
-        cuts / 2, unfolding.stats.cuts_overlap, unfolding.stats.cuts_size,
-        unfolding.stats.cuts_development);
-    if (!o.no_tabs) {
-      const fab::GuideOverlapCount overlaps = fab::count_guide_overlaps(unfolding, guides);
-      std::printf("%d guide pairs (%zu on cut edges, %zu fold), %zu tabs and guide faces: %zu over a face of their piece, "
-                  "%zu over another tab; %zu edges with no room for a tab, taped from behind\n",
-                  guides.pair_count(), guides.stats.cut_edge_pairs, guides.stats.fold_pairs, overlaps.outward,
-                  overlaps.over_faces, overlaps.over_guides, guides.stats.taped_behind);
-    }
-    std::string tried;
-    for (const auto& [limit, sheets] : packed.trials) {
-      char item[64];
-      std::snprintf(item, sizeof item, "%s%.0f %% -> %d", tried.empty() ? "" : ", ", 100.0 * limit, sheets);
-      tried += item;
-    }
-    std::printf("%d sheets of %s, paper use %.1f %% (pieces %.0f mm2, tabs %.0f mm2; %s; piece size limits tried: %s)\n",
-                layout.sheet_count, printable.description.c_str(), 100.0 * layout.paper_use(unfolding),
-                unfolding.total_area_mm2(), layout.attachment_area_mm2(), layout.heuristic.c_str(), tried.c_str());
-    std::printf("wrote %s: layout.json%s, %zu PNG, %zu SVG%s\n", o.output_dir.string().c_str(),
-                o.no_tabs ? "" : ", guides.json", written.png.size(), written.svg.size(),
-                written.pdf.empty() ? "" : (", " + written.pdf).c_str());
-    std::fputs(out.removed_message().c_str(), stdout);
-    // The last figure is the time after reading the input (what the Blender comparison reports).
-    // "write" is the wall time of the sheets (drawn and written here) and the JSON texts (made on
-    // the second thread at the same time), then staging and renaming the files.
-    std::printf("times: read %.3f s, unfold %.3f s, tabs %.3f s, layout %.3f s, write %.3f s (sheets %.3f s, JSON %.3f s); "
-                "after reading %.3f s\n",
-                read_seconds, packed.unfold_seconds, packed.guide_seconds, packed.layout_seconds, write_seconds,
-                sheets_seconds, json_seconds, seconds - read_seconds);
+    print_summary(o, packed, settings.sheet.printable(), written, removed_message, read_seconds, times, seconds);
   }
   return 0;
 }

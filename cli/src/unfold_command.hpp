@@ -1,5 +1,5 @@
 #pragma once
-// `papercraft unfold` (issue 6, PaperCraft3D §6.3): a mesh or a scene unfolded into overlap-free
+// `papercraft unfold` (PaperCraft3D §6.3): a mesh or a scene unfolded into overlap-free
 // pieces with glue tabs (the tape guides of §6.2 on every cut edge) and packed onto sheets, the
 // job of Pepakura and Blender's paper-model add-on. Plain options (CLI11 stays in main.cpp).
 

@@ -266,6 +266,191 @@ std::string to_string(AssemblyStep::Kind kind) {
   return "?";
 }
 
+namespace {
+
+// What a component is in the order (§6.4): part of a model, laid on the ground, a support standing
+// on the ground, or a curvature support glued in last.
+enum class Role { Model, Ground, Support, Curvature };
+
+// A pin or a tape of the scene, between components a and b (indices).
+struct Relation {
+  bool pin;
+  int index, a, b;
+};
+
+std::vector<Relation> scene_relations(const model::Scene& scene, const Builder& b) {
+  std::vector<Relation> relations;
+  for (std::size_t k = 0; k < scene.pins.size(); ++k) {
+    relations.push_back({true, static_cast<int>(k), b.index(scene.pins[k].a.component), b.index(scene.pins[k].b.component)});
+  }
+  for (std::size_t k = 0; k < scene.tapes.size(); ++k) {
+    relations.push_back({false, static_cast<int>(k), b.index(scene.tapes[k].a.component), b.index(scene.tapes[k].b.component)});
+  }
+  return relations;
+}
+
+// A model: its area and its components, smallest first.
+using ModelGroup = std::pair<double, std::vector<int>>;
+
+// Models: components joined by pins and tapes among models (union-find), smallest area first.
+std::vector<ModelGroup> group_models(const std::vector<Role>& role, const std::vector<Relation>& relations, const Builder& b) {
+  const std::size_t n = role.size();
+  std::vector<int> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](int x) {
+    while (parent[static_cast<std::size_t>(x)] != x) x = parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
+    return x;
+  };
+  for (const Relation& r : relations) {
+    if (role[static_cast<std::size_t>(r.a)] == Role::Model && role[static_cast<std::size_t>(r.b)] == Role::Model) {
+      const int x = find(r.a), y = find(r.b);
+      parent[static_cast<std::size_t>(std::max(x, y))] = std::min(x, y);
+    }
+  }
+  std::map<int, std::vector<int>> groups;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (role[i] == Role::Model) groups[find(static_cast<int>(i))].push_back(static_cast<int>(i));
+  }
+  std::vector<ModelGroup> models;
+  for (auto& [root, members] : groups) {
+    double area = 0.0;
+    for (int m : members) area += b.area(m);
+    std::stable_sort(members.begin(), members.end(), [&](int x, int y) { return b.area(x) < b.area(y); });
+    models.push_back({area, members});
+  }
+  std::stable_sort(models.begin(), models.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  return models;
+}
+
+// The steps of §6.4 after cutting out, in order: the ground, the supports, the models (smallest
+// first), the curvature supports. Each relation (pin or tape) is used in the first step that has
+// both its components.
+class Sequencer {
+ public:
+  Sequencer(const model::Scene& scene, Builder& b, const std::vector<Role>& role, const std::vector<Relation>& relations)
+      : comps_(scene.components()), b_(b), role_(role), relations_(relations), used_(relations.size(), false) {}
+
+  // The ground components, and what is glued among them.
+  void ground() {
+    for (std::size_t i = 0; i < role_.size(); ++i) {
+      if (role_[i] != Role::Ground) continue;
+      const int c = static_cast<int>(i);
+      b_.build(c, -1);
+      placed_.insert(c);
+      std::vector<int> pins, tapes;
+      take([&](const Relation& r) { return (r.a == c || r.b == c) && placed_.count(r.a) && placed_.count(r.b); }, &pins, &tapes);
+      b_.relation_step(AssemblyStep::Kind::PlaceGround, name(c), "Lay **" + name(c) + "** on the ground" +
+                       (pins.empty() && tapes.empty() ? std::string() : ", glued to the ground pieces before it"), pins, tapes, -1);
+    }
+  }
+
+  // Supports first: a scaffold on the ground.
+  void supports() {
+    for (std::size_t i = 0; i < role_.size(); ++i) {
+      if (role_[i] != Role::Support) continue;
+      const int c = static_cast<int>(i);
+      b_.build(c, -1);
+      close_seams(c);
+      placed_.insert(c);
+      std::vector<int> pins, tapes;
+      take([&](const Relation& r) {
+        const int other = r.a == c ? r.b : r.b == c ? r.a : -1;
+        return other >= 0 && (role_[static_cast<std::size_t>(other)] == Role::Ground ||
+                              (role_[static_cast<std::size_t>(other)] == Role::Support && placed_.count(other)));
+      }, &pins, &tapes);
+      b_.relation_step(AssemblyStep::Kind::PlaceSupport, name(c),
+                       pins.empty() && tapes.empty() ? "Stand support **" + name(c) + "** on the bare ground where the renders show it"
+                                                     : "Glue support **" + name(c) + "** onto the ground",
+                       pins, tapes, -1);
+    }
+  }
+
+  // Models, smallest first; within a model each component, then what joins it to those before.
+  void models(const std::vector<ModelGroup>& models, const std::vector<AssemblyModel>& named) {
+    for (std::size_t m = 0; m < models.size(); ++m) {
+      std::set<int> done;
+      for (int c : models[m].second) {
+        b_.build(c, static_cast<int>(m));
+        done.insert(c);
+        join_within_model(c, done, static_cast<int>(m));
+      }
+      std::vector<int> pins, tapes;
+      take([&](const Relation& r) {
+        const bool in_a = done.count(r.a) > 0, in_b = done.count(r.b) > 0;
+        if (in_a == in_b) return false;
+        const int other = in_a ? r.b : r.a;
+        return role_[static_cast<std::size_t>(other)] == Role::Ground || role_[static_cast<std::size_t>(other)] == Role::Support;
+      }, &pins, &tapes);
+      b_.relation_step(AssemblyStep::Kind::MountModel, named[m].name,
+                       pins.empty() && tapes.empty() ? "Set model **" + named[m].name + "** in its place"
+                                                     : "Glue model **" + named[m].name + "** onto its supports and the ground",
+                       pins, tapes, static_cast<int>(m));
+      for (int c : models[m].second) placed_.insert(c);
+    }
+  }
+
+  // Curvature supports last.
+  void curvature_supports() {
+    for (std::size_t i = 0; i < role_.size(); ++i) {
+      if (role_[i] != Role::Curvature) continue;
+      const int c = static_cast<int>(i);
+      b_.build(c, -1);
+      close_seams(c);
+      std::vector<int> pins, tapes;
+      take([&](const Relation& r) { return r.a == c || r.b == c; }, &pins, &tapes);
+      b_.relation_step(AssemblyStep::Kind::CurvatureSupport, name(c), "Glue curvature support **" + name(c) + "** between the end strips of its bend",
+                       pins, tapes, -1);
+      placed_.insert(c);
+    }
+  }
+
+ private:
+  const std::string& name(int c) const { return comps_[static_cast<std::size_t>(c)].name; }
+
+  // The relations `accept` takes that no step has used yet, as pins and tapes.
+  template <class Accept>
+  void take(Accept accept, std::vector<int>* pins, std::vector<int>* tapes) {
+    for (std::size_t k = 0; k < relations_.size(); ++k) {
+      if (used_[k] || !accept(relations_[k])) continue;
+      used_[k] = true;
+      (relations_[k].pin ? pins : tapes)->push_back(relations_[k].index);
+    }
+  }
+
+  // A support's seam (a tape of its own edges, closing its tube) right after it is folded.
+  void close_seams(int c) {
+    std::vector<int> pins, tapes;
+    take([&](const Relation& r) { return r.a == c && r.b == c; }, &pins, &tapes);
+    if (pins.empty() && tapes.empty()) return;
+    b_.relation_step(AssemblyStep::Kind::JoinComponents, name(c), "Close the tube of **" + name(c) + "**: tape its seam", pins, tapes, -1);
+  }
+
+  // One step per relation between component c and the components of its model built before it.
+  void join_within_model(int c, const std::set<int>& done, int model) {
+    for (std::size_t k = 0; k < relations_.size(); ++k) {
+      const Relation& r = relations_[k];
+      if (used_[k] || !(r.a == c || r.b == c) || !done.count(r.a) || !done.count(r.b)) continue;
+      used_[k] = true;
+      std::vector<int> pins, tapes;
+      (r.pin ? pins : tapes).push_back(r.index);
+      const int other = r.a == c ? r.b : r.a;
+      b_.relation_step(AssemblyStep::Kind::JoinComponents, name(c),
+                       std::string(r.pin ? "Pin (glue) " : "Tape ") + "**" + name(r.a) + "** " + (r.pin ? "onto" : "to") + " **" +
+                           name(r.b) + "**" + (other == c ? " (itself)" : ""),
+                       pins, tapes, model);
+    }
+  }
+
+  const std::vector<model::SceneComponent>& comps_;
+  Builder& b_;
+  const std::vector<Role>& role_;
+  const std::vector<Relation>& relations_;
+  std::vector<bool> used_;
+  std::set<int> placed_;  // ground components laid, supports standing, models built
+};
+
+}  // namespace
+
 AssemblyOrder assembly_order(const model::Scene& scene, const Unfolding& unfolding, const SheetLayout& layout,
                              const Guides& guides, const std::vector<std::string>& ground_components,
                              const std::vector<AssemblySupport>& supports) {
@@ -277,164 +462,37 @@ AssemblyOrder assembly_order(const model::Scene& scene, const Unfolding& unfoldi
   AssemblyOrder order;
   order.ground = ground_components;
   order.supports = supports;
-  const std::size_t n = scene.components().size();
-  // Role of every component: 0 model, 1 ground, 2 support, 3 curvature support.
-  std::vector<int> role(n, 0);
-  for (const std::string& g : ground_components) role[static_cast<std::size_t>(b.index(g))] = 1;
-  for (const AssemblySupport& s : supports) role[static_cast<std::size_t>(b.index(s.component))] = s.curvature ? 3 : 2;
-
-  // Models: components joined by pins and tapes among models (union-find), smallest area first.
-  std::vector<int> parent(n);
-  std::iota(parent.begin(), parent.end(), 0);
-  auto find = [&](int x) {
-    while (parent[static_cast<std::size_t>(x)] != x) x = parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
-    return x;
-  };
-  struct Relation {
-    bool pin;
-    int index, a, b;
-  };
-  std::vector<Relation> relations;
-  for (std::size_t k = 0; k < scene.pins.size(); ++k) {
-    relations.push_back({true, static_cast<int>(k), b.index(scene.pins[k].a.component), b.index(scene.pins[k].b.component)});
+  std::vector<Role> role(scene.components().size(), Role::Model);
+  for (const std::string& g : ground_components) role[static_cast<std::size_t>(b.index(g))] = Role::Ground;
+  for (const AssemblySupport& s : supports) {
+    role[static_cast<std::size_t>(b.index(s.component))] = s.curvature ? Role::Curvature : Role::Support;
   }
-  for (std::size_t k = 0; k < scene.tapes.size(); ++k) {
-    relations.push_back({false, static_cast<int>(k), b.index(scene.tapes[k].a.component), b.index(scene.tapes[k].b.component)});
-  }
-  for (const Relation& r : relations) {
-    if (role[static_cast<std::size_t>(r.a)] == 0 && role[static_cast<std::size_t>(r.b)] == 0) {
-      const int x = find(r.a), y = find(r.b);
-      parent[static_cast<std::size_t>(std::max(x, y))] = std::min(x, y);
-    }
-  }
-  std::map<int, std::vector<int>> groups;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (role[i] == 0) groups[find(static_cast<int>(i))].push_back(static_cast<int>(i));
-  }
-  std::vector<std::pair<double, std::vector<int>>> models;
-  for (auto& [root, members] : groups) {
-    double area = 0.0;
-    for (int m : members) area += b.area(m);
-    std::stable_sort(members.begin(), members.end(), [&](int x, int y) { return b.area(x) < b.area(y); });
-    models.push_back({area, members});
-  }
-  std::stable_sort(models.begin(), models.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
-  std::vector<int> model_of(n, -1);
-  for (std::size_t m = 0; m < models.size(); ++m) {
+  const std::vector<Relation> relations = scene_relations(scene, b);
+  const std::vector<ModelGroup> models = group_models(role, relations, b);
+  for (const ModelGroup& group : models) {
     AssemblyModel am;
-    am.area_m2 = models[m].first;
-    for (int c : models[m].second) {
-      am.components.push_back(scene.components()[static_cast<std::size_t>(c)].name);
-      model_of[static_cast<std::size_t>(c)] = static_cast<int>(m);
-    }
+    am.area_m2 = group.first;
+    for (int c : group.second) am.components.push_back(scene.components()[static_cast<std::size_t>(c)].name);
     am.name = join(am.components, "+");
     order.models.push_back(am);
   }
-  const auto& comps = scene.components();
-  auto name = [&](int c) { return comps[static_cast<std::size_t>(c)].name; };
-
   // 1. Cut out.
-  {
-    std::vector<int> all(unfolding.pieces.size());
-    std::iota(all.begin(), all.end(), 0);
-    AssemblyStep& s = b.add(AssemblyStep::Kind::CutOut, "",
+  std::vector<int> all(unfolding.pieces.size());
+  std::iota(all.begin(), all.end(), 0);
+  AssemblyStep& cut = b.add(AssemblyStep::Kind::CutOut, "",
                             "Print the sheets on both sides (long-edge duplex) and cut out every piece along its solid lines, "
                             "tabs and fold guides included: " + std::to_string(all.size()) + " pieces on " +
                                 std::to_string(layout.sheet_count) + " sheets.");
-    s.pieces = all;
-    s.sheets = b.sheets_of(all);
-  }
-  std::vector<bool> used(relations.size(), false);
-  // Relations between `c` and components in `done` (by role filter), not yet used.
-  auto take = [&](auto accept, std::vector<int>* pins, std::vector<int>* tapes) {
-    for (std::size_t k = 0; k < relations.size(); ++k) {
-      if (used[k] || !accept(relations[k])) continue;
-      used[k] = true;
-      (relations[k].pin ? pins : tapes)->push_back(relations[k].index);
-    }
-  };
-  std::set<int> placed;  // ground components laid, supports standing, models built
-  // 2. The ground components, and what is glued among them.
-  for (std::size_t i = 0; i < n; ++i) {
-    if (role[i] != 1) continue;
-    const int c = static_cast<int>(i);
-    b.build(c, -1);
-    placed.insert(c);
-    std::vector<int> pins, tapes;
-    take([&](const Relation& r) { return (r.a == c || r.b == c) && placed.count(r.a) && placed.count(r.b); }, &pins, &tapes);
-    b.relation_step(AssemblyStep::Kind::PlaceGround, name(c), "Lay **" + name(c) + "** on the ground" +
-                    (pins.empty() && tapes.empty() ? std::string() : ", glued to the ground pieces before it"), pins, tapes, -1);
-  }
-  // A support's seam (a tape of its own edges, closing its tube) right after it is folded.
-  auto close_seams = [&](int c) {
-    std::vector<int> pins, tapes;
-    take([&](const Relation& r) { return r.a == c && r.b == c; }, &pins, &tapes);
-    if (pins.empty() && tapes.empty()) return;
-    b.relation_step(AssemblyStep::Kind::JoinComponents, name(c), "Close the tube of **" + name(c) + "**: tape its seam", pins, tapes, -1);
-  };
-  // 3. Supports first: a scaffold on the ground.
-  for (std::size_t i = 0; i < n; ++i) {
-    if (role[i] != 2) continue;
-    const int c = static_cast<int>(i);
-    b.build(c, -1);
-    close_seams(c);
-    placed.insert(c);
-    std::vector<int> pins, tapes;
-    take([&](const Relation& r) {
-      const int other = r.a == c ? r.b : r.b == c ? r.a : -1;
-      return other >= 0 && (role[static_cast<std::size_t>(other)] == 1 || (role[static_cast<std::size_t>(other)] == 2 && placed.count(other)));
-    }, &pins, &tapes);
-    b.relation_step(AssemblyStep::Kind::PlaceSupport, name(c),
-                    pins.empty() && tapes.empty() ? "Stand support **" + name(c) + "** on the bare ground where the renders show it"
-                                                  : "Glue support **" + name(c) + "** onto the ground",
-                    pins, tapes, -1);
-  }
-  // 4. Models, smallest first; within a model each component, then what joins it to those before.
-  for (std::size_t m = 0; m < models.size(); ++m) {
-    std::set<int> done;
-    for (int c : models[m].second) {
-      b.build(c, static_cast<int>(m));
-      done.insert(c);
-      for (std::size_t k = 0; k < relations.size(); ++k) {
-        const Relation& r = relations[k];
-        if (used[k] || !(r.a == c || r.b == c) || !done.count(r.a) || !done.count(r.b)) continue;
-        used[k] = true;
-        std::vector<int> pins, tapes;
-        (r.pin ? pins : tapes).push_back(r.index);
-        const int other = r.a == c ? r.b : r.a;
-        b.relation_step(AssemblyStep::Kind::JoinComponents, name(c),
-                        std::string(r.pin ? "Pin (glue) " : "Tape ") + "**" + name(r.a) + "** " + (r.pin ? "onto" : "to") + " **" +
-                            name(r.b) + "**" + (other == c ? " (itself)" : ""),
-                        pins, tapes, static_cast<int>(m));
-      }
-    }
-    std::vector<int> pins, tapes;
-    take([&](const Relation& r) {
-      const bool in_a = done.count(r.a) > 0, in_b = done.count(r.b) > 0;
-      if (in_a == in_b) return false;
-      const int other = in_a ? r.b : r.a;
-      return role[static_cast<std::size_t>(other)] == 1 || role[static_cast<std::size_t>(other)] == 2;
-    }, &pins, &tapes);
-    b.relation_step(AssemblyStep::Kind::MountModel, order.models[m].name,
-                    pins.empty() && tapes.empty() ? "Set model **" + order.models[m].name + "** in its place"
-                                                  : "Glue model **" + order.models[m].name + "** onto its supports and the ground",
-                    pins, tapes, static_cast<int>(m));
-    for (int c : models[m].second) placed.insert(c);
-  }
-  // 5. Curvature supports last.
-  for (std::size_t i = 0; i < n; ++i) {
-    if (role[i] != 3) continue;
-    const int c = static_cast<int>(i);
-    b.build(c, -1);
-    close_seams(c);
-    std::vector<int> pins, tapes;
-    take([&](const Relation& r) { return r.a == c || r.b == c; }, &pins, &tapes);
-    b.relation_step(AssemblyStep::Kind::CurvatureSupport, name(c), "Glue curvature support **" + name(c) + "** between the end strips of its bend",
-                    pins, tapes, -1);
-    placed.insert(c);
-  }
-  // Anything left (relations among components of different models that are not ground or
-  // supports cannot exist: they would be one model).
+  cut.pieces = all;
+  cut.sheets = b.sheets_of(all);
+  // 2. The ground, 3. the supports, 4. the models, 5. the curvature supports. (Relations among
+  // components of different models that are not ground or supports cannot exist: they would be
+  // one model.)
+  Sequencer sequence(scene, b, role, relations);
+  sequence.ground();
+  sequence.supports();
+  sequence.models(models, order.models);
+  sequence.curvature_supports();
   order.steps = b.take();
   return order;
 }

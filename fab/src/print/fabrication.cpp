@@ -18,6 +18,7 @@
 
 #include "papercraft/common/errors.hpp"
 #include "papercraft/common/files.hpp"
+#include "papercraft/common/format.hpp"
 
 namespace papercraft::fab {
 namespace {
@@ -212,6 +213,228 @@ PrintableArea guided_printable_area(const FabricationSettings& settings) {
   return spec.printable(room);
 }
 
+namespace {
+
+Polygon placed_polygon(const Placement& place, const Polygon& p) {
+  Polygon out;
+  for (const Vector2d& q : p) out.push_back(place.apply(q));
+  return out;
+}
+
+// A piece's faces as drawn on the front (in their look) and on the back (in the component's back
+// colour), and which face is the largest (for the label).
+struct PieceFaces {
+  std::vector<SheetPolygon> fronts, backs;
+  int largest = 0;
+  double largest_area = -1.0;
+};
+
+PieceFaces piece_faces(const model::Scene& scene, const Piece& piece, const Placement& place) {
+  const model::SceneComponent* sc =
+      piece.component >= 0 ? &scene.components()[static_cast<std::size_t>(piece.component)] : nullptr;
+  PieceFaces out;
+  for (std::size_t k = 0; k < piece.faces.size(); ++k) {
+    const Polygon poly = placed_polygon(place, piece.face_polygon(static_cast<int>(k)));
+    if (area(poly) > out.largest_area) out.largest_area = area(poly), out.largest = static_cast<int>(k);
+    SheetPolygon front;
+    front.points = poly;
+    SheetPolygon back;
+    back.points = poly;
+    if (sc != nullptr) {
+      front.colour = colour(sc->color);
+      back.colour = colour(sc->back_color);
+      const model::Face& face = sc->component.face(piece.faces[k].source);
+      if (face.appearance >= 0 && static_cast<std::size_t>(face.appearance) < scene.appearances.size()) {
+        const model::Appearance& a = scene.appearances[static_cast<std::size_t>(face.appearance)];
+        front.colour = colour(a.color);
+        if (!a.texture_path.empty() && sc->component.has_sheet()) {
+          front.fill = SheetFill::Texture;
+          front.texture = a.texture_path;
+          for (model::VertexId v : face.vertices) front.uvs.push_back(a.texture_coordinates(sc->component.material(v)));
+        }
+      }
+    }
+    out.fronts.push_back(std::move(front));
+    out.backs.push_back(std::move(back));
+  }
+  return out;
+}
+
+// One side's faces onto the sheet. A side whose faces all have one plain colour is filled as the
+// piece's outline (its holes cut out): the same paper, with no seams between faces, and a fraction
+// of the points (an elephant's 5,558 triangles are 133 outlines).
+void fill_side(const Piece& piece, const Placement& place, std::vector<SheetPolygon>& faces, SheetSideDrawing& side) {
+  const bool plain = std::all_of(faces.begin(), faces.end(), [&](const SheetPolygon& f) {
+    return f.fill == SheetFill::Colour && f.colour == faces.front().colour;
+  });
+  if (faces.empty() || piece.outline.empty() || !plain) {
+    for (SheetPolygon& f : faces) side.polygons.push_back(std::move(f));
+    return;
+  }
+  SheetPolygon whole;
+  whole.colour = faces.front().colour;
+  for (std::size_t l = 0; l < piece.outline.size(); ++l) {
+    Polygon ring;
+    for (int v : piece.outline[l]) ring.push_back(place.apply(piece.vertices[static_cast<std::size_t>(v)].position_mm));
+    if (l == 0) {
+      whole.points = std::move(ring);
+    } else {
+      whole.holes.push_back(std::move(ring));
+    }
+  }
+  side.polygons.push_back(std::move(whole));
+}
+
+// The piece's cut and fold lines, drawn after its guide outlines, grouped by style: a few strokes
+// per piece rather than one per tab (which is what the PDF's size and time went on).
+struct PieceLines {
+  std::vector<SheetPolyline> cuts, valleys, mountains;
+
+  void add(Polygon points, bool closed, SheetLine style) {
+    std::vector<SheetPolyline>& to = style == SheetLine::Cut ? cuts : style == SheetLine::Valley ? valleys : mountains;
+    to.push_back({std::move(points), closed, style, 0.0});
+  }
+  void append_to(SheetSideDrawing& side) {
+    for (std::vector<SheetPolyline>* group : {&cuts, &valleys, &mountains}) {
+      for (SheetPolyline& l : *group) side.polylines.push_back(std::move(l));
+    }
+  }
+};
+
+// The cut around an Outward guide's outline `poly`, except along its hinge h0 -> h1: one line from
+// the hinge's end round to its start.
+void cut_around_guide(const Polygon& poly, const Vector2d& h0, const Vector2d& h1, PieceLines& lines) {
+  const double tol = 1e-6 * (h1 - h0).norm() + 1e-9;
+  auto on_hinge = [&](const Vector2d& p) {
+    const Vector2d d2 = h1 - h0;
+    const double t = (p - h0).dot(d2) / d2.squaredNorm();
+    return std::abs(cross(d2, p - h0)) / d2.norm() <= tol && t >= -1e-9 && t <= 1.0 + 1e-9;
+  };
+  const std::size_t n = poly.size();
+  std::vector<char> hinge_edge(n);
+  std::size_t start = n;
+  for (std::size_t k = 0; k < n; ++k) {
+    hinge_edge[k] = on_hinge(poly[k]) && on_hinge(poly[(k + 1) % n]);
+    if (hinge_edge[k] && start == n) start = (k + 1) % n;
+  }
+  if (start == n) {
+    lines.add(poly, true, SheetLine::Cut);
+    return;
+  }
+  Polygon run;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t k = (start + i) % n;
+    if (hinge_edge[k]) {
+      if (run.size() >= 2) lines.add(run, false, SheetLine::Cut);
+      run.clear();
+      continue;
+    }
+    if (run.empty()) run.push_back(poly[k]);
+    run.push_back(poly[(k + 1) % n]);
+  }
+  if (run.size() >= 2) lines.add(run, false, SheetLine::Cut);
+}
+
+// A guide (§6.2): green with the number on the shaded side, the transferred look on the other;
+// an Outward one is cut around.
+void draw_guide(const Guide& g, const Placement& place, double label_height_mm, SheetDrawing& d, PieceLines& lines) {
+  const Polygon poly = placed_polygon(place, g.outline_mm);
+  SheetSideDrawing& shaded = d.side(g.shaded);
+  SheetSideDrawing& other = d.side(g.shaded == SheetSide::Front ? SheetSide::Back : SheetSide::Front);
+  SheetPolygon green;
+  green.points = poly;
+  green.fill = SheetFill::Guide;
+  shaded.polygons.push_back(green);
+  shaded.polylines.push_back({poly, true, SheetLine::GuideOutline, 0.0});
+  SheetText number;
+  number.text = std::to_string(g.number);
+  number.position = centroid(poly);
+  // Small guides get smaller numbers: at most a third of the guide's size.
+  number.height_mm = std::clamp(std::sqrt(std::max(area(poly), 0.0)) / 3.0, 0.8, label_height_mm);
+  shaded.texts.push_back(number);
+  if (g.transferred) {
+    SheetPolygon look;
+    look.points = poly;
+    look.colour = g.transfer.colour;
+    if (!g.transfer.texture.empty()) {
+      look.fill = SheetFill::Texture;
+      look.texture = g.transfer.texture;
+      look.uvs = g.transfer.uvs;
+    }
+    other.polygons.push_back(look);
+  }
+  if (g.role == GuideRole::Outward) cut_around_guide(poly, place.apply(g.hinge_from), place.apply(g.hinge_to), lines);
+}
+
+// The outline: cut, except where a tab or fold guide is hinged (folded there instead).
+void draw_outline(const Piece& piece, const Placement& place, const std::vector<const Guide*>& outward, PieceLines& lines) {
+  const PlacedHinges hinges(outward, place);
+  for (const std::vector<int>& loop : piece.outline) {
+    Polygon run;
+    bool broken = false;
+    const std::size_t n = loop.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      const Vector2d a = place.apply(piece.vertices[static_cast<std::size_t>(loop[k])].position_mm);
+      const Vector2d b = place.apply(piece.vertices[static_cast<std::size_t>(loop[(k + 1) % n])].position_mm);
+      if (run.empty()) run.push_back(a);
+      double t = 0.0;
+      for (const Interval& h : hinges.on(a, b)) {
+        if (h.t0 > t) run.push_back(a + h.t0 * (b - a));
+        if (run.size() >= 2) lines.add(run, false, SheetLine::Cut);
+        lines.add({a + h.t0 * (b - a), a + h.t1 * (b - a)}, false, fold_style(h.angle));
+        run = {a + h.t1 * (b - a)};
+        t = std::max(t, h.t1);
+        broken = true;
+      }
+      if (t < 1.0) run.push_back(b);
+    }
+    if (!broken && run.size() > 2) {
+      run.pop_back();  // back at the start
+      lines.add(run, true, SheetLine::Cut);
+    } else if (run.size() >= 2) {
+      lines.add(run, false, SheetLine::Cut);
+    }
+  }
+}
+
+// Folds (creases stay flat and are not drawn).
+void draw_folds(const Piece& piece, const Placement& place, PieceLines& lines) {
+  for (const FoldEdge& f : piece.folds) {
+    if (f.angle_rad == 0.0) continue;
+    const PieceFace& face = piece.faces[static_cast<std::size_t>(f.face_a)];
+    const std::size_t m = face.corners.size();
+    const Vector2d a = place.apply(piece.vertices[static_cast<std::size_t>(face.corners[static_cast<std::size_t>(f.slot_a)])].position_mm);
+    const Vector2d b = place.apply(piece.vertices[static_cast<std::size_t>(face.corners[(static_cast<std::size_t>(f.slot_a) + 1) % m])].position_mm);
+    lines.add({a, b}, false, fold_style(f.angle_rad));
+  }
+}
+
+// One piece onto its sheet: faces, guides, cut and fold lines, and the label on the back at the
+// centre of the largest face.
+void draw_piece(const model::Scene& scene, const Piece& piece, const Placement& place,
+                const std::vector<const Guide*>& piece_guides, double label_height_mm, SheetDrawing& d) {
+  PieceFaces faces = piece_faces(scene, piece, place);
+  fill_side(piece, place, faces.fronts, d.front);
+  fill_side(piece, place, faces.backs, d.back);
+  PieceLines lines;
+  std::vector<const Guide*> outward;
+  for (const Guide* g : piece_guides) {
+    if (g->role == GuideRole::Outward) outward.push_back(g);
+  }
+  for (const Guide* g : piece_guides) draw_guide(*g, place, label_height_mm, d, lines);
+  draw_outline(piece, place, outward, lines);
+  draw_folds(piece, place, lines);
+  lines.append_to(d.front);
+  SheetText label;
+  label.text = piece_label(piece.id) + (piece.source.empty() ? "" : " " + piece.source);
+  label.position = centroid(placed_polygon(place, piece.face_polygon(faces.largest)));
+  const double size = std::sqrt(std::max(faces.largest_area, 0.0));
+  label.height_mm = std::clamp(size / 6.0, 0.8, label_height_mm);
+  d.back.texts.push_back(label);
+}
+
+}  // namespace
+
 std::vector<SheetDrawing> draw_sheets(const model::Scene& scene, const Unfolding& unfolding, const SheetLayout& layout,
                                       const Guides& guides, double label_height_mm) {
   std::vector<SheetDrawing> sheets(static_cast<std::size_t>(layout.sheet_count));
@@ -225,188 +448,8 @@ std::vector<SheetDrawing> draw_sheets(const model::Scene& scene, const Unfolding
   for (const Guide& g : guides.guides) by_piece[static_cast<std::size_t>(g.piece)].push_back(&g);
   for (const Piece& piece : unfolding.pieces) {
     const Placement& place = layout.placements[static_cast<std::size_t>(piece.id)];
-    SheetDrawing& d = sheets[static_cast<std::size_t>(place.sheet)];
-    auto placed = [&](const Polygon& p) {
-      Polygon out;
-      for (const Vector2d& q : p) out.push_back(place.apply(q));
-      return out;
-    };
-    const model::SceneComponent* sc =
-        piece.component >= 0 ? &scene.components()[static_cast<std::size_t>(piece.component)] : nullptr;
-    // Faces: front in their look, back in the component's back colour. A side whose faces all
-    // have one plain colour is filled as the piece's outline (its holes cut out): the same paper,
-    // with no seams between faces, and a fraction of the points (an elephant's 5,558 triangles
-    // are 133 outlines).
-    int largest = 0;
-    double largest_area = -1.0;
-    std::vector<SheetPolygon> fronts, backs;
-    for (std::size_t k = 0; k < piece.faces.size(); ++k) {
-      const Polygon poly = placed(piece.face_polygon(static_cast<int>(k)));
-      if (area(poly) > largest_area) largest_area = area(poly), largest = static_cast<int>(k);
-      SheetPolygon front;
-      front.points = poly;
-      SheetPolygon back;
-      back.points = poly;
-      if (sc != nullptr) {
-        front.colour = colour(sc->color);
-        back.colour = colour(sc->back_color);
-        const model::Face& face = sc->component.face(piece.faces[k].source);
-        if (face.appearance >= 0 && static_cast<std::size_t>(face.appearance) < scene.appearances.size()) {
-          const model::Appearance& a = scene.appearances[static_cast<std::size_t>(face.appearance)];
-          front.colour = colour(a.color);
-          if (!a.texture_path.empty() && sc->component.has_sheet()) {
-            front.fill = SheetFill::Texture;
-            front.texture = a.texture_path;
-            for (model::VertexId v : face.vertices) front.uvs.push_back(a.texture_coordinates(sc->component.material(v)));
-          }
-        }
-      }
-      fronts.push_back(std::move(front));
-      backs.push_back(std::move(back));
-    }
-    auto plain = [](const std::vector<SheetPolygon>& faces) {
-      return std::all_of(faces.begin(), faces.end(), [&](const SheetPolygon& f) {
-        return f.fill == SheetFill::Colour && f.colour == faces.front().colour;
-      });
-    };
-    for (auto [faces, side] : {std::pair{&fronts, &d.front}, std::pair{&backs, &d.back}}) {
-      if (faces->empty() || piece.outline.empty() || !plain(*faces)) {
-        for (SheetPolygon& f : *faces) side->polygons.push_back(std::move(f));
-        continue;
-      }
-      SheetPolygon whole;
-      whole.colour = faces->front().colour;
-      for (std::size_t l = 0; l < piece.outline.size(); ++l) {
-        Polygon ring;
-        for (int v : piece.outline[l]) ring.push_back(place.apply(piece.vertices[static_cast<std::size_t>(v)].position_mm));
-        if (l == 0) {
-          whole.points = std::move(ring);
-        } else {
-          whole.holes.push_back(std::move(ring));
-        }
-      }
-      side->polygons.push_back(std::move(whole));
-    }
-    // The piece's cut and fold lines, drawn after its guide outlines, grouped by style: a few
-    // strokes per piece rather than one per tab (which is what the PDF's size and time went on).
-    std::vector<SheetPolyline> cuts, valleys, mountains;
-    auto line = [&](Polygon points, bool closed, SheetLine style) {
-      std::vector<SheetPolyline>& to = style == SheetLine::Cut ? cuts : style == SheetLine::Valley ? valleys : mountains;
-      to.push_back({std::move(points), closed, style, 0.0});
-    };
-    std::vector<const Guide*> outward;
-    for (const Guide* g : by_piece[static_cast<std::size_t>(piece.id)]) {
-      if (g->role == GuideRole::Outward) outward.push_back(g);
-    }
-    // Guides: green with the number on the shaded side, the transferred look on the other.
-    for (const Guide* g : by_piece[static_cast<std::size_t>(piece.id)]) {
-      const Polygon poly = placed(g->outline_mm);
-      SheetSideDrawing& shaded = d.side(g->shaded);
-      SheetSideDrawing& other = d.side(g->shaded == SheetSide::Front ? SheetSide::Back : SheetSide::Front);
-      SheetPolygon green;
-      green.points = poly;
-      green.fill = SheetFill::Guide;
-      shaded.polygons.push_back(green);
-      shaded.polylines.push_back({poly, true, SheetLine::GuideOutline, 0.0});
-      SheetText number;
-      number.text = std::to_string(g->number);
-      number.position = centroid(poly);
-      // Small guides get smaller numbers: at most a third of the guide's size.
-      number.height_mm = std::clamp(std::sqrt(std::max(area(poly), 0.0)) / 3.0, 0.8, label_height_mm);
-      shaded.texts.push_back(number);
-      if (g->transferred) {
-        SheetPolygon look;
-        look.points = poly;
-        look.colour = g->transfer.colour;
-        if (!g->transfer.texture.empty()) {
-          look.fill = SheetFill::Texture;
-          look.texture = g->transfer.texture;
-          look.uvs = g->transfer.uvs;
-        }
-        other.polygons.push_back(look);
-      }
-      if (g->role == GuideRole::Outward) {
-        // Cut around it, except along its hinge.
-        const Vector2d h0 = place.apply(g->hinge_from), h1 = place.apply(g->hinge_to);
-        const double tol = 1e-6 * (h1 - h0).norm() + 1e-9;
-        auto on_hinge = [&](const Vector2d& p) {
-          const Vector2d d2 = h1 - h0;
-          const double t = (p - h0).dot(d2) / d2.squaredNorm();
-          return std::abs(cross(d2, p - h0)) / d2.norm() <= tol && t >= -1e-9 && t <= 1.0 + 1e-9;
-        };
-        // One line from the hinge's end round to its start.
-        const std::size_t n = poly.size();
-        std::vector<char> hinge_edge(n);
-        std::size_t start = n;
-        for (std::size_t k = 0; k < n; ++k) {
-          hinge_edge[k] = on_hinge(poly[k]) && on_hinge(poly[(k + 1) % n]);
-          if (hinge_edge[k] && start == n) start = (k + 1) % n;
-        }
-        if (start == n) {
-          line(poly, true, SheetLine::Cut);
-        } else {
-          Polygon run;
-          for (std::size_t i = 0; i < n; ++i) {
-            const std::size_t k = (start + i) % n;
-            if (hinge_edge[k]) {
-              if (run.size() >= 2) line(run, false, SheetLine::Cut);
-              run.clear();
-              continue;
-            }
-            if (run.empty()) run.push_back(poly[k]);
-            run.push_back(poly[(k + 1) % n]);
-          }
-          if (run.size() >= 2) line(run, false, SheetLine::Cut);
-        }
-      }
-    }
-    // The outline: cut, except where a tab or fold guide is hinged (folded there instead).
-    const PlacedHinges hinges(outward, place);
-    for (const std::vector<int>& loop : piece.outline) {
-      Polygon run;
-      bool broken = false;
-      const std::size_t n = loop.size();
-      for (std::size_t k = 0; k < n; ++k) {
-        const Vector2d a = place.apply(piece.vertices[static_cast<std::size_t>(loop[k])].position_mm);
-        const Vector2d b = place.apply(piece.vertices[static_cast<std::size_t>(loop[(k + 1) % n])].position_mm);
-        if (run.empty()) run.push_back(a);
-        double t = 0.0;
-        for (const Interval& h : hinges.on(a, b)) {
-          if (h.t0 > t) run.push_back(a + h.t0 * (b - a));
-          if (run.size() >= 2) line(run, false, SheetLine::Cut);
-          line({a + h.t0 * (b - a), a + h.t1 * (b - a)}, false, fold_style(h.angle));
-          run = {a + h.t1 * (b - a)};
-          t = std::max(t, h.t1);
-          broken = true;
-        }
-        if (t < 1.0) run.push_back(b);
-      }
-      if (!broken && run.size() > 2) {
-        run.pop_back();  // back at the start
-        line(run, true, SheetLine::Cut);
-      } else if (run.size() >= 2) {
-        line(run, false, SheetLine::Cut);
-      }
-    }
-    // Folds (creases stay flat and are not drawn).
-    for (const FoldEdge& f : piece.folds) {
-      if (f.angle_rad == 0.0) continue;
-      const PieceFace& face = piece.faces[static_cast<std::size_t>(f.face_a)];
-      const std::size_t m = face.corners.size();
-      const Vector2d a = place.apply(piece.vertices[static_cast<std::size_t>(face.corners[static_cast<std::size_t>(f.slot_a)])].position_mm);
-      const Vector2d b = place.apply(piece.vertices[static_cast<std::size_t>(face.corners[(static_cast<std::size_t>(f.slot_a) + 1) % m])].position_mm);
-      line({a, b}, false, fold_style(f.angle_rad));
-    }
-    for (std::vector<SheetPolyline>* group : {&cuts, &valleys, &mountains}) {
-      for (SheetPolyline& l : *group) d.front.polylines.push_back(std::move(l));
-    }
-    // The label on the back, at the centre of the largest face.
-    SheetText label;
-    label.text = piece_label(piece.id) + (piece.source.empty() ? "" : " " + piece.source);
-    label.position = centroid(placed(piece.face_polygon(largest)));
-    const double size = std::sqrt(std::max(largest_area, 0.0));
-    label.height_mm = std::clamp(size / 6.0, 0.8, label_height_mm);
-    d.back.texts.push_back(label);
+    draw_piece(scene, piece, place, by_piece[static_cast<std::size_t>(piece.id)], label_height_mm,
+               sheets[static_cast<std::size_t>(place.sheet)]);
   }
   return sheets;
 }
@@ -425,11 +468,7 @@ PackedPieces unfold_and_pack(const std::function<Unfolding(const PrintableArea&)
     PrintableArea area = full;
     area.width_mm *= limit;
     area.height_mm *= limit;
-    if (limit < 1.0) {
-      char note[64];
-      std::snprintf(note, sizeof note, " (pieces limited to %.0f %% of it)", 100.0 * limit);
-      area.description += note;
-    }
+    if (limit < 1.0) area.description += " (pieces limited to " + format_fixed(100.0 * limit, 0) + " % of it)";
     auto t = clock::now();
     try {
       trial.unfolding = unfold(area);

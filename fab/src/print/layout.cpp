@@ -6,12 +6,9 @@
 #include <algorithm>
 #include <atomic>
 #include <bit>
-#include <charconv>
-#include <string_view>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <optional>
@@ -19,6 +16,7 @@
 
 #include "geometry/flat_geometry.hpp"
 #include "papercraft/common/errors.hpp"
+#include "papercraft/common/format.hpp"
 
 namespace papercraft::fab {
 
@@ -45,17 +43,6 @@ double extras_area(const Polygons& extras) {
   double a = 0.0;
   for (const auto& poly : extras) a += polygon_area(poly);
   return a;
-}
-
-std::string fmt(double v, int digits = 1) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  std::string s = buf;
-  if (s.find('.') != std::string::npos) {
-    while (s.back() == '0') s.pop_back();
-    if (s.back() == '.') s.pop_back();
-  }
-  return s;
 }
 
 }  // namespace
@@ -95,10 +82,10 @@ PrintableArea SheetSpec::printable(double tab_room_mm) const {
   PrintableArea a;
   a.width_mm = paper.width_mm - 2 * (margin_mm + tab_room_mm);
   a.height_mm = paper.height_mm - 2 * (margin_mm + tab_room_mm);
-  a.description = paper.name + " (" + fmt(paper.width_mm) + " x " + fmt(paper.height_mm) +
-                  " mm) with " + fmt(margin_mm, 3) + " mm margins" +
-                  (tab_room_mm > 0.0 ? " and " + fmt(tab_room_mm, 3) + " mm for the tabs" : std::string()) + ": " +
-                  fmt(a.width_mm, 3) + " x " + fmt(a.height_mm, 3) + " mm";
+  a.description = paper.name + " (" + format_trimmed(paper.width_mm, 1) + " x " + format_trimmed(paper.height_mm, 1) +
+                  " mm) with " + format_trimmed(margin_mm, 3) + " mm margins" +
+                  (tab_room_mm > 0.0 ? " and " + format_trimmed(tab_room_mm, 3) + " mm for the tabs" : std::string()) + ": " +
+                  format_trimmed(a.width_mm, 3) + " x " + format_trimmed(a.height_mm, 3) + " mm";
   return a;
 }
 
@@ -106,12 +93,12 @@ void SheetSpec::validate() const {
   if (!(paper.width_mm > 0.0) || !(paper.height_mm > 0.0))
     throw InputError("paper '" + paper.name + "'", "has no area");
   if (!(margin_mm >= 0.0) || !std::isfinite(margin_mm)) {
-    throw InputError("--margin-mm", "must be zero or positive, not " + fmt(margin_mm, 3));
+    throw InputError("--margin-mm", "must be zero or positive, not " + format_trimmed(margin_mm, 3));
   }
   if (2 * margin_mm >= std::min(paper.width_mm, paper.height_mm)) {
-    throw InputError("--margin-mm " + fmt(margin_mm, 3),
+    throw InputError("--margin-mm " + format_trimmed(margin_mm, 3),
                      "margins on both sides leave nothing of the " + paper.name + " sheet (" +
-                         fmt(paper.width_mm) + " x " + fmt(paper.height_mm) + " mm)");
+                         format_trimmed(paper.width_mm, 1) + " x " + format_trimmed(paper.height_mm, 1) + " mm)");
   }
   if (!(spacing_mm >= 0.0) || !std::isfinite(spacing_mm))
     throw InputError("--spacing-mm", "must be zero or positive");
@@ -596,12 +583,64 @@ Trial raster_fill(const Unfolding& u, const PieceAttachments& attachments,
   return t;
 }
 
+// One rectangle packing (§6.3): the pieces in the order `ids`, each on the first sheet
+// where `rule` finds room for one of its candidate boxes (the best by the rule's two scores, or
+// the first that fits if turn_only_if_needed).
+Trial pack_boxes(const Unfolding& u, const std::vector<std::vector<Candidate>>& cands, const std::vector<double>& paper,
+                 const std::vector<int>& ids, const SheetSpec& spec, Rule rule, bool turn_only_if_needed) {
+  const PrintableArea area = spec.printable();
+  const double inset = detail::kPlacementInsetMm;
+  const double bin_w = area.width_mm + spec.spacing_mm, bin_h = area.height_mm + spec.spacing_mm;
+  std::vector<Bin> bins;
+  Trial t;
+  t.placements.resize(u.pieces.size());
+  for (int id : ids) {
+    int placed_sheet = -1;
+    Rect where;
+    Candidate chosen;
+    for (std::size_t s = 0; s <= bins.size() && placed_sheet < 0; ++s) {
+      if (s == bins.size()) bins.emplace_back(bin_w, bin_h);
+      double best1 = 0, best2 = 0;
+      bool found = false;
+      for (const Candidate& c : cands[static_cast<std::size_t>(id)]) {
+        if (turn_only_if_needed && found) break;  // the first orientation that fits, in order
+        double s1 = 0, s2 = 0;
+        Rect r;
+        if (bins[s].best(c.w + spec.spacing_mm + 2 * inset, c.h + spec.spacing_mm + 2 * inset,
+                         rule, s1, s2, r) &&
+            (!found || s1 < best1 || (s1 == best1 && s2 < best2))) {
+          found = true;
+          best1 = s1;
+          best2 = s2;
+          where = r;
+          chosen = c;
+        }
+      }
+      if (found) placed_sheet = static_cast<int>(s);
+    }
+    PAPERCRAFT_ASSERT(placed_sheet >= 0,
+                      "layout: a piece that fits an empty sheet was not placed");
+    bins[static_cast<std::size_t>(placed_sheet)].place(where);
+    Placement& pl = t.placements[static_cast<std::size_t>(id)];
+    pl.piece = id;
+    pl.sheet = placed_sheet;
+    pl.rotation_rad = chosen.angle;
+    pl.translation_mm = Vector2d(spec.margin_mm + where.x + inset - chosen.min_x,
+                                 spec.margin_mm + where.y + inset - chosen.min_y);
+    if (t.sheets.size() <= static_cast<std::size_t>(placed_sheet)) {
+      t.sheets.resize(static_cast<std::size_t>(placed_sheet) + 1);
+      t.sheet_area.resize(static_cast<std::size_t>(placed_sheet) + 1, 0.0);
+    }
+    t.sheets[static_cast<std::size_t>(placed_sheet)].push_back(id);
+    t.sheet_area[static_cast<std::size_t>(placed_sheet)] += paper[static_cast<std::size_t>(id)];
+  }
+  return t;
+}
+
 }  // namespace
 
 SheetLayout layout_pieces(const Unfolding& u, const SheetSpec& spec, const PieceAttachments& attachments) {
   const PrintableArea area = spec.printable();
-  const double inset = detail::kPlacementInsetMm;
-  const double bin_w = area.width_mm + spec.spacing_mm, bin_h = area.height_mm + spec.spacing_mm;
   PAPERCRAFT_ASSERT(attachments.empty() || attachments.size() == u.pieces.size(),
                     "layout: attachments must be given for every piece or none");
   std::vector<std::vector<Candidate>> cands;
@@ -614,8 +653,8 @@ SheetLayout layout_pieces(const Unfolding& u, const SheetSpec& spec, const Piece
       const detail::Orientation c = detail::min_area_orientation(
           extras.empty() ? p.hull_mm : detail::convex_hull(footprint_points(p, extras)));
       throw InputError("piece " + std::to_string(p.id) + " (" + p.source + ")",
-                       "is " + fmt(std::max(c.width, c.height)) + " x " +
-                           fmt(std::min(c.width, c.height)) +
+                       "is " + format_trimmed(std::max(c.width, c.height), 1) + " x " +
+                           format_trimmed(std::min(c.width, c.height), 1) +
                            (extras.empty() ? std::string() : std::string(" with its tabs")) +
                            " mm and does not fit on the printable area (" + area.description +
                            "); unfold it for this paper and margin");
@@ -668,49 +707,7 @@ SheetLayout layout_pieces(const Unfolding& u, const SheetSpec& spec, const Piece
     });
     for (const bool turn_only_if_needed : {false, true}) {
       for (const auto& [rule, rule_name] : rules) {
-        std::vector<Bin> bins;
-        Trial t;
-        t.placements.resize(u.pieces.size());
-        for (int id : ids) {
-          int placed_sheet = -1;
-          Rect where;
-          Candidate chosen;
-          for (std::size_t s = 0; s <= bins.size() && placed_sheet < 0; ++s) {
-            if (s == bins.size()) bins.emplace_back(bin_w, bin_h);
-            double best1 = 0, best2 = 0;
-            bool found = false;
-            for (const Candidate& c : cands[static_cast<std::size_t>(id)]) {
-              if (turn_only_if_needed && found) break;  // the first orientation that fits, in order
-              double s1 = 0, s2 = 0;
-              Rect r;
-              if (bins[s].best(c.w + spec.spacing_mm + 2 * inset, c.h + spec.spacing_mm + 2 * inset,
-                               rule, s1, s2, r) &&
-                  (!found || s1 < best1 || (s1 == best1 && s2 < best2))) {
-                found = true;
-                best1 = s1;
-                best2 = s2;
-                where = r;
-                chosen = c;
-              }
-            }
-            if (found) placed_sheet = static_cast<int>(s);
-          }
-          PAPERCRAFT_ASSERT(placed_sheet >= 0,
-                            "layout: a piece that fits an empty sheet was not placed");
-          bins[static_cast<std::size_t>(placed_sheet)].place(where);
-          Placement& pl = t.placements[static_cast<std::size_t>(id)];
-          pl.piece = id;
-          pl.sheet = placed_sheet;
-          pl.rotation_rad = chosen.angle;
-          pl.translation_mm = Vector2d(spec.margin_mm + where.x + inset - chosen.min_x,
-                                       spec.margin_mm + where.y + inset - chosen.min_y);
-          if (t.sheets.size() <= static_cast<std::size_t>(placed_sheet)) {
-            t.sheets.resize(static_cast<std::size_t>(placed_sheet) + 1);
-            t.sheet_area.resize(static_cast<std::size_t>(placed_sheet) + 1, 0.0);
-          }
-          t.sheets[static_cast<std::size_t>(placed_sheet)].push_back(id);
-          t.sheet_area[static_cast<std::size_t>(placed_sheet)] += paper[static_cast<std::size_t>(id)];
-        }
+        const Trial t = pack_boxes(u, cands, paper, ids, spec, rule, turn_only_if_needed);
         consider(t, std::string(order.name) + " order, " + rule_name +
                         (turn_only_if_needed ? ", turned only if needed" : ", best turn"));
       }
@@ -745,7 +742,7 @@ SheetLayout layout_pieces(const Unfolding& u, const SheetSpec& spec, const Piece
     trial.sheets = t.sheets;
     trial.sheet_count = static_cast<int>(t.sheets.size());
     if (check_layout(u, trial).empty()) {
-      consider(t, "polygon bottom-left fill on a " + fmt(cell) + " mm raster");
+      consider(t, "polygon bottom-left fill on a " + format_trimmed(cell, 1) + " mm raster");
     }
   }
   if (fine_worker.joinable()) {
@@ -795,8 +792,8 @@ std::string check_layout(const Unfolding& u, const SheetLayout& layout) {
       const std::vector<Vector2d> v = layout.placed_vertices(p);
       for (const Vector2d& q : v) {
         if (!(q.x() >= x0 && q.x() <= x1 && q.y() >= y0 && q.y() <= y1)) {
-          return "piece " + std::to_string(id) + " has a corner at (" + fmt(q.x(), 6) + ", " +
-                 fmt(q.y(), 6) + ") mm, outside the printable area of sheet " + std::to_string(s);
+          return "piece " + std::to_string(id) + " has a corner at (" + format_trimmed(q.x(), 6) + ", " +
+                 format_trimmed(q.y(), 6) + ") mm, outside the printable area of sheet " + std::to_string(s);
         }
       }
       for (std::size_t k = 0; k < p.faces.size(); ++k) {
@@ -813,7 +810,7 @@ std::string check_layout(const Unfolding& u, const SheetLayout& layout) {
         for (const Vector2d& q : it.poly) {
           if (!(q.x() >= x0 && q.x() <= x1 && q.y() >= y0 && q.y() <= y1)) {
             return "attachment " + std::to_string(k) + " of piece " + std::to_string(id) + " has a corner at (" +
-                   fmt(q.x(), 6) + ", " + fmt(q.y(), 6) + ") mm, outside the printable area of sheet " +
+                   format_trimmed(q.x(), 6) + ", " + format_trimmed(q.y(), 6) + ") mm, outside the printable area of sheet " +
                    std::to_string(s);
           }
           it.box.extend(q);
@@ -841,315 +838,6 @@ std::string check_layout(const Unfolding& u, const SheetLayout& layout) {
     }
   }
   return "";
-}
-
-// --- outputs -------------------------------------------------------------------------------------
-
-namespace {
-
-// A direct JSON writer for the layout (a large mesh's layout is megabytes: building a document
-// first took most of the time of writing it). Objects one key a line, numbers and points inline.
-class JsonText {
- public:
-  std::string out;
-
-  static void append_number(std::string& to, double v) {
-    if (!std::isfinite(v)) {
-      to += "null";
-      return;
-    }
-    char buffer[32];
-    const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);  // shortest round trip
-    std::string_view text(buffer, static_cast<std::size_t>(r.ptr - buffer));
-    to += text;
-    if (text.find_first_of(".e") == std::string_view::npos) to += ".0";
-  }
-  static void append_string(std::string& to, std::string_view text) {
-    to += '"';
-    for (const char c : text) {
-      switch (c) {
-        case '"': to += "\\\""; break;
-        case '\\': to += "\\\\"; break;
-        case '\n': to += "\\n"; break;
-        case '\t': to += "\\t"; break;
-        case '\r': to += "\\r"; break;
-        default:
-          if (static_cast<unsigned char>(c) < 0x20) {
-            char esc[8];
-            std::snprintf(esc, sizeof esc, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
-            to += esc;
-          } else {
-            to += c;
-          }
-      }
-    }
-    to += '"';
-  }
-  static std::string number(double v) {
-    std::string t;
-    append_number(t, v);
-    return t;
-  }
-  static std::string point(const Vector2d& p) { return "[" + number(p.x()) + ", " + number(p.y()) + "]"; }
-  static std::string string(std::string_view v) {
-    std::string t;
-    append_string(t, v);
-    return t;
-  }
-  template <class T>
-  static std::string integers(const std::vector<T>& values) {
-    std::string t = "[";
-    for (std::size_t i = 0; i < values.size(); ++i) t += (i ? ", " : "") + std::to_string(values[i]);
-    return t + "]";
-  }
-  static std::string points(const std::vector<Vector2d>& pts) {
-    std::string t = "[";
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      if (i) t += ", ";
-      t += point(pts[i]);
-    }
-    return t + "]";
-  }
-
-  // Objects and arrays of objects: open, keys (each written whole, on its own line), close.
-  void open(char bracket) {
-    out += bracket;
-    first_.push_back(true);
-  }
-  void close(char bracket) {
-    const bool empty = first_.back();
-    first_.pop_back();
-    if (!empty) {
-      out += '\n';
-      indent();
-    }
-    out += bracket;
-  }
-  void key(std::string_view name) {  // then the value: raw(...), or open(...)
-    next_item();
-    append_string(out, name);
-    out += ": ";
-  }
-  void item() { next_item(); }  // an array element follows
-  void raw(std::string_view text) { out += text; }
-  void field(std::string_view name, std::string_view json_value) {
-    key(name);
-    raw(json_value);
-  }
-
- private:
-  std::vector<bool> first_;
-  void indent() { out.append(first_.size(), ' '); }
-  void next_item() {
-    if (!first_.back()) out += ',';
-    first_.back() = false;
-    out += '\n';
-    indent();
-  }
-};
-
-}  // namespace
-
-std::string layout_to_json(const Unfolding& u, const SheetLayout& layout,
-                           const std::string& source) {
-  using J = JsonText;
-  J j;
-  j.out.reserve(1024 + u.pieces.size() * 4096);
-  j.open('{');
-  j.field("format", J::string("papercraft3d-layout"));
-  j.field("version", "1");
-  j.field("source", J::string(source));
-  j.field("scale", J::number(u.scale));
-  j.key("edge_weights");
-  j.open('{');
-  j.field("flat", J::number(u.flat_weight));
-  j.field("concave", J::number(u.concave_weight));
-  j.close('}');
-  j.key("paper");
-  j.open('{');
-  j.field("name", J::string(layout.spec.paper.name));
-  j.field("width_mm", J::number(layout.spec.paper.width_mm));
-  j.field("height_mm", J::number(layout.spec.paper.height_mm));
-  j.field("margin_mm", J::number(layout.spec.margin_mm));
-  j.field("spacing_mm", J::number(layout.spec.spacing_mm));
-  j.close('}');
-  std::size_t cuts = 0;
-  for (const Piece& p : u.pieces) cuts += p.cut_edges.size();
-  j.key("summary");
-  j.open('{');
-  j.field("pieces", std::to_string(u.pieces.size()));
-  j.field("sheets", std::to_string(layout.sheet_count));
-  j.field("faces", std::to_string(u.stats.faces));
-  j.field("cut_edges", std::to_string(cuts / 2));
-  j.field("cuts_overlap", std::to_string(u.stats.cuts_overlap));
-  j.field("cuts_size", std::to_string(u.stats.cuts_size));
-  j.field("cuts_development", std::to_string(u.stats.cuts_development));
-  j.field("piece_area_mm2", J::number(u.total_area_mm2()));
-  j.field("attachment_area_mm2", J::number(layout.attachment_area_mm2()));
-  j.field("paper_use", J::number(layout.paper_use(u)));
-  j.field("packing", J::string(layout.heuristic));
-  j.close('}');
-  const PrintableArea area = layout.spec.printable();
-  j.key("sheets");
-  j.open('[');
-  for (std::size_t s = 0; s < layout.sheets.size(); ++s) {
-    double a = 0.0;
-    for (int id : layout.sheets[s])
-      a += u.pieces[static_cast<std::size_t>(id)].area_mm2 + layout.attachment_area_mm2(id);
-    j.item();
-    j.open('{');
-    j.field("index", std::to_string(s));
-    j.field("pieces", J::integers(layout.sheets[s]));
-    j.field("paper_use", J::number(a / (area.width_mm * area.height_mm)));
-    j.close('}');
-  }
-  j.close(']');
-  j.key("pieces");
-  j.open('[');
-  for (const Piece& p : u.pieces) {
-    const Placement& pl = layout.placements[static_cast<std::size_t>(p.id)];
-    const std::vector<Vector2d> v = layout.placed_vertices(p);
-    j.item();
-    j.open('{');
-    j.field("id", std::to_string(p.id));
-    j.field("source", J::string(p.source));
-    j.field("component", std::to_string(p.component));
-    j.field("sheet", std::to_string(pl.sheet));
-    j.field("rotation_deg", J::number(pl.rotation_rad * 180.0 / std::numbers::pi));
-    j.field("translation_mm", J::point(pl.translation_mm));
-    j.field("area_mm2", J::number(p.area_mm2));
-    j.key("vertices");
-    j.open('[');
-    for (std::size_t i = 0; i < p.vertices.size(); ++i) {
-      j.item();
-      j.raw("{\"vertex\": " + std::to_string(p.vertices[i].source.value) + ", \"position_mm\": " + J::point(v[i]) + "}");
-    }
-    j.close(']');
-    j.key("faces");
-    j.open('[');
-    for (const PieceFace& f : p.faces) {
-      std::vector<Vector2d> poly;
-      std::vector<std::uint32_t> edges;
-      for (int c : f.corners) poly.push_back(v[static_cast<std::size_t>(c)]);
-      for (model::EdgeId e : f.edges) edges.push_back(e.value);
-      j.item();
-      j.raw("{\"face\": " + std::to_string(f.source.value) + ", \"corners\": " + J::integers(f.corners) +
-            ", \"edges\": " + J::integers(edges) + ", \"polygon_mm\": " + J::points(poly) + "}");
-    }
-    j.close(']');
-    j.key("outline_mm");
-    j.open('[');
-    for (const std::vector<int>& loop : p.outline) {
-      std::vector<Vector2d> pts;
-      for (int c : loop) pts.push_back(v[static_cast<std::size_t>(c)]);
-      j.item();
-      j.raw(J::points(pts));
-    }
-    j.close(']');
-    j.key("folds");
-    j.open('[');
-    for (const FoldEdge& f : p.folds) {
-      j.item();
-      j.raw("{\"edge\": " + std::to_string(f.source.value) + ", \"faces\": [" + std::to_string(f.face_a) + ", " +
-            std::to_string(f.face_b) + "], \"slots\": [" + std::to_string(f.slot_a) + ", " + std::to_string(f.slot_b) +
-            "], \"kind\": " + J::string(f.is_valley() ? "valley" : f.is_mountain() ? "mountain" : "crease") +
-            ", \"angle_deg\": " + J::number(f.angle_rad * 180.0 / std::numbers::pi) + "}");
-    }
-    j.close(']');
-    j.key("cut_edges");
-    j.open('[');
-    for (const CutEdge& c : p.cut_edges) {
-      const PieceFace& f = p.faces[static_cast<std::size_t>(c.face)];
-      const Vector2d a = v[static_cast<std::size_t>(f.corners[static_cast<std::size_t>(c.slot)])];
-      const Vector2d b = v[static_cast<std::size_t>(
-          f.corners[(static_cast<std::size_t>(c.slot) + 1) % f.corners.size()])];
-      j.item();
-      j.raw("{\"edge\": " + std::to_string(c.source.value) + ", \"face\": " + std::to_string(c.face) +
-            ", \"slot\": " + std::to_string(c.slot) + ", \"from_mm\": " + J::point(a) + ", \"to_mm\": " + J::point(b) +
-            ", \"partner_piece\": " + std::to_string(c.partner_piece) + ", \"partner_cut\": " +
-            std::to_string(c.partner_cut) + ", \"angle_deg\": " + J::number(c.angle_rad * 180.0 / std::numbers::pi) +
-            ", \"reason\": " + J::string(to_string(c.reason)) + ", \"length_mm\": " + J::number(c.length_mm) + "}");
-    }
-    j.close(']');
-    j.key("attachments_mm");
-    j.open('[');
-    for (std::size_t k = 0; k < extras_of(layout.attachments_mm, p.id).size(); ++k) {
-      j.item();
-      j.raw(J::points(layout.placed_attachment(p.id, static_cast<int>(k))));
-    }
-    j.close(']');
-    j.close('}');
-  }
-  j.close(']');
-  j.close('}');
-  j.out += '\n';
-  return std::move(j.out);
-}
-
-std::string sheet_to_svg(const Unfolding& u, const SheetLayout& layout, int sheet) {
-  const double W = layout.spec.paper.width_mm, H = layout.spec.paper.height_mm,
-               m = layout.spec.margin_mm;
-  auto X = [](double x) { return fmt(x, 4); };
-  auto Y = [&](double y) { return fmt(H - y, 4); };
-  std::string s;
-  s += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  s += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + X(W) + "mm\" height=\"" + X(H) +
-       "mm\" viewBox=\"0 0 " + X(W) + " " + X(H) + "\">\n";
-  s += "<title>sheet " + std::to_string(sheet + 1) + " of " + std::to_string(layout.sheet_count) +
-       "</title>\n";
-  s += "<rect x=\"0\" y=\"0\" width=\"" + X(W) + "\" height=\"" + X(H) + "\" fill=\"white\"/>\n";
-  s += "<rect x=\"" + X(m) + "\" y=\"" + X(m) + "\" width=\"" + X(W - 2 * m) + "\" height=\"" +
-       X(H - 2 * m) +
-       "\" fill=\"none\" stroke=\"#bbbbbb\" stroke-width=\"0.2\" stroke-dasharray=\"2 2\"/>\n";
-  for (int id : layout.sheets[static_cast<std::size_t>(sheet)]) {
-    const Piece& p = u.pieces[static_cast<std::size_t>(id)];
-    const std::vector<Vector2d> v = layout.placed_vertices(p);
-    s += "<g id=\"piece-" + std::to_string(id) + "\">\n";
-    for (std::size_t k = 0; k < extras_of(layout.attachments_mm, id).size(); ++k) {
-      s += "<polygon fill=\"#dcefd8\" stroke=\"black\" stroke-width=\"0.2\" points=\"";
-      const std::vector<Vector2d> q = layout.placed_attachment(id, static_cast<int>(k));
-      for (std::size_t i = 0; i < q.size(); ++i) s += (i ? " " : "") + X(q[i].x()) + "," + Y(q[i].y());
-      s += "\"/>\n";
-    }
-    for (const PieceFace& f : p.faces) {
-      s += "<polygon fill=\"#f3f1e8\" stroke=\"none\" points=\"";
-      for (std::size_t i = 0; i < f.corners.size(); ++i) {
-        const Vector2d& q = v[static_cast<std::size_t>(f.corners[i])];
-        s += (i ? " " : "") + X(q.x()) + "," + Y(q.y());
-      }
-      s += "\"/>\n";
-    }
-    for (const FoldEdge& f : p.folds) {
-      const PieceFace& a = p.faces[static_cast<std::size_t>(f.face_a)];
-      const Vector2d& q0 =
-          v[static_cast<std::size_t>(a.corners[static_cast<std::size_t>(f.slot_a)])];
-      const Vector2d& q1 = v[static_cast<std::size_t>(
-          a.corners[(static_cast<std::size_t>(f.slot_a) + 1) % a.corners.size()])];
-      const char* style = f.is_valley()     ? "stroke=\"#2255cc\" stroke-dasharray=\"3 1.5\""
-                          : f.is_mountain() ? "stroke=\"#cc3322\" stroke-dasharray=\"3 1 0.6 1\""
-                                            : "stroke=\"#999999\" stroke-dasharray=\"0.5 1\"";
-      s += "<line x1=\"" + X(q0.x()) + "\" y1=\"" + Y(q0.y()) + "\" x2=\"" + X(q1.x()) +
-           "\" y2=\"" + Y(q1.y()) + "\" " + style + " stroke-width=\"0.3\"/>\n";
-    }
-    for (const std::vector<int>& loop : p.outline) {
-      s += "<polygon fill=\"none\" stroke=\"black\" stroke-width=\"0.3\" stroke-linejoin=\"round\" "
-           "points=\"";
-      for (std::size_t i = 0; i < loop.size(); ++i) {
-        const Vector2d& q = v[static_cast<std::size_t>(loop[i])];
-        s += (i ? " " : "") + X(q.x()) + "," + Y(q.y());
-      }
-      s += "\"/>\n";
-    }
-    Vector2d c = Vector2d::Zero();
-    for (const Vector2d& q : v) c += q;
-    c /= static_cast<double>(v.size());
-    s += "<text x=\"" + X(c.x()) + "\" y=\"" + Y(c.y()) +
-         "\" font-family=\"sans-serif\" font-size=\"3\" text-anchor=\"middle\" fill=\"#555555\">" +
-         std::to_string(id) + "</text>\n";
-    s += "</g>\n";
-  }
-  s += "</svg>\n";
-  return s;
 }
 
 }  // namespace papercraft::fab

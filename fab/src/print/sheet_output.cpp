@@ -1,6 +1,7 @@
-// The sheet renderer (issue 6, "Sheets"): SheetDrawing -> PNG (Cairo raster, OpenImageIO file
+// The sheet renderer (docs/sheets.md): SheetDrawing -> PNG (Cairo raster, OpenImageIO file
 // with its resolution), PDF and SVG (Cairo vector surfaces). docs/sheets.md describes the
-// conventions; this file keeps Cairo and OpenImageIO out of every header (DESIGN.md §2).
+// conventions; this file keeps Cairo and OpenImageIO out of every header (docs/architecture.md,
+// "Modules").
 
 #include "papercraft/fab/print/sheet_output.hpp"
 

@@ -5,7 +5,6 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <numeric>
@@ -14,6 +13,7 @@
 #include "geometry/flat_geometry.hpp"
 #include "papercraft/common/errors.hpp"
 #include "papercraft/common/files.hpp"
+#include "papercraft/common/format.hpp"
 
 namespace papercraft::fab {
 
@@ -71,21 +71,13 @@ using model::VertexId;
 
 double polygon_area(const std::vector<Vector2d>& p) { return detail::signed_area(p); }
 
-std::string format_mm(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f", v);
-  return buf;
-}
-
 // Scale rounded down to 4 significant digits, so the value printed still fits.
 std::string format_scale_down(double s) {
   if (!(s > 0.0)) return "0";
   const double e = std::floor(std::log10(s)) - 3;
   const double step = std::pow(10.0, e);
   const double down = std::floor(s / step * (1 - 1e-12)) * step;
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.*g", 4, down);
-  return buf;
+  return format_significant(down, 4);
 }
 
 // The surface being unfolded, with dense indices.
@@ -348,6 +340,141 @@ class Unfolder {
   CutReason reason(int e) const { return reason_[static_cast<std::size_t>(e)]; }
 
  private:
+  // The motion of island B onto island A across an edge (identity on a sheet) and B's vertex
+  // places after it: each B copy either snaps onto an A copy (redirect) or moves (moved).
+  struct Motion {
+    double c = 1.0, sn = 0.0;
+    Vector2d t = Vector2d::Zero();
+    std::unordered_map<int, int> redirect;  // B copy -> A copy
+    std::unordered_map<int, Vector2d> moved;
+  };
+
+  int corner(int f, int i) const {
+    const std::vector<int>& cc = corner_copy_[static_cast<std::size_t>(f)];
+    return cc[static_cast<std::size_t>((i % static_cast<int>(cc.size()) + static_cast<int>(cc.size())) %
+                                       static_cast<int>(cc.size()))];
+  }
+
+  // Free mode: the rigid motion taking face fb's edge slot sb onto face fa's slot sa (the faces of
+  // one edge traverse it in opposite directions), and where every copy of B's faces goes.
+  Motion motion_onto(const Island& B, int ra, int fa, int sa, int fb, int sb) {
+    Motion m;
+    const int a0 = corner(fa, sa), a1 = corner(fa, sa + 1);
+    const int b0 = corner(fb, sb), b1 = corner(fb, sb + 1);  // b0 is a1's vertex, b1 is a0's
+    PAPERCRAFT_ASSERT(copy_vertex_[static_cast<std::size_t>(b0)] ==
+                              copy_vertex_[static_cast<std::size_t>(a1)] &&
+                          copy_vertex_[static_cast<std::size_t>(b1)] ==
+                              copy_vertex_[static_cast<std::size_t>(a0)],
+                      "unfold: faces of an edge do not traverse it in opposite directions");
+    const Vector2d pa0 = copy_pos_[static_cast<std::size_t>(a0)],
+                   pa1 = copy_pos_[static_cast<std::size_t>(a1)];
+    const Vector2d pb0 = copy_pos_[static_cast<std::size_t>(b0)],
+                   pb1 = copy_pos_[static_cast<std::size_t>(b1)];
+    const Vector2d da = (pa0 - pa1).normalized(), db = (pb1 - pb0).normalized();
+    m.c = da.dot(db);
+    m.sn = db.x() * da.y() - db.y() * da.x();
+    const double norm = std::hypot(m.c, m.sn);
+    m.c /= norm;
+    m.sn /= norm;
+    m.t = 0.5 * (pa0 + pa1) - detail::rotate(0.5 * (pb0 + pb1), m.c, m.sn);
+    m.redirect[b0] = a1;
+    m.redirect[b1] = a0;
+    const double tol = o_.snap_relative * s_.extent_mm;
+    for (int f : B.faces) {
+      for (int cp : corner_copy_[static_cast<std::size_t>(f)]) {
+        if (m.redirect.count(cp) || m.moved.count(cp)) continue;
+        const Vector2d q = detail::rotate(copy_pos_[static_cast<std::size_t>(cp)], m.c, m.sn) + m.t;
+        int snap = -1;
+        for (int other : vertex_copies_[static_cast<std::size_t>(
+                 copy_vertex_[static_cast<std::size_t>(cp)])]) {
+          if (!copy_alive_[static_cast<std::size_t>(other)] ||
+              find(copy_face_owner_[static_cast<std::size_t>(other)]) != ra)
+            continue;
+          if ((copy_pos_[static_cast<std::size_t>(other)] - q).norm() <= tol) {
+            snap = other;
+            break;
+          }
+        }
+        if (snap >= 0)
+          m.redirect[cp] = snap;
+        else
+          m.moved[cp] = q;
+      }
+    }
+    return m;
+  }
+
+  Vector2d place(const Motion& m, int cp) const {
+    if (s_.sheet) return copy_pos_[static_cast<std::size_t>(cp)];
+    auto r = m.redirect.find(cp);
+    if (r != m.redirect.end()) return copy_pos_[static_cast<std::size_t>(r->second)];
+    return m.moved.at(cp);
+  }
+
+  // Overlap: every face of B (moved) against the faces of A near it, exactly.
+  bool overlaps(const Island& A, const Island& B, const Motion& m) {
+    std::vector<std::vector<Vector2d>> b_polys;
+    for (int f : B.faces) {
+      std::vector<Vector2d> p;
+      for (int cp : corner_copy_[static_cast<std::size_t>(f)]) p.push_back(place(m, cp));
+      b_polys.push_back(std::move(p));
+    }
+    ++tick_;
+    for (const std::vector<Vector2d>& q : b_polys) {
+      const Eigen::AlignedBox2d qb = box_of(q);
+      ++tick_;
+      auto test = [&](int h) {
+        if (stamp_[static_cast<std::size_t>(h)] == tick_) return false;
+        stamp_[static_cast<std::size_t>(h)] = tick_;
+        const std::vector<Vector2d> p = polygon(h);
+        if (!box_of(p).intersects(qb)) return false;
+        ++stats_.overlap_tests;
+        return convex_interiors_overlap(p, q);
+      };
+      if (std::any_of(A.grid.big.begin(), A.grid.big.end(), test)) return true;
+      long x0, x1, y0, y1;
+      A.grid.range(qb, x0, x1, y0, y1);
+      if ((x1 - x0 + 1) * (y1 - y0 + 1) > 64) {
+        if (std::any_of(A.faces.begin(), A.faces.end(), test)) return true;
+        continue;
+      }
+      for (long x = x0; x <= x1; ++x) {
+        for (long y = y0; y <= y1; ++y) {
+          auto it = A.grid.cells.find(Grid::key(x, y));
+          if (it == A.grid.cells.end()) continue;
+          if (std::any_of(it->second.begin(), it->second.end(), test)) return true;
+        }
+      }
+    }
+    return false;
+  }
+
+  // B joins A: its copies move (or snap), its faces and grid cells become A's.
+  void commit(Island& A, Island& B, const Motion& m, std::vector<Vector2d> hull, int ra, int rb) {
+    if (!s_.sheet) {
+      for (const auto& [from, to] : m.redirect) copy_alive_[static_cast<std::size_t>(from)] = 0;
+      for (const auto& [cp, q] : m.moved) copy_pos_[static_cast<std::size_t>(cp)] = q;
+      for (int f : B.faces) {
+        for (int& cp : corner_copy_[static_cast<std::size_t>(f)]) {
+          auto r = m.redirect.find(cp);
+          if (r != m.redirect.end()) cp = r->second;
+        }
+      }
+      Grid fresh;
+      fresh.cell = A.grid.cell;
+      for (int f : B.faces) fresh.insert(f, box_of(polygon(f)));
+      B.grid = std::move(fresh);
+    }
+    A.grid.merge(B.grid);
+    A.faces.insert(A.faces.end(), B.faces.begin(), B.faces.end());
+    B.faces.clear();
+    B.hull.clear();
+    A.hull = std::move(hull);
+    parent_[static_cast<std::size_t>(rb)] = ra;
+  }
+
+  // One Kruskal step: join the islands across edge e unless the joined island would not fit the
+  // printable area (Size) or would overlap itself (Overlap).
   void try_join(int e) {
     const Surface::E& edge = s_.edges[static_cast<std::size_t>(e)];
     int ra = find(edge.face[0]), rb = find(edge.face[1]);
@@ -366,73 +493,12 @@ class Unfolder {
     Island& B = islands_[static_cast<std::size_t>(rb)];
     const int fa = edge.face[side_a], sa = edge.slot[side_a];
     const int fb = edge.face[1 - side_a], sb = edge.slot[1 - side_a];
-
-    // The motion of B onto A (identity on a sheet) and B's vertex places after it.
-    double c = 1.0, sn = 0.0;
-    Vector2d t = Vector2d::Zero();
-    std::unordered_map<int, int> redirect;  // B copy -> A copy
-    std::unordered_map<int, Vector2d> moved;
-    auto corner = [&](int f, int i) {
-      const std::vector<int>& cc = corner_copy_[static_cast<std::size_t>(f)];
-      return cc[static_cast<std::size_t>(
-          (i % static_cast<int>(cc.size()) + static_cast<int>(cc.size())) %
-          static_cast<int>(cc.size()))];
-    };
-    if (!s_.sheet) {
-      const int a0 = corner(fa, sa), a1 = corner(fa, sa + 1);
-      const int b0 = corner(fb, sb), b1 = corner(fb, sb + 1);  // b0 is a1's vertex, b1 is a0's
-      PAPERCRAFT_ASSERT(copy_vertex_[static_cast<std::size_t>(b0)] ==
-                                copy_vertex_[static_cast<std::size_t>(a1)] &&
-                            copy_vertex_[static_cast<std::size_t>(b1)] ==
-                                copy_vertex_[static_cast<std::size_t>(a0)],
-                        "unfold: faces of an edge do not traverse it in opposite directions");
-      const Vector2d pa0 = copy_pos_[static_cast<std::size_t>(a0)],
-                     pa1 = copy_pos_[static_cast<std::size_t>(a1)];
-      const Vector2d pb0 = copy_pos_[static_cast<std::size_t>(b0)],
-                     pb1 = copy_pos_[static_cast<std::size_t>(b1)];
-      const Vector2d da = (pa0 - pa1).normalized(), db = (pb1 - pb0).normalized();
-      c = da.dot(db);
-      sn = db.x() * da.y() - db.y() * da.x();
-      const double norm = std::hypot(c, sn);
-      c /= norm;
-      sn /= norm;
-      t = 0.5 * (pa0 + pa1) - detail::rotate(0.5 * (pb0 + pb1), c, sn);
-      redirect[b0] = a1;
-      redirect[b1] = a0;
-      const double tol = o_.snap_relative * s_.extent_mm;
-      for (int f : B.faces) {
-        for (int cp : corner_copy_[static_cast<std::size_t>(f)]) {
-          if (redirect.count(cp) || moved.count(cp)) continue;
-          const Vector2d q = detail::rotate(copy_pos_[static_cast<std::size_t>(cp)], c, sn) + t;
-          int snap = -1;
-          for (int other : vertex_copies_[static_cast<std::size_t>(
-                   copy_vertex_[static_cast<std::size_t>(cp)])]) {
-            if (!copy_alive_[static_cast<std::size_t>(other)] ||
-                find(copy_face_owner_[static_cast<std::size_t>(other)]) != ra)
-              continue;
-            if ((copy_pos_[static_cast<std::size_t>(other)] - q).norm() <= tol) {
-              snap = other;
-              break;
-            }
-          }
-          if (snap >= 0)
-            redirect[cp] = snap;
-          else
-            moved[cp] = q;
-        }
-      }
-    }
-    auto place = [&](int cp) -> Vector2d {
-      if (s_.sheet) return copy_pos_[static_cast<std::size_t>(cp)];
-      auto r = redirect.find(cp);
-      if (r != redirect.end()) return copy_pos_[static_cast<std::size_t>(r->second)];
-      return moved.at(cp);
-    };
+    const Motion m = s_.sheet ? Motion{} : motion_onto(B, ra, fa, sa, fb, sb);
 
     // Size: the joined hull must fit on the printable area.
     std::vector<Vector2d> pts = A.hull;
     for (const Vector2d& p : B.hull)
-      pts.push_back(s_.sheet ? p : Vector2d(detail::rotate(p, c, sn) + t));
+      pts.push_back(s_.sheet ? p : Vector2d(detail::rotate(p, m.c, m.sn) + m.t));
     std::vector<Vector2d> hull = convex_hull(pts);
     if (!detail::fits(hull, o_.printable.width_mm - 2 * detail::kPlacementInsetMm,
                       o_.printable.height_mm - 2 * detail::kPlacementInsetMm)) {
@@ -440,85 +506,12 @@ class Unfolder {
       ++stats_.rejected_size;
       return;
     }
-    // Overlap: every face of B against the faces of A near it, exactly.
-    std::vector<std::vector<Vector2d>> b_polys;
-    for (int f : B.faces) {
-      std::vector<Vector2d> p;
-      for (int cp : corner_copy_[static_cast<std::size_t>(f)]) p.push_back(place(cp));
-      b_polys.push_back(std::move(p));
+    if (overlaps(A, B, m)) {
+      reason_[static_cast<std::size_t>(e)] = CutReason::Overlap;
+      ++stats_.rejected_overlap;
+      return;
     }
-    ++tick_;
-    for (const std::vector<Vector2d>& q : b_polys) {
-      const Eigen::AlignedBox2d qb = box_of(q);
-      ++tick_;
-      auto test = [&](int h) {
-        if (stamp_[static_cast<std::size_t>(h)] == tick_) return false;
-        stamp_[static_cast<std::size_t>(h)] = tick_;
-        const std::vector<Vector2d> p = polygon(h);
-        if (!box_of(p).intersects(qb)) return false;
-        ++stats_.overlap_tests;
-        return convex_interiors_overlap(p, q);
-      };
-      bool hit = false;
-      for (int h : A.grid.big) {
-        if (test(h)) {
-          hit = true;
-          break;
-        }
-      }
-      if (!hit) {
-        long x0, x1, y0, y1;
-        A.grid.range(qb, x0, x1, y0, y1);
-        if ((x1 - x0 + 1) * (y1 - y0 + 1) > 64) {
-          for (int h : A.faces) {
-            if (test(h)) {
-              hit = true;
-              break;
-            }
-          }
-        } else {
-          for (long x = x0; x <= x1 && !hit; ++x) {
-            for (long y = y0; y <= y1 && !hit; ++y) {
-              auto it = A.grid.cells.find(Grid::key(x, y));
-              if (it == A.grid.cells.end()) continue;
-              for (int h : it->second) {
-                if (test(h)) {
-                  hit = true;
-                  break;
-                }
-              }
-            }
-          }
-        }
-      }
-      if (hit) {
-        reason_[static_cast<std::size_t>(e)] = CutReason::Overlap;
-        ++stats_.rejected_overlap;
-        return;
-      }
-    }
-
-    // Commit.
-    if (!s_.sheet) {
-      for (const auto& [from, to] : redirect) copy_alive_[static_cast<std::size_t>(from)] = 0;
-      for (const auto& [cp, q] : moved) copy_pos_[static_cast<std::size_t>(cp)] = q;
-      for (int f : B.faces) {
-        for (int& cp : corner_copy_[static_cast<std::size_t>(f)]) {
-          auto r = redirect.find(cp);
-          if (r != redirect.end()) cp = r->second;
-        }
-      }
-      Grid fresh;
-      fresh.cell = A.grid.cell;
-      for (int f : B.faces) fresh.insert(f, box_of(polygon(f)));
-      B.grid = std::move(fresh);
-    }
-    A.grid.merge(B.grid);
-    A.faces.insert(A.faces.end(), B.faces.begin(), B.faces.end());
-    B.faces.clear();
-    B.hull.clear();
-    A.hull = std::move(hull);
-    parent_[static_cast<std::size_t>(rb)] = ra;
+    commit(A, B, m, std::move(hull), ra, rb);
   }
 
   const Surface& s_;
@@ -598,13 +591,11 @@ void check_faces_fit(const Surface& s, const std::string& name, const UnfoldOpti
     if (detail::fits(hull, w, h)) continue;
     const detail::Orientation best = detail::min_area_orientation(hull);
     const double factor = detail::largest_fit_factor(hull, w, h);
-    char scale[32];
-    std::snprintf(scale, sizeof scale, "%g", o.scale);
     throw InputError(
         "component '" + name + "'",
         "face " + model::to_string(s.face_ids[k]) + " is " +
-            format_mm(std::max(best.width, best.height)) + " x " +
-            format_mm(std::min(best.width, best.height)) + " mm at scale " + scale +
+            format_fixed(std::max(best.width, best.height), 1) + " x " +
+            format_fixed(std::min(best.width, best.height), 1) + " mm at scale " + format_significant(o.scale, 6) +
             " and does not fit on the printable area (" + o.printable.description +
             "); it has no edge to divide along. The largest scale at which it fits is " +
             format_scale_down(o.scale * factor));

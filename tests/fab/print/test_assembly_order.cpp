@@ -1,4 +1,4 @@
-// The order of assembly (PaperCraft3D §6.4, fab/assembly_order.hpp) on the three example scenes
+// The order of assembly (PaperCraft3D §6.4, fab/print/assembly_order.hpp) on the three example scenes
 // with their supports: supports first, models from the smallest to the largest, fold steps in the
 // order of the modeling operations, pins and tapes once both sides are built, curvature supports
 // last, every guide number in exactly one step.
@@ -11,15 +11,12 @@
 #include <set>
 
 #include "papercraft/common/errors.hpp"
+#include "papercraft/fab/fabricate.hpp"
 #include "papercraft/fab/print/assembly_order.hpp"
-#include "papercraft/fab/support/fab_scene.hpp"
 #include "papercraft/fab/print/guides.hpp"
 #include "papercraft/fab/print/layout.hpp"
-#include "papercraft/fab/support/support_components.hpp"
-#include "papercraft/fab/support/supports.hpp"
 #include "papercraft/fab/print/unfold.hpp"
 #include "papercraft/model/scene_io.hpp"
-#include "papercraft/sim/paper_type.hpp"
 
 namespace papercraft::fab::testing {
 namespace {
@@ -38,24 +35,15 @@ struct Prepared {
 Prepared prepare(const char* file) {
   const std::string path = std::string(PAPERCRAFT_SOURCE_DIR) + "/data/scenes/" + file;
   Prepared p;
-  const model::Scene original = model::load_scene(path);
-  const sim::PaperType paper = sim::resolve_scene_paper_type(original.settings.paper_type, path);
-  const FabScene fab = build_fab_scene(original, paper.grammage_kg_m2.value);
-  SupportOptions so = apply_scene_settings(original.settings.supports);
+  const LoadedScene loaded = load_for_fabrication(path);
+  SupportOptions so = resolve_support_options(loaded.scene, {});
   so.resolution_px = 128;
   const auto t0 = std::chrono::steady_clock::now();
-  const SupportProblem problem(fab, paper, so);
-  const SupportResult result = problem.solve();
+  PlacedSupports placed = place_supports(loaded, so);
   const auto t1 = std::chrono::steady_clock::now();
-  p.scene = original;
-  const std::vector<AddedSupport> added = add_supports_to_scene(p.scene, fab, result, paper.thickness_m.value);
-  for (const AddedSupport& a : added) {
-    if (a.component.empty()) continue;
-    p.supports.push_back({a.component, result.candidates[static_cast<std::size_t>(a.candidate)].kind == Candidate::Kind::Curvature});
-  }
-  for (std::size_t i = 0; i < original.components().size(); ++i) {
-    if (fab.ground_component[i]) p.ground.push_back(original.components()[i].name);
-  }
+  p.scene = std::move(placed.supported);
+  p.supports = placed.assembly_supports();
+  p.ground = loaded.ground_components();
   SheetSpec spec;
   spec.margin_mm += layout_margin_mm({});
   spec.spacing_mm += 2.0 * layout_margin_mm({});

@@ -11,16 +11,13 @@
 #include <set>
 
 #include "papercraft/common/errors.hpp"
-#include "papercraft/fab/support/fab_scene.hpp"
+#include "papercraft/fab/fabricate.hpp"
 #include "papercraft/fab/print/fabrication.hpp"
 #include "papercraft/fab/print/guides.hpp"
 #include "papercraft/fab/print/layout.hpp"
-#include "papercraft/fab/support/support_components.hpp"
-#include "papercraft/fab/support/supports.hpp"
 #include "papercraft/fab/print/unfold.hpp"
 #include "papercraft/model/operations.hpp"
 #include "papercraft/model/scene_io.hpp"
-#include "papercraft/sim/paper_type.hpp"
 
 namespace papercraft::fab::testing {
 namespace {
@@ -317,16 +314,12 @@ void example_scene(const char* file, bool with_supports) {
   model::Scene scene = model::load_scene(path);
   std::size_t support_pins = 0;
   if (with_supports) {
-    const sim::PaperType paper = sim::resolve_scene_paper_type(scene.settings.paper_type, path);
-    const FabScene fab = build_fab_scene(scene, paper.grammage_kg_m2.value);
-    SupportOptions so = apply_scene_settings(scene.settings.supports);
+    const LoadedScene loaded = load_for_fabrication(path);
+    SupportOptions so = resolve_support_options(loaded.scene, {});
     so.resolution_px = 128;  // coarse visibility: the guides only need some supports
-    const SupportProblem problem(fab, paper, so);
-    const std::size_t before = scene.pins.size();
-    model::Scene supported = scene;
-    add_supports_to_scene(supported, fab, problem.solve(), paper.thickness_m.value);
-    support_pins = supported.pins.size() - before;
-    scene = std::move(supported);
+    PlacedSupports placed = place_supports(loaded, so);
+    support_pins = placed.supported.pins.size() - scene.pins.size();
+    scene = std::move(placed.supported);
     EXPECT_GT(support_pins, 0u);
   }
   const ScaleLimit limit = largest_fitting_scale(scene, guide_spec().printable());

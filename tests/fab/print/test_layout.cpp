@@ -1,4 +1,4 @@
-// Sheets (fab/layout.hpp): paper sizes and margins, packing onto as few sheets as possible with
+// Sheets (fab/print/layout.hpp): paper sizes and margins, packing onto as few sheets as possible with
 // rotations, the exact layout check, the JSON and SVG outputs, and `papercraft unfold` run as a
 // user would (exit statuses, messages, nothing written on failure).
 #include <gtest/gtest.h>
@@ -13,6 +13,7 @@
 #include "../../cli/cli_helpers.hpp"
 #include "fold_back.hpp"
 #include "papercraft/common/errors.hpp"
+#include "papercraft/common/format.hpp"
 #include "papercraft/fab/print/fabrication.hpp"
 #include "papercraft/fab/print/guides.hpp"
 #include "papercraft/fab/print/layout.hpp"
@@ -37,6 +38,76 @@ model::Scene cards(const std::vector<std::pair<double, double>>& sizes) {
     sheet.height_m = sizes[i].second;
     s.apply("card" + std::to_string(i), sheet);
   }
+  return s;
+}
+
+// A simple SVG of one sheet, for checking a layout by eye and in the tests below: the printable
+// area, the faces, the attachments (light green, outlined), cut lines (solid), valley folds
+// (dashed), mountain folds (dash-dot), creases (dotted) and piece numbers.
+std::string sheet_to_svg(const Unfolding& u, const SheetLayout& layout, int sheet) {
+  const double W = layout.spec.paper.width_mm, H = layout.spec.paper.height_mm,
+               m = layout.spec.margin_mm;
+  auto X = [](double x) { return format_trimmed(x, 4); };
+  auto Y = [&](double y) { return format_trimmed(H - y, 4); };
+  std::string s;
+  s += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  s += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + X(W) + "mm\" height=\"" + X(H) +
+       "mm\" viewBox=\"0 0 " + X(W) + " " + X(H) + "\">\n";
+  s += "<title>sheet " + std::to_string(sheet + 1) + " of " + std::to_string(layout.sheet_count) +
+       "</title>\n";
+  s += "<rect x=\"0\" y=\"0\" width=\"" + X(W) + "\" height=\"" + X(H) + "\" fill=\"white\"/>\n";
+  s += "<rect x=\"" + X(m) + "\" y=\"" + X(m) + "\" width=\"" + X(W - 2 * m) + "\" height=\"" +
+       X(H - 2 * m) +
+       "\" fill=\"none\" stroke=\"#bbbbbb\" stroke-width=\"0.2\" stroke-dasharray=\"2 2\"/>\n";
+  for (int id : layout.sheets[static_cast<std::size_t>(sheet)]) {
+    const Piece& p = u.pieces[static_cast<std::size_t>(id)];
+    const std::vector<Eigen::Vector2d> v = layout.placed_vertices(p);
+    s += "<g id=\"piece-" + std::to_string(id) + "\">\n";
+    const std::size_t attachments = layout.attachments_mm.empty() ? 0 : layout.attachments_mm[static_cast<std::size_t>(id)].size();
+    for (std::size_t k = 0; k < attachments; ++k) {
+      s += "<polygon fill=\"#dcefd8\" stroke=\"black\" stroke-width=\"0.2\" points=\"";
+      const std::vector<Eigen::Vector2d> q = layout.placed_attachment(id, static_cast<int>(k));
+      for (std::size_t i = 0; i < q.size(); ++i) s += (i ? " " : "") + X(q[i].x()) + "," + Y(q[i].y());
+      s += "\"/>\n";
+    }
+    for (const PieceFace& f : p.faces) {
+      s += "<polygon fill=\"#f3f1e8\" stroke=\"none\" points=\"";
+      for (std::size_t i = 0; i < f.corners.size(); ++i) {
+        const Eigen::Vector2d& q = v[static_cast<std::size_t>(f.corners[i])];
+        s += (i ? " " : "") + X(q.x()) + "," + Y(q.y());
+      }
+      s += "\"/>\n";
+    }
+    for (const FoldEdge& f : p.folds) {
+      const PieceFace& a = p.faces[static_cast<std::size_t>(f.face_a)];
+      const Eigen::Vector2d& q0 =
+          v[static_cast<std::size_t>(a.corners[static_cast<std::size_t>(f.slot_a)])];
+      const Eigen::Vector2d& q1 = v[static_cast<std::size_t>(
+          a.corners[(static_cast<std::size_t>(f.slot_a) + 1) % a.corners.size()])];
+      const char* style = f.is_valley()     ? "stroke=\"#2255cc\" stroke-dasharray=\"3 1.5\""
+                          : f.is_mountain() ? "stroke=\"#cc3322\" stroke-dasharray=\"3 1 0.6 1\""
+                                            : "stroke=\"#999999\" stroke-dasharray=\"0.5 1\"";
+      s += "<line x1=\"" + X(q0.x()) + "\" y1=\"" + Y(q0.y()) + "\" x2=\"" + X(q1.x()) +
+           "\" y2=\"" + Y(q1.y()) + "\" " + style + " stroke-width=\"0.3\"/>\n";
+    }
+    for (const std::vector<int>& loop : p.outline) {
+      s += "<polygon fill=\"none\" stroke=\"black\" stroke-width=\"0.3\" stroke-linejoin=\"round\" "
+           "points=\"";
+      for (std::size_t i = 0; i < loop.size(); ++i) {
+        const Eigen::Vector2d& q = v[static_cast<std::size_t>(loop[i])];
+        s += (i ? " " : "") + X(q.x()) + "," + Y(q.y());
+      }
+      s += "\"/>\n";
+    }
+    Eigen::Vector2d c = Eigen::Vector2d::Zero();
+    for (const Eigen::Vector2d& q : v) c += q;
+    c /= static_cast<double>(v.size());
+    s += "<text x=\"" + X(c.x()) + "\" y=\"" + Y(c.y()) +
+         "\" font-family=\"sans-serif\" font-size=\"3\" text-anchor=\"middle\" fill=\"#555555\">" +
+         std::to_string(id) + "</text>\n";
+    s += "</g>\n";
+  }
+  s += "</svg>\n";
   return s;
 }
 

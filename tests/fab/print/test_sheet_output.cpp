@@ -1,4 +1,4 @@
-// Tests of the sheet renderer (issue 6, "Sheets"): every check reads the written files back.
+// Tests of the sheet renderer (docs/sheets.md): every check reads the written files back.
 // PNG: size = mm * 300 / 25.4 px and the resolution in the file, pixel colours where a polygon,
 // a line, a guide, a texture or a label is drawn and not elsewhere, the back side mirrored.
 // PDF: pages front, back, ... with their MediaBox sizes parsed from the file, no timestamp.

@@ -98,13 +98,8 @@ std::string check_layout(const Unfolding& unfolding, const SheetLayout& layout);
 
 /// The layout as JSON (format "papercraft3d-layout", version 1; docs/unfolding.md): the paper,
 /// the sheets, and per piece its source, faces with their polygons on the sheet, outline, folds
-/// and cut edges with partners, all in sheet mm. Deterministic bytes.
+/// and cut edges with partners, all in sheet mm. Deterministic bytes. Written by layout_json.cpp.
 std::string layout_to_json(const Unfolding& unfolding, const SheetLayout& layout,
                            const std::string& source);
-
-/// A simple SVG of one sheet for checking: the printable area, the faces, the attachments (light
-/// green, outlined), cut lines (solid), valley folds (dashed), mountain folds (dash-dot), creases
-/// (dotted) and piece numbers.
-std::string sheet_to_svg(const Unfolding& unfolding, const SheetLayout& layout, int sheet);
 
 }  // namespace papercraft::fab
