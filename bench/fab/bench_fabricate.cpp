@@ -32,7 +32,8 @@ using clock_type = std::chrono::steady_clock;
 
 constexpr double kScale = 0.25;
 
-// The jungle loaded for fabrication at the printed size (fabricate --scale 0.25), once.
+// The jungle loaded for fabrication at the printed size (fabricate --scale 0.25), once. The
+// LoadedScene is initialised in place, never assigned: its FabScene points at its scene.
 struct Loaded {
   fab::LoadedScene loaded;
   double load_s = 0.0;
@@ -40,10 +41,9 @@ struct Loaded {
 
 const Loaded& jungle() {
   static const std::unique_ptr<Loaded> j = [] {
-    auto out = std::make_unique<Loaded>();
     const auto t = clock_type::now();
     const std::filesystem::path path = std::filesystem::path(PAPERCRAFT_SOURCE_DIR) / "data/scenes/jungle.json";
-    out->loaded = fab::load_for_fabrication(path, {}, kScale);
+    std::unique_ptr<Loaded> out(new Loaded{fab::load_for_fabrication(path, {}, kScale)});
     out->load_s = std::chrono::duration<double>(clock_type::now() - t).count();
     return out;
   }();

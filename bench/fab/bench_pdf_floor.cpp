@@ -35,7 +35,7 @@ namespace fs = std::filesystem;
 using namespace papercraft;
 using clock_type = std::chrono::steady_clock;
 
-// The label font as the sheet renderer reads it (fab/src/sheet_output.cpp).
+// The label font as the sheet renderer reads it (fab/src/print/sheet_output.cpp).
 const char* kFontFile = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 
 double ms_since(clock_type::time_point start) {
