@@ -1,5 +1,7 @@
 // The layout as JSON (format "papercraft3d-layout", version 1; docs/unfolding.md): see
 // layout_to_json in fab/include/papercraft/fab/print/layout.hpp.
+#include "papercraft/fab/print/layout.hpp"
+
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -8,8 +10,6 @@
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include "papercraft/fab/print/layout.hpp"
 
 namespace papercraft::fab {
 

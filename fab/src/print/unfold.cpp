@@ -340,12 +340,13 @@ class Unfolder {
   CutReason reason(int e) const { return reason_[static_cast<std::size_t>(e)]; }
 
  private:
-  // The motion of island B onto island A across an edge (identity on a sheet) and B's vertex
-  // places after it: each B copy either snaps onto an A copy (redirect) or moves (moved).
+  // The motion of the smaller island (the source) onto the larger (the target) across an edge
+  // (identity on a sheet) and the source's vertex places after it: each source copy either snaps
+  // onto a target copy (redirect) or moves (moved).
   struct Motion {
     double c = 1.0, sn = 0.0;
     Vector2d t = Vector2d::Zero();
-    std::unordered_map<int, int> redirect;  // B copy -> A copy
+    std::unordered_map<int, int> redirect;  // source copy -> target copy
     std::unordered_map<int, Vector2d> moved;
   };
 
@@ -356,8 +357,8 @@ class Unfolder {
   }
 
   // Free mode: the rigid motion taking face fb's edge slot sb onto face fa's slot sa (the faces of
-  // one edge traverse it in opposite directions), and where every copy of B's faces goes.
-  Motion motion_onto(const Island& B, int ra, int fa, int sa, int fb, int sb) {
+  // one edge traverse it in opposite directions), and where every copy of the source's faces goes.
+  Motion motion_onto(const Island& source, int ra, int fa, int sa, int fb, int sb) {
     Motion m;
     const int a0 = corner(fa, sa), a1 = corner(fa, sa + 1);
     const int b0 = corner(fb, sb), b1 = corner(fb, sb + 1);  // b0 is a1's vertex, b1 is a0's
@@ -380,7 +381,7 @@ class Unfolder {
     m.redirect[b0] = a1;
     m.redirect[b1] = a0;
     const double tol = o_.snap_relative * s_.extent_mm;
-    for (int f : B.faces) {
+    for (int f : source.faces) {
       for (int cp : corner_copy_[static_cast<std::size_t>(f)]) {
         if (m.redirect.count(cp) || m.moved.count(cp)) continue;
         const Vector2d q = detail::rotate(copy_pos_[static_cast<std::size_t>(cp)], m.c, m.sn) + m.t;
@@ -411,10 +412,10 @@ class Unfolder {
     return m.moved.at(cp);
   }
 
-  // Overlap: every face of B (moved) against the faces of A near it, exactly.
-  bool overlaps(const Island& A, const Island& B, const Motion& m) {
+  // Overlap: every face of the source (moved) against the faces of the target near it, exactly.
+  bool overlaps(const Island& target, const Island& source, const Motion& m) {
     std::vector<std::vector<Vector2d>> b_polys;
-    for (int f : B.faces) {
+    for (int f : source.faces) {
       std::vector<Vector2d> p;
       for (int cp : corner_copy_[static_cast<std::size_t>(f)]) p.push_back(place(m, cp));
       b_polys.push_back(std::move(p));
@@ -431,17 +432,17 @@ class Unfolder {
         ++stats_.overlap_tests;
         return convex_interiors_overlap(p, q);
       };
-      if (std::any_of(A.grid.big.begin(), A.grid.big.end(), test)) return true;
+      if (std::any_of(target.grid.big.begin(), target.grid.big.end(), test)) return true;
       long x0, x1, y0, y1;
-      A.grid.range(qb, x0, x1, y0, y1);
+      target.grid.range(qb, x0, x1, y0, y1);
       if ((x1 - x0 + 1) * (y1 - y0 + 1) > 64) {
-        if (std::any_of(A.faces.begin(), A.faces.end(), test)) return true;
+        if (std::any_of(target.faces.begin(), target.faces.end(), test)) return true;
         continue;
       }
       for (long x = x0; x <= x1; ++x) {
         for (long y = y0; y <= y1; ++y) {
-          auto it = A.grid.cells.find(Grid::key(x, y));
-          if (it == A.grid.cells.end()) continue;
+          auto it = target.grid.cells.find(Grid::key(x, y));
+          if (it == target.grid.cells.end()) continue;
           if (std::any_of(it->second.begin(), it->second.end(), test)) return true;
         }
       }
@@ -449,27 +450,28 @@ class Unfolder {
     return false;
   }
 
-  // B joins A: its copies move (or snap), its faces and grid cells become A's.
-  void commit(Island& A, Island& B, const Motion& m, std::vector<Vector2d> hull, int ra, int rb) {
+  // The source joins the target: its copies move (or snap), its faces and grid cells become the
+  // target's.
+  void commit(Island& target, Island& source, const Motion& m, std::vector<Vector2d> hull, int ra, int rb) {
     if (!s_.sheet) {
       for (const auto& [from, to] : m.redirect) copy_alive_[static_cast<std::size_t>(from)] = 0;
       for (const auto& [cp, q] : m.moved) copy_pos_[static_cast<std::size_t>(cp)] = q;
-      for (int f : B.faces) {
+      for (int f : source.faces) {
         for (int& cp : corner_copy_[static_cast<std::size_t>(f)]) {
           auto r = m.redirect.find(cp);
           if (r != m.redirect.end()) cp = r->second;
         }
       }
       Grid fresh;
-      fresh.cell = A.grid.cell;
-      for (int f : B.faces) fresh.insert(f, box_of(polygon(f)));
-      B.grid = std::move(fresh);
+      fresh.cell = target.grid.cell;
+      for (int f : source.faces) fresh.insert(f, box_of(polygon(f)));
+      source.grid = std::move(fresh);
     }
-    A.grid.merge(B.grid);
-    A.faces.insert(A.faces.end(), B.faces.begin(), B.faces.end());
-    B.faces.clear();
-    B.hull.clear();
-    A.hull = std::move(hull);
+    target.grid.merge(source.grid);
+    target.faces.insert(target.faces.end(), source.faces.begin(), source.faces.end());
+    source.faces.clear();
+    source.hull.clear();
+    target.hull = std::move(hull);
     parent_[static_cast<std::size_t>(rb)] = ra;
   }
 
