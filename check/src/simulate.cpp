@@ -1,5 +1,5 @@
-// The shell model of a fabricated scene and its comparison with D(m) and Eq. 4 (issue 7,
-// docs/fem.md §11). The physics is sim/fem's; this file only turns components, supports, pins,
+// The shell model of a fabricated scene and its comparison with D(m) and Eq. 4 (docs/fem.md
+// §11). The physics is sim/fem's; this file only turns components, supports, pins,
 // tapes and the ground into parts, ties and fixed nodes.
 
 #include "papercraft/check/simulate.hpp"
@@ -28,6 +28,34 @@ using Eigen::Vector3d;
 namespace fem = sim::fem;
 
 const char* to_string(GroundHold hold) { return hold == GroundHold::kGlued ? "glued" : "sticking"; }
+
+std::string to_string(BucklingStatus status, const std::string& solver_message) {
+  switch (status) {
+    case BucklingStatus::Ok:
+      return "ok";
+    case BucklingStatus::OkBracing:
+      return "ok (no axial load from the ground: it braces the model)";
+    case BucklingStatus::Tab:
+      return "tab (part of the model's face, not a column)";
+    case BucklingStatus::NoComponent:
+      return "no component";
+    case BucklingStatus::NoGluedTopTab:
+      return "no glued top tab off the ground";
+    case BucklingStatus::NoGluedFoot:
+      return "no glued foot";
+    case BucklingStatus::NotComputed:
+      return "not computed (--no-buckling)";
+    case BucklingStatus::SolveFailed:
+      return solver_message;
+    case BucklingStatus::ClosedEndsSolveFailed:
+      return "closed ends: " + solver_message;
+    case BucklingStatus::OpenSeamSolveFailed:
+      return "open seam: " + solver_message;
+  }
+  return "";
+}
+
+std::string SupportBuckling::status_text() const { return to_string(status, solver_message); }
 
 GroundHold parse_ground_hold(const std::string& text) {
   if (text == "glued") return GroundHold::kGlued;
@@ -326,9 +354,6 @@ std::string tape_label(std::size_t k, const model::Tape& t) {
   return "tape " + std::to_string(k) + " ('" + t.a.component + "' to '" + t.b.component + "')";
 }
 
-}  // namespace
-
-namespace {
 
 // The isolated buckling model of one prism support (docs/fem.md §11): its own mesh, rotated so
 // its axis runs down -z; foot faces clamped, top faces on a rigid plate free only along the axis.
@@ -361,7 +386,7 @@ SupportBuckling buckle_support(const model::Scene& scene, int component, const S
   }
   for (long f : foot_faces) top_faces.erase(f);
   if (top_faces.empty() || foot_faces.empty()) {
-    out.status = top_faces.empty() ? "no glued top tab off the ground" : "no glued foot";
+    out.status = top_faces.empty() ? BucklingStatus::NoGluedTopTab : BucklingStatus::NoGluedFoot;
     return out;
   }
   std::vector<model::VertexId> vertices;
@@ -393,7 +418,8 @@ SupportBuckling buckle_support(const model::Scene& scene, int component, const S
                     edge_mesh_nodes(mesh, vertices, c, model::resolve(c, t.b.edge), label), options.tie_tolerance_m);
     seam.insert(seam.end(), points.begin(), points.end());
   }
-  auto solve = [&](bool glued_seam, bool closed_ends, double* critical) {
+  // One variant: its critical load into *critical, or why there is none (the solver's status).
+  auto solve = [&](bool glued_seam, bool closed_ends, double* critical) -> std::optional<std::string> {
     fem::ShellModel model;
     const int part = model.add_part(sc.name, component, mesh.mesh, material);
     std::set<int> foot, top;
@@ -447,36 +473,70 @@ SupportBuckling buckle_support(const model::Scene& scene, int component, const S
       return std::string(fem::to_string(r.status)) + (r.reason.empty() ? "" : ": " + r.reason);
     }
     *critical = r.modes.front().load_factor * 1.0;
-    return std::string("ok");
+    return std::nullopt;
   };
   out.triangles = static_cast<int>(mesh.mesh.triangles.size());
-  out.status = solve(true, false, &out.critical_load_n);
-  const std::string closed = solve(true, true, &out.closed_critical_load_n);
-  const std::string open = solve(false, false, &out.open_seam_critical_load_n);
-  if (out.status == "ok" && closed != "ok") out.status = "closed ends: " + closed;
-  if (out.status == "ok" && open != "ok") out.status = "open seam: " + open;
+  const std::optional<std::string> built = solve(true, false, &out.critical_load_n);
+  const std::optional<std::string> closed = solve(true, true, &out.closed_critical_load_n);
+  const std::optional<std::string> open = solve(false, false, &out.open_seam_critical_load_n);
+  // The first variant that has no critical load names the status.
+  if (built) {
+    out.status = BucklingStatus::SolveFailed;
+    out.solver_message = *built;
+  } else if (closed) {
+    out.status = BucklingStatus::ClosedEndsSolveFailed;
+    out.solver_message = *closed;
+  } else if (open) {
+    out.status = BucklingStatus::OpenSeamSolveFailed;
+    out.solver_message = *open;
+  } else {
+    out.status = BucklingStatus::Ok;
+  }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }
 
 }  // namespace
 
-SimulationResult simulate_scene(const model::Scene& scene, const sim::PaperType& paper,
-                                const std::vector<SimSupport>& supports, const SimulateOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  options.validate();
-  SimulationResult out;
-  out.supports = supports;
-  out.material = paper_material(paper, options, &out.material_source);
-  const double s = scene.settings.physical_scale;
-  const GroundFaces ground = ground_faces(scene, options.ground_options);
+namespace {
+
+// The supports' index by their component's name (a tab support has none).
+std::map<std::string, int> supports_by_component(const std::vector<SimSupport>& supports) {
   std::map<std::string, int> support_of;
   for (std::size_t k = 0; k < supports.size(); ++k) {
     if (!supports[k].component.empty()) support_of[supports[k].component] = static_cast<int>(k);
   }
+  return support_of;
+}
 
-  // Parts: every component that is not part of the ground.
-  std::vector<int> part_of(scene.components().size(), -1);  // index into out.parts
+// A face narrower than the paper is thick is not a shell, and meshing it with the mesher's angle
+// bound would take triangles as small as its width: a degenerate face, named (docs/fem.md §11).
+void refuse_degenerate_faces(const model::SceneComponent& sc, double scale, double thickness_m) {
+  for (model::FaceId f : sc.component.live_faces()) {
+    const Polygon poly = face_polygon(sc.component, f, scale);
+    double perimeter = 0.0;
+    for (std::size_t k = 0; k < poly.points.size(); ++k) {
+      perimeter += (poly.points[(k + 1) % poly.points.size()] - poly.points[k]).norm();
+    }
+    const double width = perimeter > 0.0 ? 2.0 * sc.component.face_area(f) * scale * scale / perimeter : 0.0;
+    if (!(width >= thickness_m)) {
+      throw InputError("component '" + sc.name + "': face " + std::to_string(f.index()),
+                       "is degenerate for the shell model: " + format_double(width) +
+                           " m wide (2 area / perimeter), narrower than the paper's thickness " +
+                           format_double(thickness_m) + " m");
+    }
+  }
+}
+
+// Meshing the parts (docs/fem.md §6, §11): every component that is not part of the ground is one
+// part, its live faces meshed with edges at most mesh_size_m (support tubes finer, so each panel
+// is crossed by a few elements). Returns, per scene component, its index into out.parts (-1: not
+// modelled).
+std::vector<int> mesh_parts(const model::Scene& scene, const std::vector<SimSupport>& supports,
+                            const GroundFaces& ground, const SimulateOptions& options, SimulationResult& out) {
+  const double s = scene.settings.physical_scale;
+  const std::map<std::string, int> support_of = supports_by_component(supports);
+  std::vector<int> part_of(scene.components().size(), -1);
   for (std::size_t ci = 0; ci < scene.components().size(); ++ci) {
     const model::SceneComponent& sc = scene.components()[ci];
     if (ground.ground_component[ci] || sc.component.live_faces().empty()) continue;
@@ -490,20 +550,7 @@ SimulationResult simulate_scene(const model::Scene& scene, const sim::PaperType&
       if (side > 0.0) part.mesh_size_m = std::min(options.mesh_size_m, options.support_mesh_factor * side);
     }
     const fem::PolygonSurface surface = surface_of(sc.component, s, &part.vertices);
-    // A face narrower than the paper is thick is not a shell, and meshing it with the mesher's
-    // angle bound would take triangles as small as its width: a degenerate face, named.
-    for (model::FaceId f : sc.component.live_faces()) {
-      const Polygon poly = face_polygon(sc.component, f, s);
-      double perimeter = 0.0;
-      for (std::size_t k = 0; k < poly.points.size(); ++k) perimeter += (poly.points[(k + 1) % poly.points.size()] - poly.points[k]).norm();
-      const double width = perimeter > 0.0 ? 2.0 * sc.component.face_area(f) * s * s / perimeter : 0.0;
-      if (!(width >= out.material.thickness_m)) {
-        throw InputError("component '" + sc.name + "': face " + std::to_string(f.index()),
-                         "is degenerate for the shell model: " + format_double(width) +
-                             " m wide (2 area / perimeter), narrower than the paper's thickness " +
-                             format_double(out.material.thickness_m) + " m");
-      }
-    }
+    refuse_degenerate_faces(sc, s, out.material.thickness_m);
     fem::MeshingOptions mo;
     mo.max_edge_length_m = part.mesh_size_m;
     try {
@@ -515,13 +562,37 @@ SimulationResult simulate_scene(const model::Scene& scene, const sim::PaperType&
     part_of[ci] = static_cast<int>(out.parts.size());
     out.parts.push_back(std::move(part));
   }
-  if (out.parts.empty()) throw InputError("scene '" + scene.name + "'", "has nothing to simulate (every component lies on the ground)");
-  out.mesh_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (out.parts.empty()) {
+    throw InputError("scene '" + scene.name + "'", "has nothing to simulate (every component lies on the ground)");
+  }
+  return part_of;
+}
 
-  // Supports: the nodes of faces on the ground.
-  TieBook book(out.model.node_count());
-  const fem::DofMask hold = options.ground == GroundHold::kGlued ? fem::kAllDofs : fem::kTranslations;
-  auto fix_nodes = [&](SimPart& p, const std::vector<int>& local) {
+// The joints of the scene model as they are added (docs/fem.md §4, §11): the parts, the nodes
+// held (fixed, as on the ground) and the glued ties, kept acyclic by the TieBook.
+struct Joints {
+  const model::Scene& scene;
+  const std::vector<int>& part_of;  // per scene component, index into out.parts (-1: not modelled)
+  SimulationResult& out;
+  double scale;
+  double tolerance_m;
+  fem::DofMask hold;                // what a node on the ground has fixed (SimulateOptions::ground)
+  TieBook book;
+
+  Joints(const model::Scene& s, const std::vector<int>& parts, const SimulateOptions& options, SimulationResult& result)
+      : scene(s),
+        part_of(parts),
+        out(result),
+        scale(s.settings.physical_scale),
+        tolerance_m(options.tie_tolerance_m),
+        hold(options.ground == GroundHold::kGlued ? fem::kAllDofs : fem::kTranslations),
+        book(result.model.node_count()) {}
+
+  SimPart& part(int index) { return out.parts[static_cast<std::size_t>(index)]; }
+
+  // Holds the part's nodes (local indices) as a face on the ground is held; a node fixed or
+  // glued already stays as it is.
+  void fix_nodes(SimPart& p, const std::vector<int>& local) {
     for (int v : local) {
       const int n = out.model.node(p.part, v);
       if (book.fixed[static_cast<std::size_t>(n)] || book.slave[static_cast<std::size_t>(n)]) continue;
@@ -530,18 +601,59 @@ SimulationResult simulate_scene(const model::Scene& scene, const sim::PaperType&
       ++p.fixed_nodes;
       ++out.fixed_nodes;
     }
-  };
-  for (const auto& [ci, f] : ground.on_ground) {
-    if (part_of[static_cast<std::size_t>(ci)] < 0) continue;
-    SimPart& p = out.parts[static_cast<std::size_t>(part_of[static_cast<std::size_t>(ci)])];
-    fix_nodes(p, face_nodes(p.mesh, f));
   }
 
-  // With glue_component_seams, every component's edges that meet in space (a box folded from a
-  // cross has its walls' corner edges side by side, unjoined) are glued. (Support tubes' seams
-  // are scene tapes, glued below with the other tapes.)
+  // The same for model node numbers of part `index`.
+  void fix_model_nodes(int index, const std::vector<int>& nodes) {
+    SimPart& p = part(index);
+    std::vector<int> local;
+    for (int n : nodes) local.push_back(n - out.model.part(p.part).first_node);
+    fix_nodes(p, local);
+  }
+
+  // Glues the model nodes `nodes` of part `from` rigidly to part `onto` (tie_to_part within
+  // `reach_m`), those that may still become slaves; `*any` notes whether there were nodes at all.
+  // Whether the joint holds: some glued, or every node fixed already. Counts into `*counter`.
+  bool glue_onto_part(const std::vector<int>& nodes, int from, int onto, double reach_m, const std::string& label,
+                      int* counter, bool* any) {
+    *any = *any || !nodes.empty();
+    std::vector<int> slaves;
+    bool all_fixed = !nodes.empty();
+    for (int n : nodes) {
+      all_fixed = all_fixed && book.fixed[static_cast<std::size_t>(n)];
+      if (book.can_slave(n)) slaves.push_back(n);
+    }
+    if (slaves.empty()) return all_fixed;
+    const std::size_t before = out.model.ties().size();
+    out.model.tie_to_part(slaves, part(onto).part, reach_m, fem::TieKind::kRigid, label);
+    note_ties(out.model, before, book);
+    part(from).tied_nodes += static_cast<int>(slaves.size());
+    *counter += static_cast<int>(slaves.size());
+    return true;
+  }
+
+  void hold_ground_faces(const GroundFaces& ground);
+  void glue_coincident_edges();
+  void tie_pin(std::size_t k);
+  void tie_tape(std::size_t k);
+  void tie_seam(const std::string& label, int pa, const model::Component& c, model::EdgeId ea, model::EdgeId eb);
+};
+
+// Ground holds (§5.1 "any face of a model that is either pinned to or resting on the ground"):
+// the nodes of faces on the ground are fixed.
+void Joints::hold_ground_faces(const GroundFaces& ground) {
+  for (const auto& [ci, f] : ground.on_ground) {
+    if (part_of[static_cast<std::size_t>(ci)] < 0) continue;
+    SimPart& p = part(part_of[static_cast<std::size_t>(ci)]);
+    fix_nodes(p, face_nodes(p.mesh, f));
+  }
+}
+
+// With glue_component_seams, every component's edges that meet in space (a box folded from a
+// cross has its walls' corner edges side by side, unjoined) are glued. (Support tubes' seams are
+// scene tapes, glued with the other tapes.)
+void Joints::glue_coincident_edges() {
   for (SimPart& p : out.parts) {
-    if (!options.glue_component_seams) continue;
     for (const auto& [a, b] : coincident_vertices(p.mesh.mesh, 1e-7 + 1e-6 * p.mesh_size_m)) {
       const int na = out.model.node(p.part, a), nb = out.model.node(p.part, b);
       if (!book.can_slave(nb)) continue;
@@ -550,295 +662,314 @@ SimulationResult simulate_scene(const model::Scene& scene, const sim::PaperType&
       ++out.seam_ties;
     }
   }
+}
 
-  // Pins: the nodes of face a over face b are glued to b's part (or held, if b is the ground's).
-  const double tol = options.tie_tolerance_m;
-  for (std::size_t k = 0; k < scene.pins.size(); ++k) {
-    const model::Pin& pin = scene.pins[k];
-    const int ca = component_index(scene, pin.a.component), cb = component_index(scene, pin.b.component);
-    if (ca < 0 || cb < 0) throw InputError("pin " + std::to_string(k), "names a component the scene does not have");
-    const model::Component& A = scene.components()[static_cast<std::size_t>(ca)].component;
-    const model::Component& B = scene.components()[static_cast<std::size_t>(cb)].component;
-    const model::FaceId fa = model::resolve(A, pin.a.face), fb = model::resolve(B, pin.b.face);
-    const std::string label = pin_label(k, pin, static_cast<long>(fa.index()), static_cast<long>(fb.index()));
-    const int pa = part_of[static_cast<std::size_t>(ca)], pb = part_of[static_cast<std::size_t>(cb)];
-    if (pa < 0 && pb < 0) continue;  // ground on ground
-    const double gap = std::abs(pin.gap_m) * s;
-    // Nodes of `from`'s face over `onto`'s face.
-    auto overlapping = [&](int from_part, const model::Component& from_c, model::FaceId from_f,
-                           const model::Component& onto_c, model::FaceId onto_f) {
-      (void)from_c;
-      const Polygon poly = face_polygon(onto_c, onto_f, s);
-      std::vector<int> nodes;
-      const SimPart& p = out.parts[static_cast<std::size_t>(from_part)];
-      for (int v : face_nodes(p.mesh, static_cast<long>(from_f.index()))) {
-        const std::optional<double> h = over_polygon(poly, p.mesh.mesh.vertices[static_cast<std::size_t>(v)], tol);
-        if (h && *h <= gap + tol) nodes.push_back(out.model.node(p.part, v));
-      }
-      return nodes;
-    };
-    if (pa < 0 || pb < 0) {
-      // Glued to a ground component: held like a face on the ground.
-      const int live = pa < 0 ? pb : pa;
-      const std::vector<int> nodes = pa < 0 ? overlapping(pb, B, fb, A, fa) : overlapping(pa, A, fa, B, fb);
-      if (nodes.empty()) throw InputError(label, "the faces do not overlap within the pin's gap + " + format_double(tol) + " m");
-      SimPart& p = out.parts[static_cast<std::size_t>(live)];
-      std::vector<int> local;
-      for (int n : nodes) local.push_back(n - out.model.part(p.part).first_node);
-      fix_nodes(p, local);
-      continue;
+// Pin k: the nodes of face a over face b are glued to b's part (or held, if b is the ground's);
+// if none of a's can be, b's over a are tried (docs/fem.md §11).
+void Joints::tie_pin(std::size_t k) {
+  const model::Pin& pin = scene.pins[k];
+  const int ca = component_index(scene, pin.a.component), cb = component_index(scene, pin.b.component);
+  if (ca < 0 || cb < 0) throw InputError("pin " + std::to_string(k), "names a component the scene does not have");
+  const model::Component& A = scene.components()[static_cast<std::size_t>(ca)].component;
+  const model::Component& B = scene.components()[static_cast<std::size_t>(cb)].component;
+  const model::FaceId fa = model::resolve(A, pin.a.face), fb = model::resolve(B, pin.b.face);
+  const std::string label = pin_label(k, pin, static_cast<long>(fa.index()), static_cast<long>(fb.index()));
+  const int pa = part_of[static_cast<std::size_t>(ca)], pb = part_of[static_cast<std::size_t>(cb)];
+  if (pa < 0 && pb < 0) return;  // ground on ground
+  const double gap = std::abs(pin.gap_m) * scale;
+  const double tol = tolerance_m;
+  // Model nodes of `from_part`'s face `from_f` over `onto_c`'s face `onto_f`.
+  auto overlapping = [&](int from_part, model::FaceId from_f, const model::Component& onto_c, model::FaceId onto_f) {
+    const Polygon poly = face_polygon(onto_c, onto_f, scale);
+    std::vector<int> nodes;
+    const SimPart& p = part(from_part);
+    for (int v : face_nodes(p.mesh, static_cast<long>(from_f.index()))) {
+      const std::optional<double> h = over_polygon(poly, p.mesh.mesh.vertices[static_cast<std::size_t>(v)], tol);
+      if (h && *h <= gap + tol) nodes.push_back(out.model.node(p.part, v));
     }
-    auto try_tie = [&](int from_part, const model::Component& from_c, model::FaceId from_f, int onto_part,
-                       const model::Component& onto_c, model::FaceId onto_f, bool* any_overlap) {
-      std::vector<int> nodes = overlapping(from_part, from_c, from_f, onto_c, onto_f);
-      *any_overlap = *any_overlap || !nodes.empty();
-      std::vector<int> slaves;
-      bool all_fixed = !nodes.empty();
-      for (int n : nodes) {
-        all_fixed = all_fixed && book.fixed[static_cast<std::size_t>(n)];
-        if (book.can_slave(n)) slaves.push_back(n);
-      }
-      if (slaves.empty()) return all_fixed;
-      const std::size_t before = out.model.ties().size();
-      out.model.tie_to_part(slaves, out.parts[static_cast<std::size_t>(onto_part)].part, gap + 2.0 * tol, fem::TieKind::kRigid, label);
-      note_ties(out.model, before, book);
-      out.parts[static_cast<std::size_t>(from_part)].tied_nodes += static_cast<int>(slaves.size());
-      out.pin_ties += static_cast<int>(slaves.size());
-      return true;
-    };
-    bool overlap = false;
-    if (!try_tie(pa, A, fa, pb, B, fb, &overlap) && !try_tie(pb, B, fb, pa, A, fa, &overlap)) {
-      throw InputError(label, overlap ? "every overlapping node is already glued elsewhere, so the pin cannot be tied"
-                                      : "the faces do not overlap within the pin's gap + " + format_double(tol) + " m");
-    }
+    return nodes;
+  };
+  if (pa < 0 || pb < 0) {
+    // Glued to a ground component: held like a face on the ground.
+    const std::vector<int> nodes = pa < 0 ? overlapping(pb, fb, A, fa) : overlapping(pa, fa, B, fb);
+    if (nodes.empty()) throw InputError(label, "the faces do not overlap within the pin's gap + " + format_double(tol) + " m");
+    fix_model_nodes(pa < 0 ? pb : pa, nodes);
+    return;
   }
-
-  // Tapes: the nodes along edge a glued to b's part.
-  for (std::size_t k = 0; k < scene.tapes.size(); ++k) {
-    const model::Tape& tape = scene.tapes[k];
-    const int ca = component_index(scene, tape.a.component), cb = component_index(scene, tape.b.component);
-    if (ca < 0 || cb < 0) throw InputError("tape " + std::to_string(k), "names a component the scene does not have");
-    const std::string label = tape_label(k, tape);
-    const int pa = part_of[static_cast<std::size_t>(ca)], pb = part_of[static_cast<std::size_t>(cb)];
-    if (pa < 0 && pb < 0) continue;
-    const model::Component& A = scene.components()[static_cast<std::size_t>(ca)].component;
-    const model::Component& B = scene.components()[static_cast<std::size_t>(cb)].component;
-    const model::EdgeId ea = model::resolve(A, tape.a.edge), eb = model::resolve(B, tape.b.edge);
-    auto edge_nodes = [&](int part, const model::Component& c, model::EdgeId e) {
-      const SimPart& p = out.parts[static_cast<std::size_t>(part)];
-      return edge_mesh_nodes(p.mesh, p.vertices, c, e, label);
-    };
-    if (ca == cb) {
-      // A seam (two edges of one component, as a support tube's): each node along edge a glued
-      // to where it lies on edge b, or b's node to a's where a's is held already (fixed, or glued
-      // by a pin); a node and its partner both held stay as they are. Not onto the part as a
-      // whole: a node's nearest point there is itself.
-      SimPart& p = out.parts[static_cast<std::size_t>(pa)];
-      const std::vector<SeamPoint> points = seam_points(p.mesh.mesh, edge_nodes(pa, A, ea), edge_nodes(pa, A, eb), tol);
-      if (points.empty()) throw InputError(label, "the taped edges do not meet within " + format_double(tol) + " m");
-      for (const SeamPoint& q : points) {
-        const int na = out.model.node(p.part, q.a), nb0 = out.model.node(p.part, q.b0);
-        const std::size_t before = out.model.ties().size();
-        if (q.b1 >= 0) {
-          if (book.can_slave(na)) {
-            out.model.tie_interpolated(na, {nb0, out.model.node(p.part, q.b1)}, {1.0 - q.w1, q.w1}, fem::TieKind::kRigid, label);
-          }
-        } else if (book.can_slave(na)) {
-          out.model.tie(na, nb0, fem::TieKind::kRigid, label);
-        } else if (book.can_slave(nb0)) {
-          out.model.tie(nb0, na, fem::TieKind::kRigid, label);
-        }
-        if (out.model.ties().size() == before) continue;
-        note_ties(out.model, before, book);
-        ++out.seam_ties;
-      }
-      continue;
-    }
-    auto segment = [&](const model::Component& c, model::EdgeId e) {
-      return std::array<Vector3d, 2>{s * c.position(c.edge(e).vertices[0]), s * c.position(c.edge(e).vertices[1])};
-    };
-    auto near_nodes = [&](int part, const model::Component& c, model::EdgeId e, const std::array<Vector3d, 2>& other) {
-      std::vector<int> nodes;
-      const SimPart& p = out.parts[static_cast<std::size_t>(part)];
-      for (int v : edge_nodes(part, c, e)) {
-        if (segment_distance(other[0], other[1], p.mesh.mesh.vertices[static_cast<std::size_t>(v)]) <= tol) {
-          nodes.push_back(out.model.node(p.part, v));
-        }
-      }
-      return nodes;
-    };
-    if (pa < 0 || pb < 0) {
-      const int live = pa < 0 ? pb : pa;
-      const std::vector<int> nodes = pa < 0 ? near_nodes(pb, B, eb, segment(A, ea)) : near_nodes(pa, A, ea, segment(B, eb));
-      if (nodes.empty()) throw InputError(label, "the taped edges do not meet within " + format_double(tol) + " m");
-      SimPart& p = out.parts[static_cast<std::size_t>(live)];
-      std::vector<int> local;
-      for (int n : nodes) local.push_back(n - out.model.part(p.part).first_node);
-      fix_nodes(p, local);
-      continue;
-    }
-    bool tied = false, any = false;
-    for (int pass = 0; pass < 2 && !tied; ++pass) {
-      const int from = pass == 0 ? pa : pb, onto = pass == 0 ? pb : pa;
-      const std::vector<int> nodes =
-          pass == 0 ? near_nodes(pa, A, ea, segment(B, eb)) : near_nodes(pb, B, eb, segment(A, ea));
-      any = any || !nodes.empty();
-      std::vector<int> slaves;
-      bool all_fixed = !nodes.empty();
-      for (int n : nodes) {
-        all_fixed = all_fixed && book.fixed[static_cast<std::size_t>(n)];
-        if (book.can_slave(n)) slaves.push_back(n);
-      }
-      if (slaves.empty()) {
-        tied = all_fixed;
-        continue;
-      }
-      const std::size_t before = out.model.ties().size();
-      out.model.tie_to_part(slaves, out.parts[static_cast<std::size_t>(onto)].part, 2.0 * tol, fem::TieKind::kRigid, label);
-      note_ties(out.model, before, book);
-      out.parts[static_cast<std::size_t>(from)].tied_nodes += static_cast<int>(slaves.size());
-      out.tape_ties += static_cast<int>(slaves.size());
-      tied = true;
-    }
-    if (!tied) {
-      throw InputError(label, any ? "every node along the taped edges is already glued elsewhere"
-                                  : "the taped edges do not meet within " + format_double(tol) + " m");
-    }
+  bool overlap = false;
+  if (!glue_onto_part(overlapping(pa, fa, B, fb), pa, pb, gap + 2.0 * tol, label, &out.pin_ties, &overlap) &&
+      !glue_onto_part(overlapping(pb, fb, A, fa), pb, pa, gap + 2.0 * tol, label, &out.pin_ties, &overlap)) {
+    throw InputError(label, overlap ? "every overlapping node is already glued elsewhere, so the pin cannot be tied"
+                                    : "the faces do not overlap within the pin's gap + " + format_double(tol) + " m");
   }
+}
 
-  // Self-weight (Eq. 4's load): grammage × g per area, downwards.
+// A seam (a tape between two edges of one component, as a support tube's): each node along edge
+// a glued to where it lies on edge b, or b's node to a's where a's is held already (fixed, or
+// glued by a pin); a node and its partner both held stay as they are. Not onto the part as a
+// whole: a node's nearest point there is itself.
+void Joints::tie_seam(const std::string& label, int pa, const model::Component& c, model::EdgeId ea, model::EdgeId eb) {
+  SimPart& p = part(pa);
+  const std::vector<SeamPoint> points =
+      seam_points(p.mesh.mesh, edge_mesh_nodes(p.mesh, p.vertices, c, ea, label),
+                  edge_mesh_nodes(p.mesh, p.vertices, c, eb, label), tolerance_m);
+  if (points.empty()) throw InputError(label, "the taped edges do not meet within " + format_double(tolerance_m) + " m");
+  for (const SeamPoint& q : points) {
+    const int na = out.model.node(p.part, q.a), nb0 = out.model.node(p.part, q.b0);
+    const std::size_t before = out.model.ties().size();
+    if (q.b1 >= 0) {
+      if (book.can_slave(na)) {
+        out.model.tie_interpolated(na, {nb0, out.model.node(p.part, q.b1)}, {1.0 - q.w1, q.w1}, fem::TieKind::kRigid, label);
+      }
+    } else if (book.can_slave(na)) {
+      out.model.tie(na, nb0, fem::TieKind::kRigid, label);
+    } else if (book.can_slave(nb0)) {
+      out.model.tie(nb0, na, fem::TieKind::kRigid, label);
+    }
+    if (out.model.ties().size() == before) continue;
+    note_ties(out.model, before, book);
+    ++out.seam_ties;
+  }
+}
+
+// Tape k: the nodes along edge a within the tolerance of edge b glued to b's part (or held, if b
+// is the ground's); if none of a's can be, b's along a are tried. A tape within one component
+// is a seam.
+void Joints::tie_tape(std::size_t k) {
+  const model::Tape& tape = scene.tapes[k];
+  const int ca = component_index(scene, tape.a.component), cb = component_index(scene, tape.b.component);
+  if (ca < 0 || cb < 0) throw InputError("tape " + std::to_string(k), "names a component the scene does not have");
+  const std::string label = tape_label(k, tape);
+  const int pa = part_of[static_cast<std::size_t>(ca)], pb = part_of[static_cast<std::size_t>(cb)];
+  if (pa < 0 && pb < 0) return;
+  const model::Component& A = scene.components()[static_cast<std::size_t>(ca)].component;
+  const model::Component& B = scene.components()[static_cast<std::size_t>(cb)].component;
+  const model::EdgeId ea = model::resolve(A, tape.a.edge), eb = model::resolve(B, tape.b.edge);
+  if (ca == cb) {
+    tie_seam(label, pa, A, ea, eb);
+    return;
+  }
+  const double tol = tolerance_m;
+  auto segment = [&](const model::Component& c, model::EdgeId e) {
+    return std::array<Vector3d, 2>{scale * c.position(c.edge(e).vertices[0]), scale * c.position(c.edge(e).vertices[1])};
+  };
+  // Model nodes of part `index` along its edge `e` within the tolerance of segment `other`.
+  auto near_nodes = [&](int index, const model::Component& c, model::EdgeId e, const std::array<Vector3d, 2>& other) {
+    std::vector<int> nodes;
+    const SimPart& p = part(index);
+    for (int v : edge_mesh_nodes(p.mesh, p.vertices, c, e, label)) {
+      if (segment_distance(other[0], other[1], p.mesh.mesh.vertices[static_cast<std::size_t>(v)]) <= tol) {
+        nodes.push_back(out.model.node(p.part, v));
+      }
+    }
+    return nodes;
+  };
+  if (pa < 0 || pb < 0) {
+    const std::vector<int> nodes = pa < 0 ? near_nodes(pb, B, eb, segment(A, ea)) : near_nodes(pa, A, ea, segment(B, eb));
+    if (nodes.empty()) throw InputError(label, "the taped edges do not meet within " + format_double(tol) + " m");
+    fix_model_nodes(pa < 0 ? pb : pa, nodes);
+    return;
+  }
+  bool any = false;
+  if (!glue_onto_part(near_nodes(pa, A, ea, segment(B, eb)), pa, pb, 2.0 * tol, label, &out.tape_ties, &any) &&
+      !glue_onto_part(near_nodes(pb, B, eb, segment(A, ea)), pb, pa, 2.0 * tol, label, &out.tape_ties, &any)) {
+    throw InputError(label, any ? "every node along the taped edges is already glued elsewhere"
+                                : "the taped edges do not meet within " + format_double(tol) + " m");
+  }
+}
+
+// The static solve (docs/fem.md §4-5): self-weight (Eq. 4's load, grammage × g per area,
+// downwards), linear; a free component is an InputError naming it (sim/fem's rigid-body check).
+void solve_statics(const model::Scene& scene, const SimulateOptions& options, SimulationResult& out) {
   out.model.set_gravity(Vector3d(0.0, 0.0, -sim::standard_gravity_m_s2));
-  {
-    const auto t0 = std::chrono::steady_clock::now();
-    fem::LinearStaticOptions lo;
-    lo.solver.show_progress = options.show_progress;
-    out.statics = fem::solve_linear_static(out.model, lo);  // InputError names a free component
-    out.static_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  }
+  const auto t0 = std::chrono::steady_clock::now();
+  fem::LinearStaticOptions lo;
+  lo.solver.show_progress = options.show_progress;
+  out.statics = fem::solve_linear_static(out.model, lo);
+  out.static_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (out.statics.status != fem::AnalysisStatus::kSuccess) {
     throw InputError("scene '" + scene.name + "'", std::string("the shell solve ended with ") +
                                                       fem::to_string(out.statics.status) + ": " + out.statics.reason);
   }
+}
 
-  // Where the largest displacement and the largest sag are: node, part, face.
-  auto locate = [&](int node, double value) {
-    SimulationResult::Extreme e;
-    e.value_m = value;
-    e.node = node;
-    if (node < 0) return e;
-    e.position = out.model.position(node);
-    const int mp = out.model.node_part(node);
-    for (std::size_t p = 0; p < out.parts.size(); ++p) {
-      if (out.parts[p].part != mp) continue;
-      e.part = static_cast<int>(p);
-      const int local = node - out.model.part(mp).first_node;
-      const fem::SurfaceMesh& m = out.parts[p].mesh;
-      for (std::size_t t = 0; t < m.mesh.triangles.size() && e.face_id < 0; ++t) {
-        for (int v : m.mesh.triangles[t]) {
-          if (v == local) e.face_id = m.triangle_face_id[t];
-        }
+// Where model node `node` is: its part and a face of its triangles (-1 for no node).
+SimulationResult::Extreme locate_node(const SimulationResult& out, int node, double value) {
+  SimulationResult::Extreme e;
+  e.value_m = value;
+  e.node = node;
+  if (node < 0) return e;
+  e.position = out.model.position(node);
+  const int mp = out.model.node_part(node);
+  for (std::size_t p = 0; p < out.parts.size(); ++p) {
+    if (out.parts[p].part != mp) continue;
+    e.part = static_cast<int>(p);
+    const int local = node - out.model.part(mp).first_node;
+    const fem::SurfaceMesh& m = out.parts[p].mesh;
+    for (std::size_t t = 0; t < m.mesh.triangles.size() && e.face_id < 0; ++t) {
+      for (int v : m.mesh.triangles[t]) {
+        if (v == local) e.face_id = m.triangle_face_id[t];
       }
     }
-    return e;
-  };
-  auto extremes = [&](const std::vector<Vector3d>& U, SimulationResult::Extreme* largest, SimulationResult::Extreme* sagging) {
-    int big = -1, sag = -1;
-    double big_v = 0.0, sag_v = 0.0;
-    for (int n = 0; n < out.model.node_count(); ++n) {
-      if (out.model.is_reference_node(n)) continue;
-      const Vector3d& u = U[static_cast<std::size_t>(n)];
-      if (u.norm() > big_v) big_v = u.norm(), big = n;
-      if (-u.z() > sag_v) sag_v = -u.z(), sag = n;
-    }
-    *largest = locate(big, big_v);
-    *sagging = locate(sag, sag_v);
-  };
-  extremes(out.statics.displacements_m, &out.largest_displacement, &out.largest_sag);
-  if (options.nonlinear) {
-    const auto t0 = std::chrono::steady_clock::now();
-    fem::NonlinearStaticOptions no;
-    no.solver.show_progress = options.show_progress;
-    out.nonlinear = fem::solve_nonlinear_static(out.model, no);
-    out.has_nonlinear = true;
-    if (out.nonlinear.displacements_m.size() == static_cast<std::size_t>(out.model.node_count())) {
-      extremes(out.nonlinear.displacements_m, &out.nonlinear_largest_displacement, &out.nonlinear_largest_sag);
-    }
-    out.nonlinear_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
+  return e;
+}
 
-  // Each prism support: the load the scene puts on it, and its own buckling load.
+// The extremes of displacements U: the largest magnitude and the largest downward (−z) one.
+void find_extremes(const SimulationResult& out, const std::vector<Vector3d>& U, SimulationResult::Extreme* largest,
+                   SimulationResult::Extreme* sagging) {
+  int big = -1, sag = -1;
+  double big_v = 0.0, sag_v = 0.0;
+  for (int n = 0; n < out.model.node_count(); ++n) {
+    if (out.model.is_reference_node(n)) continue;
+    const Vector3d& u = U[static_cast<std::size_t>(n)];
+    if (u.norm() > big_v) big_v = u.norm(), big = n;
+    if (-u.z() > sag_v) sag_v = -u.z(), sag = n;
+  }
+  *largest = locate_node(out, big, big_v);
+  *sagging = locate_node(out, sag, sag_v);
+}
+
+// The geometrically nonlinear solution (co-rotational, docs/fem.md §2) and its extremes; its
+// outcome is a status, not an error.
+void solve_nonlinear(const SimulateOptions& options, SimulationResult& out) {
+  const auto t0 = std::chrono::steady_clock::now();
+  fem::NonlinearStaticOptions no;
+  no.solver.show_progress = options.show_progress;
+  out.nonlinear = fem::solve_nonlinear_static(out.model, no);
+  out.has_nonlinear = true;
+  if (out.nonlinear.displacements_m.size() == static_cast<std::size_t>(out.model.node_count())) {
+    find_extremes(out, out.nonlinear.displacements_m, &out.nonlinear_largest_displacement, &out.nonlinear_largest_sag);
+  }
+  out.nonlinear_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The area of a part's mesh, m².
+double mesh_area(const fem::TriangleMesh& mesh) {
+  double area = 0.0;
+  const auto& v = mesh.vertices;
+  for (const auto& t : mesh.triangles) {
+    area += 0.5 * (v[static_cast<std::size_t>(t[1])] - v[static_cast<std::size_t>(t[0])])
+                      .cross(v[static_cast<std::size_t>(t[2])] - v[static_cast<std::size_t>(t[0])])
+                      .norm();
+  }
+  return area;
+}
+
+// Congruent supports (same kind, side, length, area and end-plane angle, top tab on the same
+// panel, seam taped or not: the same candidate shape placed elsewhere) share one analysis.
+using BucklingKey = std::array<long long, 7>;
+BucklingKey buckling_key(const model::Scene& scene, const model::SceneComponent& sc, const SimSupport& sup,
+                         const Vector3d& axis, double area) {
+  const double s = scene.settings.physical_scale;
+  const Vector3d top_normal = sc.component.face_normal(sc.component.live_faces().front());
+  long long top_panel = -1, seams = 0;
+  for (const model::Pin& p : scene.pins) {
+    if (p.a.component != sc.name || top_panel >= 0) continue;
+    const double side = sup.side_m / s;
+    top_panel = static_cast<long long>(
+        std::floor(sc.component.face_material_centroid(model::resolve(sc.component, p.a.face)).x() / side));
+  }
+  for (const model::Tape& t : scene.tapes) seams += t.a.component == sc.name && t.b.component == sc.name;
+  return {static_cast<long long>(sup.kind), std::llround(sup.side_m * 1e7), std::llround(sup.length_m * 1e7),
+          std::llround(area * 1e9),         std::llround(std::abs(top_normal.dot(axis)) * 1e6), top_panel, seams};
+}
+
+// Buckling of support k (§5.3's column check, docs/fem.md §3 and §11): the load the scene's
+// static solution puts on it (the ground's reaction on its foot along its axis) and the critical
+// load of its own model (buckle_support), shared between congruent supports through `cache`.
+SupportBuckling support_buckling(const model::Scene& scene, const SimulationResult& out, std::size_t k,
+                                 const GroundFaces& ground, const SimulateOptions& options,
+                                 std::map<BucklingKey, SupportBuckling>& cache) {
+  const SimSupport& sup = out.supports[k];
+  SupportBuckling b;
+  b.support = static_cast<int>(k);
+  const int ci = sup.component.empty() ? -1 : component_index(scene, sup.component);
+  const SimPart* part = ci >= 0 ? out.part_of_component(ci) : nullptr;
+  if (sup.kind == Candidate::Kind::Tab || !part) {
+    b.status = sup.kind == Candidate::Kind::Tab ? BucklingStatus::Tab : BucklingStatus::NoComponent;
+    return b;
+  }
+  const Vector3d axis = (sup.bottom - sup.top).normalized();
+  Vector3d reaction = Vector3d::Zero();
+  const fem::ShellModel::Part& mp = out.model.part(part->part);
+  for (int n = mp.first_node; n < mp.first_node + mp.node_count; ++n) {
+    reaction += out.statics.reaction_forces_n[static_cast<std::size_t>(n)];
+  }
+  b.axial_load_n = -reaction.dot(axis);
+  const double area = mesh_area(part->mesh.mesh);
+  b.self_weight_n = area * out.material.mass_per_area_kg_m2() * sim::standard_gravity_m_s2;
+  b.euler_paper_n =
+      sim::check_prism_column(out.material.young_modulus_pa, sup.side_m, out.material.thickness_m, sup.length_m)
+          .paper_euler_load_n;
+  if (!options.buckling) {
+    b.status = BucklingStatus::NotComputed;
+    return b;
+  }
+  const BucklingKey key = buckling_key(scene, scene.components()[static_cast<std::size_t>(ci)], sup, axis, area);
+  SupportBuckling iso;
+  if (const auto it = cache.find(key); it != cache.end()) {
+    iso = it->second;
+    iso.cached = true;
+    iso.seconds = 0.0;
+  } else {
+    iso = buckle_support(scene, ci, sup, ground, out.material, options);
+    cache.emplace(key, iso);
+  }
+  b.cached = iso.cached;
+  b.status = iso.status;
+  b.solver_message = iso.solver_message;
+  b.critical_load_n = iso.critical_load_n;
+  b.closed_critical_load_n = iso.closed_critical_load_n;
+  b.open_seam_critical_load_n = iso.open_seam_critical_load_n;
+  b.triangles = iso.triangles;
+  b.dofs = iso.dofs;
+  b.seconds = iso.seconds;
+  if (iso.status == BucklingStatus::Ok && b.axial_load_n > 0.0) b.factor = b.critical_load_n / b.axial_load_n;
+  if (iso.status == BucklingStatus::Ok && !(b.axial_load_n > 0.0)) b.status = BucklingStatus::OkBracing;
+  return b;
+}
+
+// Buckling of each support, in order, with progress.
+void buckle_supports(const model::Scene& scene, const GroundFaces& ground, const SimulateOptions& options,
+                     SimulationResult& out) {
   const auto t1 = std::chrono::steady_clock::now();
-  Progress progress("support buckling", supports.size());
-  std::map<std::array<long long, 7>, SupportBuckling> buckling_cache;
-  for (std::size_t k = 0; k < supports.size(); ++k) {
-    const SimSupport& sup = supports[k];
-    SupportBuckling b;
-    b.support = static_cast<int>(k);
-    const int ci = sup.component.empty() ? -1 : component_index(scene, sup.component);
-    const SimPart* part = ci >= 0 ? out.part_of_component(ci) : nullptr;
-    if (sup.kind == Candidate::Kind::Tab || !part) {
-      b.status = sup.kind == Candidate::Kind::Tab ? "tab (part of the model's face, not a column)" : "no component";
-      out.buckling.push_back(b);
-      continue;
-    }
-    const Vector3d axis = (sup.bottom - sup.top).normalized();
-    Vector3d reaction = Vector3d::Zero();
-    const fem::ShellModel::Part& mp = out.model.part(part->part);
-    for (int n = mp.first_node; n < mp.first_node + mp.node_count; ++n) reaction += out.statics.reaction_forces_n[static_cast<std::size_t>(n)];
-    b.axial_load_n = -reaction.dot(axis);
-    double area = 0.0;
-    for (const auto& t : part->mesh.mesh.triangles) {
-      const auto& v = part->mesh.mesh.vertices;
-      area += 0.5 * (v[static_cast<std::size_t>(t[1])] - v[static_cast<std::size_t>(t[0])])
-                        .cross(v[static_cast<std::size_t>(t[2])] - v[static_cast<std::size_t>(t[0])])
-                        .norm();
-    }
-    b.self_weight_n = area * out.material.mass_per_area_kg_m2() * sim::standard_gravity_m_s2;
-    b.euler_paper_n = sim::check_prism_column(out.material.young_modulus_pa, sup.side_m, out.material.thickness_m, sup.length_m)
-                          .paper_euler_load_n;
-    if (options.buckling) {
-      // Congruent supports (same kind, side, length, area and end-plane angle, top tab on the
-      // same panel, seam taped or not: the same candidate shape placed elsewhere) share one
-      // analysis.
-      const model::SceneComponent& sc = scene.components()[static_cast<std::size_t>(ci)];
-      const Vector3d top_normal = sc.component.face_normal(sc.component.live_faces().front());
-      long long top_panel = -1, seams = 0;
-      for (const model::Pin& p : scene.pins) {
-        if (p.a.component != sc.name || top_panel >= 0) continue;
-        const double side = sup.side_m / s;
-        top_panel = static_cast<long long>(std::floor(sc.component.face_material_centroid(model::resolve(sc.component, p.a.face)).x() / side));
-      }
-      for (const model::Tape& t : scene.tapes) seams += t.a.component == sc.name && t.b.component == sc.name;
-      const std::array<long long, 7> key{static_cast<long long>(sup.kind), std::llround(sup.side_m * 1e7),
-                                         std::llround(sup.length_m * 1e7), std::llround(area * 1e9),
-                                         std::llround(std::abs(top_normal.dot(axis)) * 1e6), top_panel, seams};
-      SupportBuckling iso;
-      if (const auto it = buckling_cache.find(key); it != buckling_cache.end()) {
-        iso = it->second;
-        iso.cached = true;
-        iso.seconds = 0.0;
-      } else {
-        iso = buckle_support(scene, ci, sup, ground, out.material, options);
-        buckling_cache.emplace(key, iso);
-      }
-      b.cached = iso.cached;
-      b.status = iso.status;
-      b.critical_load_n = iso.critical_load_n;
-      b.closed_critical_load_n = iso.closed_critical_load_n;
-      b.open_seam_critical_load_n = iso.open_seam_critical_load_n;
-      b.triangles = iso.triangles;
-      b.dofs = iso.dofs;
-      b.seconds = iso.seconds;
-      if (iso.status == "ok" && b.axial_load_n > 0.0) b.factor = b.critical_load_n / b.axial_load_n;
-      if (iso.status == "ok" && !(b.axial_load_n > 0.0)) b.status = "ok (no axial load from the ground: it braces the model)";
-    } else {
-      b.status = "not computed (--no-buckling)";
-    }
-    out.buckling.push_back(b);
-    progress.update(k + 1);
+  Progress progress("support buckling", out.supports.size());
+  std::map<BucklingKey, SupportBuckling> cache;
+  for (std::size_t k = 0; k < out.supports.size(); ++k) {
+    out.buckling.push_back(support_buckling(scene, out, k, ground, options, cache));
+    const BucklingStatus status = out.buckling.back().status;
+    if (status != BucklingStatus::Tab && status != BucklingStatus::NoComponent) progress.update(k + 1);
   }
   progress.finish();
   out.buckling_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+}
+
+}  // namespace
+
+SimulationResult simulate_scene(const model::Scene& scene, const sim::PaperType& paper,
+                                const std::vector<SimSupport>& supports, const SimulateOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  options.validate();
+  SimulationResult out;
+  out.supports = supports;
+  out.material = paper_material(paper, options, &out.material_source);
+  const GroundFaces ground = ground_faces(scene, options.ground_options);
+  const std::vector<int> part_of = mesh_parts(scene, supports, ground, options, out);
+  out.mesh_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  // Ground holds, then ties for seams, pins and tapes, in that order (the TieBook keeps the tie
+  // graph acyclic, so the order decides which node of a joint follows which).
+  Joints joints(scene, part_of, options, out);
+  joints.hold_ground_faces(ground);
+  if (options.glue_component_seams) joints.glue_coincident_edges();
+  for (std::size_t k = 0; k < scene.pins.size(); ++k) joints.tie_pin(k);
+  for (std::size_t k = 0; k < scene.tapes.size(); ++k) joints.tie_tape(k);
+
+  solve_statics(scene, options, out);
+  find_extremes(out, out.statics.displacements_m, &out.largest_displacement, &out.largest_sag);
+  if (options.nonlinear) solve_nonlinear(options, out);
+  buckle_supports(scene, ground, options, out);
   out.total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }

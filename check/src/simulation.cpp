@@ -102,7 +102,7 @@ Json supports_json(const SimulationResult& sim) {
                         {"buckling_factor", finite_or_null(b.factor)},
                         {"placement_critical_load_n", finite_or_null(s.placement_critical_n)},
                         {"paper_euler_load_n", b.euler_paper_n},
-                        {"buckling_status", b.status},
+                        {"buckling_status", b.status_text()},
                         {"buckling_triangles", b.triangles},
                         {"buckling_dofs", b.dofs}});
   }

@@ -1,4 +1,4 @@
-// The shell model of fabricated scenes (issue 7, fab/simulate.hpp): a glued cantilever strip
+// The shell model of fabricated scenes (check/simulate.hpp): a glued cantilever strip
 // against Eq. 4, the per-sample comparison with D(m) (Eqs. 5-6) recomputed by hand, pins between
 // components, supports with their loads and buckling factors, and bad input (a free component,
 // bad material values).
@@ -14,6 +14,7 @@
 #include "papercraft/common/files.hpp"
 #include "papercraft/fab/support/fab_scene.hpp"
 #include "papercraft/check/simulate.hpp"
+#include "papercraft/fab/fabricate.hpp"
 #include "papercraft/fab/support/support_components.hpp"
 #include "papercraft/fab/support/supports.hpp"
 #include "papercraft/model/scene_io.hpp"
@@ -316,14 +317,12 @@ struct SupportedShelf {
 };
 SupportedShelf supported_shelf() {
   SupportedShelf out;
-  out.scene = model::load_scene(kScenes + "shelf.json");
-  out.paper = sim::resolve_paper_type(out.scene.settings.paper_type);
-  const fab::FabScene fab = fab::build_fab_scene(out.scene, out.paper.grammage_kg_m2.value);
-  const fab::SupportProblem problem(fab, out.paper, fab::apply_scene_settings(out.scene.settings.supports));
-  const fab::SupportResult result = problem.solve();
-  out.supported = out.scene;
-  const std::vector<fab::AddedSupport> added = fab::add_supports_to_scene(out.supported, fab, result, out.paper.thickness_m.value);
-  out.supports = check::sim_supports(result, added);
+  const fab::LoadedScene loaded = fab::load_for_fabrication(kScenes + "shelf.json");
+  const fab::PlacedSupports placed = fab::place_supports(loaded, fab::resolve_support_options(loaded.scene, {}));
+  out.scene = loaded.scene;
+  out.paper = loaded.paper;
+  out.supported = placed.supported;
+  out.supports = check::sim_supports(placed.result, placed.added);
   return out;
 }
 
@@ -341,7 +340,7 @@ TEST(FabSimulate, SupportsCarryTheShelfAndBuckleLikeThePlateEstimate) {
   for (std::size_t k = 0; k < supports.size(); ++k) {
     const check::SupportBuckling& b = sim.buckling[k];
     if (supports[k].kind == fab::Candidate::Kind::Tab) continue;
-    ASSERT_EQ(b.status, "ok") << supports[k].component;
+    ASSERT_EQ(b.status, check::BucklingStatus::Ok) << supports[k].component;
     // It is pressed onto the ground: part of the shelf's weight (plus, or minus, its own).
     EXPECT_GT(b.axial_load_n, 0.0);
     carried += b.axial_load_n;
@@ -402,8 +401,8 @@ TEST(FabSimulate, ASupportTubeIsClosedByItsSeamTape) {
     if (supports[k].component.empty()) continue;
     const check::SupportBuckling& t = taped.buckling[k];
     const check::SupportBuckling& u = untaped.buckling[k];
-    ASSERT_EQ(t.status, "ok") << supports[k].component;
-    ASSERT_EQ(u.status, "ok") << supports[k].component;
+    ASSERT_EQ(t.status, check::BucklingStatus::Ok) << supports[k].component;
+    ASSERT_EQ(u.status, check::BucklingStatus::Ok) << supports[k].component;
     // Taped, held by its tabs: a closed tube, within 0.55-0.8 of sim/column's plate estimate for
     // the closed section (3.19 N; 2.04 N measured); with closed ends 1.0-1.4 times it (3.61 N).
     const double plate = supports[k].placement_critical_n;

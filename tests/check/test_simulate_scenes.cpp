@@ -1,4 +1,4 @@
-// The shell model on the three example scenes with the supports the search places (issue 7): the
+// The shell model on the three example scenes with the supports the search places: the
 // comparison with D(m) is complete (a row per §5.3 sample of every model), its d_D terms average
 // to the search's own final D(m), Eq. 4 and 6 recomputed, the ground carries the weight. Slow
 // (a 100k-340k DOF solve per scene): label `slow`.
@@ -12,6 +12,7 @@
 
 #include "papercraft/fab/support/fab_scene.hpp"
 #include "papercraft/check/simulate.hpp"
+#include "papercraft/fab/fabricate.hpp"
 #include "papercraft/fab/support/support_components.hpp"
 #include "papercraft/fab/support/supports.hpp"
 #include "papercraft/model/scene_io.hpp"
@@ -26,18 +27,19 @@ class SimulateExampleScene : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(SimulateExampleScene, ComparisonWithDmIsCompleteAndConsistent) {
   const std::string path = std::string(PAPERCRAFT_SOURCE_DIR) + "/data/scenes/" + GetParam() + ".json";
-  const model::Scene scene = model::load_scene(path);
-  const sim::PaperType paper = sim::resolve_scene_paper_type(scene.settings.paper_type, path);
-  const fab::FabScene fab = fab::build_fab_scene(scene, paper.grammage_kg_m2.value);
-  const fab::SupportOptions options = fab::apply_scene_settings(scene.settings.supports);
+  // Supports placed as fabricate places them, with the problem kept for its samples and l_m.
+  const fab::LoadedScene loaded = fab::load_for_fabrication(path);
+  const fab::FabScene& fab = loaded.fab;
+  const sim::PaperType& paper = loaded.paper;
+  const fab::SupportOptions options = fab::resolve_support_options(loaded.scene, {});
   const fab::SupportProblem problem(fab, paper, options);
-  const fab::SupportResult result = problem.solve();
-  model::Scene supported = scene;
-  const std::vector<fab::AddedSupport> added = fab::add_supports_to_scene(supported, fab, result, paper.thickness_m.value);
+  const fab::PlacedSupports placed = fab::place_supports(loaded, problem, options);
+  const fab::SupportResult& result = placed.result;
+  const model::Scene& supported = placed.supported;
   check::SimulateOptions so;
   so.buckling = false;
   so.show_progress = false;
-  const check::SimulationResult sim = check::simulate_scene(supported, paper, check::sim_supports(result, added), so);
+  const check::SimulationResult sim = check::simulate_scene(supported, paper, check::sim_supports(result, placed.added), so);
   // Equilibrium of the whole scene.
   const double weight = -sim.statics.total_load_n.z();
   EXPECT_GT(weight, 0.0);

@@ -1,5 +1,5 @@
 #pragma once
-// The finer physical model of a fabricated scene (issue 7, docs/fem.md §11): one shell model
+// The finer physical model of a fabricated scene (docs/fem.md §11): one shell model
 // (sim/fem) of every component and every chosen support, loaded by its own weight, and the
 // check of what the paper's D(m) and Eq. 4 assume against what that model predicts.
 //
@@ -113,6 +113,22 @@ struct SimPart {
   int fixed_nodes = 0, tied_nodes = 0;
 };
 
+/// Whether a support has a buckling factor, or why not.
+enum class BucklingStatus {
+  Ok,                     ///< "ok": the critical loads and, under an axial load, the factor
+  OkBracing,              ///< "ok (no axial load from the ground: it braces the model)"
+  Tab,                    ///< "tab (part of the model's face, not a column)"
+  NoComponent,            ///< "no component": its component is not in the scene model
+  NoGluedTopTab,          ///< "no glued top tab off the ground"
+  NoGluedFoot,            ///< "no glued foot"
+  NotComputed,            ///< "not computed (--no-buckling)"
+  SolveFailed,            ///< the as-built variant's solve: the solver's message
+  ClosedEndsSolveFailed,  ///< "closed ends: " and the solver's message
+  OpenSeamSolveFailed,    ///< "open seam: " and the solver's message
+};
+/// The status's text; `solver_message` completes the *SolveFailed ones.
+std::string to_string(BucklingStatus status, const std::string& solver_message = "");
+
 /// The isolated buckling check of one prism support: its component alone, its foot clamped, its
 /// top on a rigid plate that may only move along the axis (the paper's fixed-fixed column),
 /// loaded along the axis. support_components.hpp folds three panels into a tube, tapes the last
@@ -123,7 +139,10 @@ struct SimPart {
 /// its tape left out (an open section whose free edges buckle early).
 struct SupportBuckling {
   int support = -1;
-  std::string status;            ///< "ok", or why there is no factor ("tab", "no glued foot", ...)
+  BucklingStatus status = BucklingStatus::NotComputed;  ///< Ok, or why there is no factor
+  std::string solver_message;    ///< the solver's status and reason, for the *SolveFailed statuses
+  /// The status as simulate.json's "buckling_status" says it (to_string).
+  std::string status_text() const;
   double axial_load_n = 0.0;     ///< from the scene solution: the ground's reaction on its foot along its axis
   double self_weight_n = 0.0;    ///< the support's own weight (included in axial_load_n)
   double critical_load_n = std::numeric_limits<double>::infinity();  ///< FEM, lowest mode: seam glued, tabs held
