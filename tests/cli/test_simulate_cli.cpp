@@ -1,13 +1,17 @@
-// `papercraft simulate` run as a user would (issue 7): the files it writes and what they hold,
-// determinism, the render, and bad input (exit status 2, the message naming the component or
-// value, nothing written).
+// `papercraft simulate` run as a user would: the files it writes and what they hold,
+// determinism, the render, bad input (exit status 2, the message naming the component or value,
+// nothing written), and its supports placed as `fabricate --supports-only` places them, under the
+// same support flags.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <tuple>
+#include <vector>
 
 #include "cli_helpers.hpp"
 #include "papercraft/viz/field_render.hpp"
@@ -126,6 +130,90 @@ TEST(SimulateCli, BadMaterialValueExitsTwoNamingIt) {
   const CommandResult e = run("simulate " + kScenes + "shelf.json -o " + (dir / "out").string() + " --no-render --young-modulus 0");
   EXPECT_EQ(e.status, 2) << e.output;
   EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+}
+
+// The chosen supports as (candidate, component, kind, attached to), in candidate order.
+using ChosenSupport = std::tuple<int, std::string, std::string, std::string>;
+std::vector<ChosenSupport> chosen(const json& supports) {
+  std::vector<ChosenSupport> out;
+  for (const json& s : supports) {
+    out.emplace_back(s["candidate"].get<int>(), s["component"].is_null() ? "" : s["component"].get<std::string>(),
+                     s["kind"].get<std::string>(), s["attached_to"].get<std::string>());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// supports.json's supports of every model.
+std::vector<ChosenSupport> fabricated_supports(const std::filesystem::path& dir) {
+  const json summary = json::parse(slurp(dir / "supports.json"));
+  json all = json::array();
+  for (const json& m : summary["models"]) {
+    for (const json& s : m["supports"]) all.push_back(s);
+  }
+  return chosen(all);
+}
+
+TEST(SimulateCli, PlacesTheSupportsFabricatePlacesUnderNonDefaultFlags) {
+  // Eq. 2's base by contact area, a stability margin and geodesic distances in D (Eq. 5): on the
+  // shelf these change the supports chosen (15 against 7 with the defaults), and simulate must
+  // choose the same ones fabricate --supports-only does.
+  const auto dir = scratch("simulate_flags");
+  const std::string scene = kScenes + "shelf.json";
+  const std::string flags = " --base contact_area --min-margin 0.002 --geodesic";
+  const CommandResult plain = run("fabricate " + scene + " --supports-only --no-render --no-times -o " + (dir / "plain").string());
+  ASSERT_EQ(plain.status, 0) << plain.output;
+  const CommandResult fab = run("fabricate " + scene + " --supports-only --no-render --no-times -o " + (dir / "fab").string() + flags);
+  ASSERT_TRUE(fab.status == 0 || fab.status == 3) << fab.output;  // 3: a model short of stable
+  const CommandResult sim = run("simulate " + scene + " --no-render --no-times --no-buckling --mesh-size 0.03 -o " +
+                                (dir / "sim").string() + flags);
+  ASSERT_EQ(sim.status, 0) << sim.output;
+  const std::vector<ChosenSupport> placed = fabricated_supports(dir / "fab");
+  ASSERT_FALSE(placed.empty());
+  EXPECT_NE(placed, fabricated_supports(dir / "plain")) << "the flags should change the shelf's supports";
+  const json summary = json::parse(slurp(dir / "sim" / "simulate.json"));
+  EXPECT_EQ(chosen(summary["supports"]), placed);
+  EXPECT_EQ(summary["placement"]["supports"].get<std::size_t>(), placed.size());
+}
+
+// The help entry of `flag` (its line and the description lines wrapped under it), "" if absent.
+std::string help_entry(const std::string& help, const std::string& flag) {
+  std::istringstream in(help);
+  std::string line, entry;
+  bool inside = false;
+  while (std::getline(in, line)) {
+    const std::size_t start = line.find_first_not_of(' ');
+    if (inside) {
+      if (start != std::string::npos && start >= 10 && line[start] != '-') {
+        entry += line + "\n";
+        continue;
+      }
+      break;
+    }
+    if (start == std::string::npos || line.compare(start, flag.size(), flag) != 0) continue;
+    const std::size_t after = start + flag.size();
+    if (after < line.size() && line[after] != ' ' && line[after] != ',') continue;
+    entry = line + "\n";
+    inside = true;
+  }
+  return entry;
+}
+
+TEST(SimulateCli, HelpListsTheSameSupportFlagsAsFabricateAndSweep) {
+  const CommandResult simulate = run("simulate --help");
+  const CommandResult fabricate = run("fabricate --help");
+  const CommandResult sweep = run("sweep --help");
+  ASSERT_EQ(simulate.status, 0) << simulate.output;
+  ASSERT_EQ(fabricate.status, 0) << fabricate.output;
+  ASSERT_EQ(sweep.status, 0) << sweep.output;
+  for (const char* flag : {"--kI", "--kD", "--s-min", "--min-margin", "--base", "--d-m", "--views", "--spacing",
+                           "--thicknesses", "--resolution", "--geodesic", "--max-supports", "--no-pair-step",
+                           "--no-retry", "--paper-type", "--ring-views", "--ring-elevation"}) {
+    const std::string entry = help_entry(simulate.output, flag);
+    EXPECT_FALSE(entry.empty()) << flag << " missing from simulate --help";
+    EXPECT_EQ(help_entry(fabricate.output, flag), entry) << flag;
+    EXPECT_EQ(help_entry(sweep.output, flag), entry) << flag;
+  }
 }
 
 }  // namespace
