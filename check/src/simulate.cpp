@@ -354,21 +354,21 @@ std::string tape_label(std::size_t k, const model::Tape& t) {
   return "tape " + std::to_string(k) + " ('" + t.a.component + "' to '" + t.b.component + "')";
 }
 
+// A support's glued faces (face ids): where pins hold it, and where it rests on the ground.
+struct SupportEnds {
+  std::set<long> top_faces, foot_faces;
+};
 
-// The isolated buckling model of one prism support (docs/fem.md §11): its own mesh, rotated so
-// its axis runs down -z; foot faces clamped, top faces on a rigid plate free only along the axis.
-SupportBuckling buckle_support(const model::Scene& scene, int component, const SimSupport& support,
-                               const GroundFaces& ground, const fem::ShellMaterial& material,
-                               const SimulateOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  SupportBuckling out;
+// add_supports_to_scene pins the top tab first and the foot tab second; other pins onto it go by
+// the nearer end. A face on the ground is a foot face.
+SupportEnds support_ends(const model::Scene& scene, int component, const SimSupport& support,
+                         const GroundFaces& ground) {
   const double s = scene.settings.physical_scale;
   const model::SceneComponent& sc = scene.components()[static_cast<std::size_t>(component)];
   const model::Component& c = sc.component;
-  const Vector3d axis = (support.bottom - support.top).normalized();
-  // Glued faces: where pins hold it, and where it rests on the ground. add_supports_to_scene pins
-  // the top tab first and the foot tab second; other pins onto it go by the nearer end.
-  std::set<long> top_faces, foot_faces;
+  SupportEnds ends;
+  std::set<long>& top_faces = ends.top_faces;
+  std::set<long>& foot_faces = ends.foot_faces;
   int pin_number = 0;
   for (const model::Pin& p : scene.pins) {
     for (const model::FaceAnchor* anchor : {&p.a, &p.b}) {
@@ -385,6 +385,22 @@ SupportBuckling buckle_support(const model::Scene& scene, int component, const S
     if (ci == component) foot_faces.insert(f);
   }
   for (long f : foot_faces) top_faces.erase(f);
+  return ends;
+}
+
+// The isolated buckling model of one prism support (docs/fem.md §3, §11): its own mesh, rotated
+// so its axis runs down -z; foot faces clamped, top faces on a rigid plate free only along the
+// axis (§5.3's fixed-fixed column), in three variants (SupportBuckling).
+SupportBuckling buckle_support(const model::Scene& scene, int component, const SimSupport& support,
+                               const GroundFaces& ground, const fem::ShellMaterial& material,
+                               const SimulateOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  SupportBuckling out;
+  const double s = scene.settings.physical_scale;
+  const model::SceneComponent& sc = scene.components()[static_cast<std::size_t>(component)];
+  const model::Component& c = sc.component;
+  const Vector3d axis = (support.bottom - support.top).normalized();
+  const auto [top_faces, foot_faces] = support_ends(scene, component, support, ground);
   if (top_faces.empty() || foot_faces.empty()) {
     out.status = top_faces.empty() ? BucklingStatus::NoGluedTopTab : BucklingStatus::NoGluedFoot;
     return out;
@@ -974,7 +990,7 @@ SimulationResult simulate_scene(const model::Scene& scene, const sim::PaperType&
   return out;
 }
 
-// --- comparison with D(m) and Eq. 4 ----------------------------------------------------------
+// The comparison of the shell model with D(m) (Eqs. 5-6) and Eq. 4, per §5.3 sample.
 
 namespace {
 

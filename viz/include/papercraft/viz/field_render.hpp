@@ -1,8 +1,9 @@
 #pragma once
-// Result fields on triangle meshes (issue 7: the shell model of a fabricated scene): VTK XML
-// UnstructuredGrid (.vtu) files for ParaView, and offscreen renders with a scalar field as colour
-// and a colour bar. The mesh is plain data (no sim/ types), so viz stays independent of the
-// physics; fab/simulate.hpp fills it. Renders need an X display (`xvfb-run -a`, DESIGN.md §6).
+// Result fields on triangle meshes (the shell model of a fabricated scene, docs/fem.md §11): VTK
+// XML UnstructuredGrid (.vtu) files for ParaView, and offscreen renders with a scalar field as
+// colour and a colour bar. The mesh is plain data (no sim/ types), so viz stays independent of the
+// physics; `papercraft simulate` fills it from check/simulate.hpp's SimulationResult. Renders need
+// an X display (`xvfb-run -a`, docs/architecture.md, "Tests").
 
 #include <Eigen/Core>
 #include <array>
