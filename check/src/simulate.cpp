@@ -595,13 +595,14 @@ struct Joints {
   fem::DofMask hold;                // what a node on the ground has fixed (SimulateOptions::ground)
   TieBook book;
 
-  Joints(const model::Scene& s, const std::vector<int>& parts, const SimulateOptions& options, SimulationResult& result)
+  Joints(const model::Scene& s, const std::vector<int>& parts, const SimulateOptions& options, fem::DofMask ground_hold,
+         SimulationResult& result)
       : scene(s),
         part_of(parts),
         out(result),
         scale(s.settings.physical_scale),
         tolerance_m(options.tie_tolerance_m),
-        hold(options.ground == GroundHold::kGlued ? fem::kAllDofs : fem::kTranslations),
+        hold(ground_hold),
         book(result.model.node_count()) {}
 
   SimPart& part(int index) { return out.parts[static_cast<std::size_t>(index)]; }
@@ -976,7 +977,8 @@ SimulationResult simulate_scene(const model::Scene& scene, const sim::PaperType&
 
   // Ground holds, then ties for seams, pins and tapes, in that order (the TieBook keeps the tie
   // graph acyclic, so the order decides which node of a joint follows which).
-  Joints joints(scene, part_of, options, out);
+  const fem::DofMask hold = options.ground == GroundHold::kGlued ? fem::kAllDofs : fem::kTranslations;
+  Joints joints(scene, part_of, options, hold, out);
   joints.hold_ground_faces(ground);
   if (options.glue_component_seams) joints.glue_coincident_edges();
   for (std::size_t k = 0; k < scene.pins.size(); ++k) joints.tie_pin(k);
