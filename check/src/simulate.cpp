@@ -27,8 +27,6 @@ namespace papercraft::check {
 using Eigen::Vector3d;
 namespace fem = sim::fem;
 
-const char* to_string(GroundHold hold) { return hold == GroundHold::kGlued ? "glued" : "sticking"; }
-
 std::string to_string(BucklingStatus status, const std::string& solver_message) {
   switch (status) {
     case BucklingStatus::Ok:
@@ -58,9 +56,8 @@ std::string to_string(BucklingStatus status, const std::string& solver_message) 
 std::string SupportBuckling::status_text() const { return to_string(status, solver_message); }
 
 GroundHold parse_ground_hold(const std::string& text) {
-  if (text == "glued") return GroundHold::kGlued;
-  if (text == "sticking") return GroundHold::kSticking;
-  throw InputError("ground hold '" + text + "'", "must be glued or sticking");
+  // A scene's faces always rest on something that holds them sideways: not frictionless.
+  return fem::parse_ground_contact(text, {GroundHold::kGlued, GroundHold::kSticking});
 }
 
 void SimulateOptions::validate() const {
@@ -977,7 +974,7 @@ SimulationResult simulate_scene(const model::Scene& scene, const sim::PaperType&
 
   // Ground holds, then ties for seams, pins and tapes, in that order (the TieBook keeps the tie
   // graph acyclic, so the order decides which node of a joint follows which).
-  const fem::DofMask hold = options.ground == GroundHold::kGlued ? fem::kAllDofs : fem::kTranslations;
+  const fem::DofMask hold = fem::held_dofs(options.ground);
   Joints joints(scene, part_of, options, hold, out);
   joints.hold_ground_faces(ground);
   if (options.glue_component_seams) joints.glue_coincident_edges();
@@ -1046,10 +1043,9 @@ std::string number(double v) {
 }  // namespace
 
 std::vector<DeformationRow> compare_deformation(const SimulationResult& sim, const FabScene& original,
-                                                const SupportProblem& problem, const SupportResult& result,
-                                                const sim::PaperType& paper) {
-  (void)paper;
-  // Eq. 4 with the simulation's own material, so both sides see the same paper.
+                                                const SupportProblem& problem, const SupportResult& result) {
+  // Eq. 4 with the simulation's own material (its paper type with any overrides), so both sides
+  // see the same paper.
   const sim::SheetStiffness sheet = sim::sheet_stiffness(sim.material.young_modulus_pa, sim.material.thickness_m,
                                                          sim.material.mass_per_area_kg_m2());
   std::vector<DeformationRow> rows;

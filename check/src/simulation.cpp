@@ -174,7 +174,7 @@ Simulation run_simulation(const fab::LoadedScene& loaded, fab::SupportOptions pl
   } catch (const InputError& e) {
     throw e.within(loaded.path.string());
   }
-  s.rows = compare_deformation(s.result, loaded.fab, problem, s.placed.result, loaded.paper);
+  s.rows = compare_deformation(s.result, loaded.fab, problem, s.placed.result);
   return s;
 }
 

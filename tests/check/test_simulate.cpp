@@ -76,7 +76,7 @@ std::unique_ptr<Comparison> compare_as_is(model::Scene scene, const check::Simul
   c->result.candidates = c->problem->candidates();
   c->result.models.resize(c->fab.models.size());
   c->sim = check::simulate_scene(c->scene, c->paper, {}, options);
-  c->rows = check::compare_deformation(c->sim, c->fab, *c->problem, c->result, c->paper);
+  c->rows = check::compare_deformation(c->sim, c->fab, *c->problem, c->result);
   return c;
 }
 

@@ -50,7 +50,7 @@ TEST_P(SimulateExampleScene, ComparisonWithDmIsCompleteAndConsistent) {
   for (bool g : fab.ground_component) on_ground += g;
   EXPECT_EQ(sim.parts.size(), supported.components().size() - on_ground);
 
-  const std::vector<check::DeformationRow> rows = check::compare_deformation(sim, fab, problem, result, paper);
+  const std::vector<check::DeformationRow> rows = check::compare_deformation(sim, fab, problem, result);
   const sim::SheetStiffness sheet = sim::sheet_stiffness(sim.material.young_modulus_pa, sim.material.thickness_m,
                                                          sim.material.mass_per_area_kg_m2());
   std::map<int, std::set<int>> samples;

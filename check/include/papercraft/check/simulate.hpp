@@ -38,14 +38,11 @@ using fab::GroundOptions;
 using fab::SupportProblem;
 using fab::SupportResult;
 
-/// How faces on the ground are held.
-enum class GroundHold {
-  kGlued,     ///< all six DOFs of their nodes fixed (glued down, §5.1 "pinned to the ground")
-  kSticking,  ///< translations fixed (resting with friction; a face of nodes so held is still
-              ///< clamped as a whole, a single node is a hinge)
-};
-const char* to_string(GroundHold hold);
-/// "glued" or "sticking"; InputError naming the value otherwise.
+/// How faces on the ground are held: sim's ground contact, glued (all six DOFs of their nodes
+/// fixed: glued down, §5.1 "pinned to the ground") or sticking (translations fixed: resting with
+/// friction; a face of nodes so held is still clamped as a whole, a single node is a hinge).
+using GroundHold = sim::fem::GroundContactKind;
+/// "glued" or "sticking" (sim::fem::parse_ground_contact); InputError naming the value otherwise.
 GroundHold parse_ground_hold(const std::string& text);
 
 struct SimulateOptions {
@@ -217,10 +214,10 @@ struct DeformationRow {
 
 /// The comparison for every model of `original` (the scene before supports were added; its
 /// SupportProblem gives the samples and l_m) with the contacts of `result` (ground pieces and
-/// chosen supports). `sim` must be the simulation of the supported scene made from `original`.
+/// chosen supports). `sim` must be the simulation of the supported scene made from `original`;
+/// Eq. 4 takes its material (SimulationResult::material), so both sides see the same paper.
 std::vector<DeformationRow> compare_deformation(const SimulationResult& sim, const FabScene& original,
-                                                const SupportProblem& problem, const SupportResult& result,
-                                                const sim::PaperType& paper);
+                                                const SupportProblem& problem, const SupportResult& result);
 
 /// CSV (one header line, one line per row, shortest round-trip numbers, infinities as "inf").
 std::string deformation_csv(const std::vector<DeformationRow>& rows);
