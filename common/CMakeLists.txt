@@ -1,7 +1,10 @@
 # common/: what every module needs and nothing else: the three error tiers, staged atomic
-# outputs, progress on a terminal and number text.
+# outputs, progress on a terminal, number text and the strict JSON reader.
+# nlohmann_json is public: json_reader.hpp names its document types.
 papercraft_add_module(common
   SOURCES
     src/files.cpp
     src/format.cpp
-    src/progress.cpp)
+    src/json_reader.cpp
+    src/progress.cpp
+  PUBLIC_DEPS nlohmann_json::nlohmann_json)

@@ -19,6 +19,7 @@
 #include "mesh_surface.hpp"
 #include "papercraft/common/errors.hpp"
 #include "papercraft/common/files.hpp"
+#include "papercraft/common/json_reader.hpp"
 #include "papercraft/model/operations.hpp"
 
 namespace papercraft::model {
@@ -42,25 +43,8 @@ std::string point_text(const Vector3d& p) {
   return "(" + short_number(p.x()) + ", " + short_number(p.y()) + ", " + short_number(p.z()) + ")";
 }
 
-std::string describe(const json& j) {
-  std::string s = j.dump();
-  if (s.size() > 40) s = s.substr(0, 40) + "...";
-  return s;
-}
-
-std::string line_column(std::string_view text, std::size_t byte) {
-  std::size_t line = 1, column = 1;
-  // nlohmann's byte counts the characters read, the offending one included.
-  for (std::size_t i = 0; i + 1 < std::min(byte, text.size() + 1); ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      column = 1;
-    } else {
-      ++column;
-    }
-  }
-  return std::to_string(line) + ":" + std::to_string(column);
-}
+// FOLD's quote of a value: its dump, cut to 40 characters and "..." when longer.
+std::string describe(const json& j) { return quote_json(j, 40, 40); }
 
 // A frame's properties with inheritance resolved, and how to name it in messages.
 struct Frame {
@@ -296,14 +280,8 @@ void FoldImportOptions::validate() const {
 
 FoldImport parse_fold(std::string_view text, const std::string& source, const FoldImportOptions& options) {
   options.validate();
-  json root;
-  try {
-    root = json::parse(text.begin(), text.end());
-  } catch (const json::parse_error& e) {
-    throw InputError(source + ":" + line_column(text, e.byte), std::string("malformed JSON: ") + e.what());
-  } catch (const json::exception& e) {
-    throw InputError(source, std::string("malformed JSON: ") + e.what());
-  }
+  // FOLD messages keep nlohmann's whole text.
+  const json root = parse_json<json>(text, source, {.short_message = false});
   if (!root.is_object()) throw InputError(source, "a FOLD file is a JSON object, not " + describe(root));
   FoldImport out;
   FoldImportReport& report = out.report;

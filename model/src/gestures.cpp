@@ -14,8 +14,10 @@
 #include <sstream>
 
 #include "geometry.hpp"
+#include "json_object.hpp"
 #include "papercraft/common/errors.hpp"
 #include "papercraft/common/files.hpp"
+#include "papercraft/common/json_reader.hpp"
 #include "papercraft/model/operations.hpp"
 #include "papercraft/model/scene_io.hpp"
 
@@ -1523,132 +1525,9 @@ std::string describe(const GestureEffect& effect) {
 
 namespace {
 
-using json = nlohmann::ordered_json;
+std::string describe_json(const json& j) { return JsonObject::describe(j); }
 
-std::string describe_json(const json& j) {
-  std::string text = j.dump();
-  if (text.size() > 60) text = text.substr(0, 57) + "...";
-  return text;
-}
-
-// A strict reader for one JSON object (as the scene reader is): typed getters that name the
-// field, and a check that no unknown field is present.
-class Reader {
- public:
-  Reader(const json& j, std::string where) : j_(j), where_(std::move(where)) {
-    if (!j_.is_object()) fail("must be a JSON object, not " + describe_json(j_));
-  }
-  [[noreturn]] void fail(const std::string& reason) const { throw InputError(where_, reason); }
-  [[noreturn]] void fail(const std::string& key, const std::string& reason) const {
-    throw InputError(where_, "field '" + key + "' " + reason);
-  }
-  const std::string& where() const { return where_; }
-  bool has(const std::string& key) const { return j_.contains(key); }
-  const json& at(const std::string& key) {
-    used_.insert(key);
-    if (!j_.contains(key)) fail("needs the field '" + key + "'");
-    return j_.at(key);
-  }
-  const json* find(const std::string& key) {
-    used_.insert(key);
-    const auto it = j_.find(key);
-    return it == j_.end() ? nullptr : &*it;
-  }
-  double number(const std::string& key) { return as_number(at(key), key); }
-  double number_or(const std::string& key, double fallback) {
-    const json* v = find(key);
-    return v ? as_number(*v, key) : fallback;
-  }
-  int integer(const std::string& key) {
-    const json& v = at(key);
-    if (!v.is_number_integer() || v.get<long long>() < std::numeric_limits<int>::min() ||
-        v.get<long long>() > std::numeric_limits<int>::max()) {
-      fail(key, "must be an integer, not " + describe_json(v));
-    }
-    return v.get<int>();
-  }
-  int integer_or(const std::string& key, int fallback) {
-    return has(key) ? integer(key) : (used_.insert(key), fallback);
-  }
-  bool boolean_or(const std::string& key, bool fallback) {
-    const json* v = find(key);
-    if (!v) return fallback;
-    if (!v->is_boolean()) fail(key, "must be true or false, not " + describe_json(*v));
-    return v->get<bool>();
-  }
-  std::string string(const std::string& key) {
-    const json& v = at(key);
-    if (!v.is_string()) fail(key, "must be a string, not " + describe_json(v));
-    return v.get<std::string>();
-  }
-  std::string string_or(const std::string& key, const std::string& fallback) {
-    return has(key) ? string(key) : (used_.insert(key), fallback);
-  }
-  Vector2d vec2(const std::string& key) { return as_vec2(at(key), key); }
-  Vector3d vec3(const std::string& key) { return as_vec3(at(key), key); }
-  Vector3d vec3_or(const std::string& key, const Vector3d& fallback) {
-    return has(key) ? vec3(key) : (used_.insert(key), fallback);
-  }
-  double as_number(const json& v, const std::string& key) const {
-    if (!v.is_number()) fail(key, "must be a number, not " + describe_json(v));
-    const double x = v.get<double>();
-    if (!std::isfinite(x)) fail(key, "must be finite, not " + describe_json(v));
-    return x;
-  }
-  Vector2d as_vec2(const json& v, const std::string& key) const {
-    if (!v.is_array() || v.size() != 2)
-      fail(key, "must be an array of 2 numbers, not " + describe_json(v));
-    return {as_number(v[0], key), as_number(v[1], key)};
-  }
-  Vector3d as_vec3(const json& v, const std::string& key) const {
-    if (!v.is_array() || v.size() != 3)
-      fail(key, "must be an array of 3 numbers, not " + describe_json(v));
-    return {as_number(v[0], key), as_number(v[1], key), as_number(v[2], key)};
-  }
-  void finish() const {
-    for (auto it = j_.begin(); it != j_.end(); ++it) {
-      if (!used_.count(it.key())) {
-        std::string known;
-        for (const auto& k : used_) known += (known.empty() ? "" : ", ") + k;
-        fail("has an unknown field '" + it.key() + "' (known here: " + known + ")");
-      }
-    }
-  }
-
- private:
-  const json& j_;
-  std::string where_;
-  std::set<std::string> used_;
-};
-
-json parse_json(std::string_view text, const std::string& source) {
-  try {
-    return json::parse(text.begin(), text.end());
-  } catch (const json::parse_error& e) {
-    std::string message = e.what();
-    const auto colon = message.find(": ");
-    if (colon != std::string::npos && message.rfind("[json.exception", 0) == 0)
-      message = message.substr(colon + 2);
-    std::size_t line = 1, column = 1;
-    for (std::size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
-      if (text[i] == '\n') {
-        ++line;
-        column = 1;
-      } else {
-        ++column;
-      }
-    }
-    throw InputError(source + ":" + std::to_string(line) + ":" + std::to_string(column),
-                     "malformed JSON: " + message);
-  } catch (const json::exception& e) {
-    std::string message = e.what();
-    const auto bracket = message.find("] ");
-    if (bracket != std::string::npos) message = message.substr(bracket + 2);
-    throw InputError(source, "malformed JSON: " + message);
-  }
-}
-
-Camera camera_from(Reader& r) {
+Camera camera_from(JsonObject& r) {
   Camera cam;
   cam.name = r.string_or("name", "session");
   cam.eye = r.vec3("eye");
@@ -1666,13 +1545,13 @@ Camera camera_from(Reader& r) {
   return cam;
 }
 
-std::vector<Touch> touches_from(Reader& r, const std::string& key) {
+std::vector<Touch> touches_from(JsonObject& r, const std::string& key) {
   const json& list = r.at(key);
   if (!list.is_array() || list.empty())
     r.fail(key, "must be a non-empty array of {\"start\": [x, y], \"end\": [x, y]}");
   std::vector<Touch> out;
   for (std::size_t i = 0; i < list.size(); ++i) {
-    Reader t(list[i], r.where() + ": " + key + "[" + std::to_string(i) + "]");
+    JsonObject t(list[i], r.where() + ": " + key + "[" + std::to_string(i) + "]");
     Touch touch;
     touch.start = t.vec2("start");
     touch.end = t.has("end") ? t.vec2("end") : (t.find("end"), touch.start);
@@ -1682,7 +1561,7 @@ std::vector<Touch> touches_from(Reader& r, const std::string& key) {
   return out;
 }
 
-EdgeSelector edge_selector_from(Reader& r, const std::string& key) {
+EdgeSelector edge_selector_from(JsonObject& r, const std::string& key) {
   const json& v = r.at(key);
   if (v.is_number_integer() && v.get<long long>() >= 0 && v.get<long long>() < 0xFFFFFFFFLL) {
     return EdgeSelector::by_id(EdgeId(v.get<std::uint32_t>()));
@@ -1721,14 +1600,14 @@ struct SessionEvent {
   std::vector<Touch> resize;
 };
 
-Turn direction_from(Reader& r) {
+Turn direction_from(JsonObject& r) {
   const std::string d = r.string("direction");
   if (d == "valley") return Turn::Valley;
   if (d == "mountain") return Turn::Mountain;
   r.fail("direction", "must be 'valley' or 'mountain', not '" + d + "'");
 }
 
-Vector3d color_from(Reader& r, const std::string& key) {
+Vector3d color_from(JsonObject& r, const std::string& key) {
   const Vector3d c = r.vec3(key);
   if ((c.array() < 0.0).any() || (c.array() > 1.0).any())
     r.fail(key, "must hold RGB values in [0, 1]");
@@ -1736,7 +1615,7 @@ Vector3d color_from(Reader& r, const std::string& key) {
 }
 
 SessionEvent event_from(const json& j, const std::string& where) {
-  Reader r(j, where);
+  JsonObject r(j, where);
   SessionEvent ev;
   ev.where = where;
   r.string_or("note", "");  // free text
@@ -1785,7 +1664,7 @@ SessionEvent event_from(const json& j, const std::string& where) {
     if (r.has("camera") == r.has("view"))
       r.fail("needs exactly one of 'camera' (an object) and 'view' (a name)");
     if (r.has("camera")) {
-      Reader c(r.at("camera"), where + ": camera");
+      JsonObject c(r.at("camera"), where + ": camera");
       ev.camera = camera_from(c);
     } else {
       ev.view = r.string("view");
@@ -1820,7 +1699,7 @@ SessionEvent event_from(const json& j, const std::string& where) {
     if (r.has("color")) ev.color = color_from(r, "color");
     if (r.has("back_color")) ev.back_color = color_from(r, "back_color");
     if (r.has("transform")) {
-      Reader t(r.at("transform"), where + ": transform");
+      JsonObject t(r.at("transform"), where + ": transform");
       Transform placement;
       placement.angle_deg = t.number_or("rotate_deg", 0.0);
       placement.axis = t.vec3_or("axis", Vector3d::UnitZ());
@@ -1839,7 +1718,7 @@ SessionEvent event_from(const json& j, const std::string& where) {
   return ev;
 }
 
-GestureOptions options_from(Reader& r) {
+GestureOptions options_from(JsonObject& r) {
   GestureOptions o;
   o.pick_radius = r.number_or("pick_radius", o.pick_radius);
   o.tap_radius = r.number_or("tap_radius", o.tap_radius);
@@ -1905,7 +1784,7 @@ GestureResult run_sheet(Scene& scene, GestureState& state, const SessionEvent& e
 
 SessionReplay replay(const json& root, const std::string& source,
                      const std::string& base_directory) {
-  Reader top(root, source);
+  JsonObject top(root, source);
   const std::string format = top.string("format");
   if (format != kGestureSessionFormat) {
     top.fail("format",
@@ -1939,7 +1818,7 @@ SessionReplay replay(const json& root, const std::string& source,
   if (!name.empty()) out.scene.name = name;
   GestureOptions options;
   if (const json* o = top.find("options")) {
-    Reader r(*o, source + ": options");
+    JsonObject r(*o, source + ": options");
     options = options_from(r);
   }
   GestureState& state = out.state;
@@ -1951,7 +1830,7 @@ SessionReplay replay(const json& root, const std::string& source,
         throw e.within(source + ": camera");
       }
     } else {
-      Reader r(*cam, source + ": camera");
+      JsonObject r(*cam, source + ": camera");
       state.camera = camera_from(r);
     }
   } else if (!out.scene.views.empty()) {
@@ -2049,7 +1928,7 @@ bool is_gesture_session(std::string_view text) {
 
 SessionReplay replay_session(std::string_view text, const std::string& source,
                              const std::string& base_directory) {
-  return replay(parse_json(text, source), source, base_directory);
+  return replay(parse_json<json>(text, source), source, base_directory);
 }
 
 SessionReplay load_session(const std::filesystem::path& path) {

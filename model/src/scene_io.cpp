@@ -5,113 +5,31 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "json_object.hpp"
 #include "papercraft/common/errors.hpp"
 #include "papercraft/common/files.hpp"
+#include "papercraft/common/json_reader.hpp"
 
 namespace papercraft::model {
 namespace {
 
-using json = nlohmann::ordered_json;
 using Eigen::Vector2d;
 using Eigen::Vector3d;
 
-std::string describe(const json& j) {
-  std::string text = j.dump();
-  if (text.size() > 60) text = text.substr(0, 57) + "...";
-  return text;
+std::string describe(const json& j) { return JsonObject::describe(j); }
+
+// A scene's integer fields: an integer that does not fit an int wraps (get<int>), unlike the
+// session reader's range-checked JsonObject::integer_or.
+int integer_or(JsonObject& o, const std::string& key, int fallback) {
+  const json* v = o.find(key);
+  if (!v) return fallback;
+  if (!v->is_number_integer()) o.fail(key, "must be an integer, not " + describe(*v));
+  return v->get<int>();
 }
-
-// A strict reader for one JSON object: typed getters that name the field in errors, and a
-// check that no unknown field is present (a typo in a hand-written log is caught, not ignored).
-class Obj {
- public:
-  Obj(const json& j, std::string where) : j_(j), where_(std::move(where)) {
-    if (!j_.is_object()) fail("must be a JSON object, not " + describe(j_));
-  }
-
-  [[noreturn]] void fail(const std::string& reason) const { throw InputError(where_, reason); }
-  [[noreturn]] void fail(const std::string& key, const std::string& reason) const {
-    throw InputError(where_, "field '" + key + "' " + reason);
-  }
-  const std::string& where() const { return where_; }
-
-  bool has(const std::string& key) const { return j_.contains(key); }
-
-  const json& at(const std::string& key) {
-    used_.insert(key);
-    if (!j_.contains(key)) fail("needs the field '" + key + "'");
-    return j_.at(key);
-  }
-  const json* find(const std::string& key) {
-    used_.insert(key);
-    auto it = j_.find(key);
-    return it == j_.end() ? nullptr : &*it;
-  }
-
-  double number(const std::string& key) { return as_number(at(key), key); }
-  double number_or(const std::string& key, double fallback) {
-    const json* v = find(key);
-    return v ? as_number(*v, key) : fallback;
-  }
-  int integer_or(const std::string& key, int fallback) {
-    const json* v = find(key);
-    if (!v) return fallback;
-    if (!v->is_number_integer()) fail(key, "must be an integer, not " + describe(*v));
-    return v->get<int>();
-  }
-  std::string string(const std::string& key) {
-    const json& v = at(key);
-    if (!v.is_string()) fail(key, "must be a string, not " + describe(v));
-    return v.get<std::string>();
-  }
-  std::string string_or(const std::string& key, const std::string& fallback) {
-    return has(key) ? string(key) : (used_.insert(key), fallback);
-  }
-  Vector3d vec3(const std::string& key) { return as_vec3(at(key), key); }
-  Vector3d vec3_or(const std::string& key, const Vector3d& fallback) {
-    const json* v = find(key);
-    return v ? as_vec3(*v, key) : fallback;
-  }
-  Vector2d vec2(const std::string& key) { return as_vec2(at(key), key); }
-  Vector2d vec2_or(const std::string& key, const Vector2d& fallback) {
-    const json* v = find(key);
-    return v ? as_vec2(*v, key) : fallback;
-  }
-
-  double as_number(const json& v, const std::string& key) const {
-    if (!v.is_number()) fail(key, "must be a number, not " + describe(v));
-    const double x = v.get<double>();
-    if (!std::isfinite(x)) fail(key, "must be finite, not " + describe(v));
-    return x;
-  }
-  Vector3d as_vec3(const json& v, const std::string& key) const {
-    if (!v.is_array() || v.size() != 3) fail(key, "must be an array of 3 numbers, not " + describe(v));
-    return {as_number(v[0], key), as_number(v[1], key), as_number(v[2], key)};
-  }
-  Vector2d as_vec2(const json& v, const std::string& key) const {
-    if (!v.is_array() || v.size() != 2) fail(key, "must be an array of 2 numbers, not " + describe(v));
-    return {as_number(v[0], key), as_number(v[1], key)};
-  }
-
-  void finish() const {
-    for (auto it = j_.begin(); it != j_.end(); ++it) {
-      if (!used_.count(it.key())) {
-        std::string known;
-        for (const auto& k : used_) known += (known.empty() ? "" : ", ") + k;
-        fail("has an unknown field '" + it.key() + "' (known here: " + known + ")");
-      }
-    }
-  }
-
- private:
-  const json& j_;
-  std::string where_;
-  std::set<std::string> used_;
-};
 
 // --- selectors and points --------------------------------------------------------------------
 
-PointSpec point_from(Obj& o, const std::string& key) {
+PointSpec point_from(JsonObject& o, const std::string& key) {
   const json& v = o.at(key);
   if (v.is_array() && v.size() == 2) {
     const Vector2d m = o.as_vec2(v, key);
@@ -119,7 +37,7 @@ PointSpec point_from(Obj& o, const std::string& key) {
   }
   if (v.is_array() && v.size() == 3) return PointSpec::world(o.as_vec3(v, key));
   if (v.is_object()) {
-    Obj p(v, o.where() + ": field '" + key + "'");
+    JsonObject p(v, o.where() + ": field '" + key + "'");
     PointSpec out;
     if (p.has("material")) {
       const Vector2d m = p.vec2("material");
@@ -141,7 +59,7 @@ json point_to(const PointSpec& p) {
   return json::array({p.value.x(), p.value.y(), p.value.z()});
 }
 
-FaceSelector face_from(Obj& o, const std::string& key) {
+FaceSelector face_from(JsonObject& o, const std::string& key) {
   const json& v = o.at(key);
   if (v.is_number_integer()) {
     if (v.get<long long>() < 0) o.fail(key, "must be a non-negative face id");
@@ -153,7 +71,7 @@ FaceSelector face_from(Obj& o, const std::string& key) {
   }
   if (v.is_array() && v.size() == 3) return FaceSelector::containing(o.as_vec3(v, key));
   if (v.is_object()) {
-    Obj s(v, o.where() + ": field '" + key + "'");
+    JsonObject s(v, o.where() + ": field '" + key + "'");
     FaceSelector out;
     if (s.has("contains_material")) {
       const Vector2d m = s.vec2("contains_material");
@@ -161,7 +79,7 @@ FaceSelector face_from(Obj& o, const std::string& key) {
     } else if (s.has("contains")) {
       out = FaceSelector::containing(s.vec3("contains"));
     } else if (s.has("id")) {
-      const int id = s.integer_or("id", -1);
+      const int id = integer_or(s, "id", -1);
       if (id < 0) s.fail("id", "must be a non-negative face id");
       out = FaceSelector::by_id(FaceId(static_cast<std::uint32_t>(id)));
     } else {
@@ -185,7 +103,7 @@ json face_to(const FaceSelector& s) {
   return nullptr;
 }
 
-EdgeSelector edge_from(Obj& o, const std::string& key) {
+EdgeSelector edge_from(JsonObject& o, const std::string& key) {
   const json& v = o.at(key);
   if (v.is_number_integer()) {
     if (v.get<long long>() < 0) o.fail(key, "must be a non-negative edge id");
@@ -197,7 +115,7 @@ EdgeSelector edge_from(Obj& o, const std::string& key) {
   }
   if (v.is_array() && v.size() == 3) return EdgeSelector::near(o.as_vec3(v, key));
   if (v.is_object()) {
-    Obj s(v, o.where() + ": field '" + key + "'");
+    JsonObject s(v, o.where() + ": field '" + key + "'");
     EdgeSelector out;
     if (s.has("material")) {
       const Vector2d m = s.vec2("material");
@@ -205,11 +123,11 @@ EdgeSelector edge_from(Obj& o, const std::string& key) {
     } else if (s.has("world")) {
       out = EdgeSelector::near(s.vec3("world"));
     } else if (s.has("created_by")) {
-      const int k = s.integer_or("created_by", -1);
+      const int k = integer_or(s, "created_by", -1);
       if (k < 0) s.fail("created_by", "must be a non-negative history record index");
       out = EdgeSelector::created_by(static_cast<std::uint32_t>(k));
     } else if (s.has("id")) {
-      const int id = s.integer_or("id", -1);
+      const int id = integer_or(s, "id", -1);
       if (id < 0) s.fail("id", "must be a non-negative edge id");
       out = EdgeSelector::by_id(EdgeId(static_cast<std::uint32_t>(id)));
     } else {
@@ -236,7 +154,7 @@ json edge_to(const EdgeSelector& s) {
 
 // --- operations ------------------------------------------------------------------------------
 
-Turn turn_from(Obj& o) {
+Turn turn_from(JsonObject& o) {
   const std::string direction = o.string_or("direction", "valley");
   if (direction == "valley") return Turn::Valley;
   if (direction == "mountain") return Turn::Mountain;
@@ -246,13 +164,13 @@ Turn turn_from(Obj& o) {
 const char* turn_name(Turn t) { return t == Turn::Valley ? "valley" : "mountain"; }
 
 // An unsigned angle with a direction, as the log writes folds: + valley, - mountain.
-double signed_angle_from(Obj& o, const std::string& key) {
+double signed_angle_from(JsonObject& o, const std::string& key) {
   const double angle = o.number(key);
   if (angle < 0.0) o.fail(key, "must be >= 0; use \"direction\": \"mountain\"");
   return turn_from(o) == Turn::Valley ? angle : -angle;
 }
 
-std::optional<FaceSelector> optional_face(Obj& o) {
+std::optional<FaceSelector> optional_face(JsonObject& o) {
   if (!o.has("face")) {
     o.find("face");
     return std::nullopt;
@@ -260,15 +178,15 @@ std::optional<FaceSelector> optional_face(Obj& o) {
   return face_from(o, "face");
 }
 
-int positive_int_or(Obj& o, const std::string& key, int fallback) {
-  const int v = o.integer_or(key, fallback);
+int positive_int_or(JsonObject& o, const std::string& key, int fallback) {
+  const int v = integer_or(o, key, fallback);
   if (v < 1) o.fail(key, "must be a positive integer");
   return v;
 }
 
 Operation op_from(const json& j, const std::string& where) {
   if (!j.is_object()) throw InputError(where, "must be a JSON object, not " + describe(j));
-  Obj o(j, where);
+  JsonObject o(j, where);
   const std::string name = o.string("op");
   Operation result;
   if (name == "create_sheet") {
@@ -280,13 +198,13 @@ Operation op_from(const json& j, const std::string& where) {
       s.height_m = o.number("height_m");
     } else if (shape == "polygon") {
       s.shape = CreateSheet::Shape::RegularPolygon;
-      s.sides = o.integer_or("sides", 0);
+      s.sides = integer_or(o, "sides", 0);
       if (!o.has("sides")) o.fail("needs the field 'sides'");
       s.radius_m = o.number("radius_m");
     } else if (shape == "circle") {
       s.shape = CreateSheet::Shape::Circle;
       s.radius_m = o.number("radius_m");
-      s.segments = o.integer_or("segments", 32);
+      s.segments = integer_or(o, "segments", 32);
     } else if (shape == "outline") {
       s.shape = CreateSheet::Shape::Outline;
       const json& pts = o.at("outline_m");
@@ -416,7 +334,7 @@ Operation op_from(const json& j, const std::string& where) {
     result = f;
   } else if (name == "move_peak") {
     MovePeak m;
-    const int k = o.integer_or("operation", -1);
+    const int k = integer_or(o, "operation", -1);
     if (k < 0) o.fail("operation", "must be the history record index of the symmetric fold or bend");
     m.operation = static_cast<std::uint32_t>(k);
     m.offset_m = o.vec2("offset_m");
@@ -649,7 +567,7 @@ json op_to(const Operation& op) {
 json vec(const Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
 json vec(const Vector2d& v) { return json::array({v.x(), v.y()}); }
 
-Vector3d color_from(Obj& o, const std::string& key, const Vector3d& fallback) {
+Vector3d color_from(JsonObject& o, const std::string& key, const Vector3d& fallback) {
   const Vector3d c = o.vec3_or(key, fallback);
   if ((c.array() < 0.0).any() || (c.array() > 1.0).any()) {
     o.fail(key, "must hold RGB values in [0, 1]");
@@ -688,20 +606,6 @@ void pretty(const json& j, int indent, std::string& out) {
   }
 }
 
-// Line and column of a byte offset (1-based) for syntax errors.
-std::string line_column(std::string_view text, std::size_t byte) {
-  std::size_t line = 1, column = 1;
-  for (std::size_t i = 0; i + 1 < byte && i < text.size(); ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      column = 1;
-    } else {
-      ++column;
-    }
-  }
-  return std::to_string(line) + ":" + std::to_string(column);
-}
-
 struct FileComponent {
   std::string name;
   std::string where;
@@ -714,8 +618,8 @@ struct FileComponent {
 
 // --- assembly entries (§4.2) ---------------------------------------------------------------
 
-FaceAnchor face_anchor_from(Obj& parent, const std::string& key) {
-  Obj o(parent.at(key), parent.where() + ": field '" + key + "'");
+FaceAnchor face_anchor_from(JsonObject& parent, const std::string& key) {
+  JsonObject o(parent.at(key), parent.where() + ": field '" + key + "'");
   FaceAnchor a;
   a.component = o.string("component");
   if (o.has("point")) a.point_m = o.vec2("point");
@@ -736,8 +640,8 @@ json face_anchor_to(const FaceAnchor& a) {
   return j;
 }
 
-EdgeAnchor edge_anchor_from(Obj& parent, const std::string& key) {
-  Obj o(parent.at(key), parent.where() + ": field '" + key + "'");
+EdgeAnchor edge_anchor_from(JsonObject& parent, const std::string& key) {
+  JsonObject o(parent.at(key), parent.where() + ": field '" + key + "'");
   EdgeAnchor a;
   a.component = o.string("component");
   a.edge = edge_from(o, "edge");
@@ -747,7 +651,7 @@ EdgeAnchor edge_anchor_from(Obj& parent, const std::string& key) {
 
 json edge_anchor_to(const EdgeAnchor& a) { return {{"component", a.component}, {"edge", edge_to(a.edge)}}; }
 
-bool bool_or(Obj& o, const std::string& key, bool fallback) {
+bool bool_or(JsonObject& o, const std::string& key, bool fallback) {
   const json* v = o.find(key);
   if (!v) return fallback;
   if (!v->is_boolean()) o.fail(key, "must be true or false");
@@ -756,7 +660,7 @@ bool bool_or(Obj& o, const std::string& key, bool fallback) {
 
 // Runs one assembly entry on the scene (after every component's log has been replayed).
 void run_assembly(Scene& scene, const json& j, const std::string& where) {
-  Obj o(j, where);
+  JsonObject o(j, where);
   const std::string op = o.string("op");
   const std::string at = where + " (" + op + ")";
   try {
@@ -878,7 +782,7 @@ void run_assembly(Scene& scene, const json& j, const std::string& where) {
 }
 
 Appearance appearance_from(const json& j, const std::string& where) {
-  Obj o(j, where);
+  JsonObject o(j, where);
   Appearance a;
   a.name = o.string("name");
   a.color = color_from(o, "color", a.color);
@@ -904,25 +808,8 @@ json appearance_to(const Appearance& a) {
 }  // namespace
 
 Scene parse_scene(std::string_view text, const std::string& source, const std::string& base_directory) {
-  json root;
-  try {
-    root = json::parse(text.begin(), text.end());
-  } catch (const json::out_of_range& e) {
-    // Numbers too large for a double ("1e999") are refused while parsing.
-    std::string message = e.what();
-    const auto bracket = message.find("] ");
-    if (bracket != std::string::npos) message = message.substr(bracket + 2);
-    throw InputError(source, "malformed JSON: " + message);
-  } catch (const json::parse_error& e) {
-    std::string message = e.what();
-    // nlohmann's message starts "[json.exception.parse_error.101] parse error at line L, ...".
-    const auto colon = message.find(": ");
-    if (colon != std::string::npos && message.rfind("[json.exception", 0) == 0) {
-      message = message.substr(colon + 2);
-    }
-    throw InputError(source + ":" + line_column(text, e.byte), "malformed JSON: " + message);
-  }
-  Obj top(root, source);
+  const json root = parse_json<json>(text, source);
+  JsonObject top(root, source);
   const std::string format = top.string("format");
   if (format != kSceneFormat) {
     top.fail("format", "must be '" + std::string(kSceneFormat) + "', not '" + format + "'");
@@ -940,13 +827,13 @@ Scene parse_scene(std::string_view text, const std::string& source, const std::s
   if (units != "m") top.fail("units", "must be 'm' (SI metres inside, DESIGN.md §3)");
 
   if (const json* settings = top.find("settings")) {
-    Obj s(*settings, source + ": settings");
+    JsonObject s(*settings, source + ": settings");
     scene.settings.physical_scale = s.number_or("physical_scale", 1.0);
     if (!(scene.settings.physical_scale > 0.0)) s.fail("physical_scale", "must be positive");
     scene.settings.paper_type = s.string_or("paper_type", scene.settings.paper_type);
     if (scene.settings.paper_type.empty()) s.fail("paper_type", "must not be empty");
     if (const json* ground = s.find("ground")) {
-      Obj g(*ground, source + ": settings.ground");
+      JsonObject g(*ground, source + ": settings.ground");
       GroundPlane& gp = scene.settings.ground;
       gp.height_m = g.number_or("height_m", 0.0);
       gp.center_m = g.vec2_or("center_m", gp.center_m);
@@ -958,7 +845,7 @@ Scene parse_scene(std::string_view text, const std::string& source, const std::s
     if (const json* supports = s.find("supports")) {
       // §6.1's weights and thresholds; the search checks how they combine (kI + kD = 1 after
       // command-line overrides), the file's values are checked one by one here.
-      Obj o(*supports, source + ": settings.supports");
+      JsonObject o(*supports, source + ": settings.supports");
       SupportSettings& ss = scene.settings.supports;
       auto fraction = [&](const char* key, std::optional<double>& out) {
         if (!o.has(key)) return;
@@ -1002,7 +889,7 @@ Scene parse_scene(std::string_view text, const std::string& source, const std::s
         }
       }
       if (o.has("resolution_px")) {
-        ss.resolution_px = o.integer_or("resolution_px", 0);
+        ss.resolution_px = integer_or(o, "resolution_px", 0);
         if (*ss.resolution_px < 16 || *ss.resolution_px > 8192) {
           o.fail("resolution_px", "must lie in [16, 8192], not " + std::to_string(*ss.resolution_px));
         }
@@ -1019,15 +906,15 @@ Scene parse_scene(std::string_view text, const std::string& source, const std::s
   if (const json* views = top.find("views")) {
     if (!views->is_array()) top.fail("views", "must be an array");
     for (std::size_t i = 0; i < views->size(); ++i) {
-      Obj v((*views)[i], source + ": views[" + std::to_string(i) + "]");
+      JsonObject v((*views)[i], source + ": views[" + std::to_string(i) + "]");
       Camera cam;
       cam.name = v.string("name");
       cam.eye = v.vec3("eye");
       cam.target = v.vec3("target");
       cam.up = v.vec3_or("up", cam.up);
       cam.vertical_fov_deg = v.number_or("fov_deg", cam.vertical_fov_deg);
-      cam.width_px = v.integer_or("width_px", cam.width_px);
-      cam.height_px = v.integer_or("height_px", cam.height_px);
+      cam.width_px = integer_or(v, "width_px", cam.width_px);
+      cam.height_px = integer_or(v, "height_px", cam.height_px);
       v.finish();
       try {
         cam.validate();
@@ -1064,7 +951,7 @@ Scene parse_scene(std::string_view text, const std::string& source, const std::s
   std::deque<FileComponent> file_components;
   for (std::size_t i = 0; i < comps.size(); ++i) {
     const std::string where = source + ": components[" + std::to_string(i) + "]";
-    Obj c(comps[i], where);
+    JsonObject c(comps[i], where);
     FileComponent fc;
     fc.name = c.string("name");
     fc.where = where + " ('" + fc.name + "')";
@@ -1073,7 +960,7 @@ Scene parse_scene(std::string_view text, const std::string& source, const std::s
     c.find("color");
     c.find("back_color");
     if (const json* origin = c.find("origin")) {
-      Obj o(*origin, fc.where + ": origin");
+      JsonObject o(*origin, fc.where + ": origin");
       ComponentOrigin org;
       if (o.has("duplicate_of")) {
         // §4.2 duplicate: a copy of another component after `operation` of its log entries
@@ -1081,12 +968,12 @@ Scene parse_scene(std::string_view text, const std::string& source, const std::s
         org.kind = ComponentOrigin::Kind::Duplicate;
         org.component = o.string("duplicate_of");
         fc.origin_operation_given = o.has("operation");
-        const int op = o.integer_or("operation", 0);
+        const int op = integer_or(o, "operation", 0);
         if (op < 0) o.fail("operation", "must be a non-negative number of log entries");
         org.operation = static_cast<std::uint32_t>(op);
       } else {
         org.component = o.string("component");
-        const int op = o.integer_or("operation", -1);
+        const int op = integer_or(o, "operation", -1);
         if (op < 0) o.fail("operation", "must be the non-negative index of the cut in that log");
         org.operation = static_cast<std::uint32_t>(op);
       }
@@ -1311,12 +1198,9 @@ void save_scene(const Scene& scene, const std::filesystem::path& path) {
 std::string operation_to_json(const Operation& operation) { return op_to(operation).dump(); }
 
 Operation operation_from_json(std::string_view text, const std::string& source) {
-  json j;
-  try {
-    j = json::parse(text.begin(), text.end());
-  } catch (const json::parse_error& e) {
-    throw InputError(source + ":" + line_column(text, e.byte), std::string("malformed JSON: ") + e.what());
-  }
+  // Single operations keep nlohmann's whole message and its number-overflow exception.
+  const json j = parse_json<json>(
+      text, source, {.short_message = false, .number_overflow_is_input_error = false});
   return op_from(j, source);
 }
 

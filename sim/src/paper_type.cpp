@@ -9,6 +9,7 @@
 
 #include "papercraft/common/errors.hpp"
 #include "papercraft/common/files.hpp"
+#include "papercraft/common/json_reader.hpp"
 #include "text.hpp"
 
 #ifndef PAPERCRAFT_SIM_DATA_DIR
@@ -36,30 +37,13 @@ constexpr double kDensityTolerance = 0.05;
   throw InputError(where + ": " + pointer, reason);
 }
 
-std::string describe(const json& value) {
-  std::string text = value.dump();
-  if (text.size() > 40) text = text.substr(0, 37) + "...";
-  return text;
-}
+// A paper type file's objects: fields named by JSON pointers ("paper.json: /thickness_m/value"),
+// their keys listed up front (common/json_reader.hpp).
+using PaperObject = StrictJsonObject<json>;
 
-void reject_unknown_keys(const json& object, const std::set<std::string>& known,
-                         const std::string& where, const std::string& pointer) {
-  for (auto it = object.begin(); it != object.end(); ++it) {
-    if (!known.count(it.key())) {
-      std::string list;
-      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-      fail(where, pointer + "/" + it.key(), "unknown key (known keys: " + list + ")");
-    }
-  }
-}
-
-std::string required_string(const json& object, const std::string& key, const std::string& where,
-                            const std::string& pointer) {
-  if (!object.contains(key)) fail(where, pointer + "/" + key, "missing (required)");
-  const json& v = object.at(key);
-  if (!v.is_string()) fail(where, pointer + "/" + key, "must be a string, got " + describe(v));
-  const std::string s = v.get<std::string>();
-  if (detail::trim(s).empty()) fail(where, pointer + "/" + key, "must not be empty");
+std::string required_string(PaperObject& object, const std::string& key) {
+  const std::string s = object.string(key);
+  if (detail::trim(s).empty()) object.fail(key, "must not be empty");
   return s;
 }
 
@@ -69,54 +53,48 @@ struct Range {
   bool min_inclusive;
 };
 
-SourcedValue parse_value(const json& object, const std::string& key, double scale,
-                         const Range& range, const std::string& where,
-                         const std::string& parent) {
-  const std::string pointer = parent + "/" + key;
-  if (!object.contains(key)) fail(where, pointer, "missing (required)");
-  const json& v = object.at(key);
-  if (!v.is_object())
-    fail(where, pointer,
-         "must be an object {\"value\", \"source\", \"date\"}, got " + describe(v));
-  reject_unknown_keys(v, {"value", "uncertainty", "source", "date", "note"}, where, pointer);
+// The object at `key`; `shape` is the reason when the value is not an object.
+PaperObject child_object(PaperObject& parent, const std::string& key, const std::string& shape) {
+  const json& v = parent.at(key);
+  if (!v.is_object()) parent.fail(key, shape);
+  return PaperObject(v, parent.where(), JsonStyle::Pointers, parent.pointer() + "/" + key);
+}
+
+// {"value", "uncertainty", "source", "date", "note"}: `value` in the file's unit, within `range`,
+// times `scale` for SI.
+SourcedValue parse_value(PaperObject& parent, const std::string& key, double scale,
+                         const Range& range) {
+  const json& j = parent.at(key);
+  if (!j.is_object())
+    parent.fail(key, "must be an object {\"value\", \"source\", \"date\"}, got " + parent.quote(j));
+  PaperObject v(j, parent.where(), JsonStyle::Pointers, parent.pointer() + "/" + key);
+  v.allow_only({"value", "uncertainty", "source", "date", "note"});
   SourcedValue out;
-  if (!v.contains("value")) fail(where, pointer + "/value", "missing (required)");
-  if (!v.at("value").is_number())
-    fail(where, pointer + "/value", "must be a number, got " + describe(v.at("value")));
-  const double raw = v.at("value").get<double>();
+  const double raw = v.number("value");
   const bool low_ok = range.min_inclusive ? raw >= range.min : raw > range.min;
   if (!std::isfinite(raw) || !low_ok || raw > range.max)
-    fail(where, pointer + "/value",
-         "must lie in " + std::string(range.min_inclusive ? "[" : "(") +
-             format_double(range.min) + ", " + format_double(range.max) + "], got " +
-             format_double(raw));
+    v.fail("value", "must lie in " + std::string(range.min_inclusive ? "[" : "(") +
+                        format_double(range.min) + ", " + format_double(range.max) + "], got " +
+                        format_double(raw));
   out.value = raw * scale;
-  if (v.contains("uncertainty")) {
-    const json& u = v.at("uncertainty");
-    if (!u.is_number() || !(u.get<double>() >= 0.0) || !std::isfinite(u.get<double>()))
-      fail(where, pointer + "/uncertainty",
-           "must be a non-negative number, got " + describe(u));
-    out.uncertainty = u.get<double>() * scale;
+  if (const json* u = v.find("uncertainty")) {
+    if (!u->is_number() || !(u->get<double>() >= 0.0) || !std::isfinite(u->get<double>()))
+      v.fail("uncertainty", "must be a non-negative number, got " + v.quote(*u));
+    out.uncertainty = u->get<double>() * scale;
   }
-  out.source = required_string(v, "source", where, pointer);
-  out.date = required_string(v, "date", where, pointer);
+  out.source = required_string(v, "source");
+  out.date = required_string(v, "date");
   if (!detail::is_iso_date(out.date))
-    fail(where, pointer + "/date",
-         "must be an ISO 8601 date (YYYY, YYYY-MM or YYYY-MM-DD), got \"" + out.date + "\"");
-  if (v.contains("note")) {
-    if (!v.at("note").is_string())
-      fail(where, pointer + "/note", "must be a string, got " + describe(v.at("note")));
-    out.note = v.at("note").get<std::string>();
-  }
+    v.fail("date",
+           "must be an ISO 8601 date (YYYY, YYYY-MM or YYYY-MM-DD), got \"" + out.date + "\"");
+  out.note = v.string_or("note", "");
   return out;
 }
 
-std::optional<SourcedValue> parse_optional_value(const json& object, const std::string& key,
-                                                 double scale, const Range& range,
-                                                 const std::string& where,
-                                                 const std::string& parent) {
-  if (!object.contains(key)) return std::nullopt;
-  return parse_value(object, key, scale, range, where, parent);
+std::optional<SourcedValue> parse_optional_value(PaperObject& parent, const std::string& key,
+                                                 double scale, const Range& range) {
+  if (!parent.has(key)) return std::nullopt;
+  return parse_value(parent, key, scale, range);
 }
 
 // Plausibility ranges: wide enough for tissue to heavy board, narrow enough to catch unit slips
@@ -198,73 +176,46 @@ void PaperType::validate(const std::string& where) const {
 }
 
 PaperType parse_paper_type(const std::string& json_text, const std::string& where) {
-  json doc;
-  try {
-    doc = json::parse(json_text);
-  } catch (const json::parse_error& e) {
-    // Translate the byte offset into line:column for the message.
-    std::size_t line = 1, column = 1;
-    const std::size_t end = std::min<std::size_t>(e.byte == 0 ? 0 : e.byte - 1, json_text.size());
-    for (std::size_t i = 0; i < end; ++i) {
-      if (json_text[i] == '\n') {
-        ++line;
-        column = 1;
-      } else {
-        ++column;
-      }
-    }
-    throw InputError(where + ":" + std::to_string(line) + ":" + std::to_string(column),
-                     std::string("invalid JSON: ") + e.what());
-  }
+  // Paper types keep nlohmann's whole message and its number-overflow exception.
+  const json doc = parse_json<json>(
+      json_text, where,
+      {.prefix = "invalid JSON: ", .short_message = false, .number_overflow_is_input_error = false});
   if (!doc.is_object()) fail(where, "", "the top level must be a JSON object");
-  reject_unknown_keys(doc,
-                      {"format", "format_version", "name", "description", "grammage_g_m2",
-                       "thickness_m", "density_kg_m3", "young_modulus_pa", "poisson_ratio"},
-                      where, "");
-  const std::string format = required_string(doc, "format", where, "");
+  PaperObject top(doc, where, JsonStyle::Pointers);
+  top.allow_only({"format", "format_version", "name", "description", "grammage_g_m2",
+                  "thickness_m", "density_kg_m3", "young_modulus_pa", "poisson_ratio"});
+  const std::string format = required_string(top, "format");
   if (format != kFormat)
-    fail(where, "/format", "must be \"" + std::string(kFormat) + "\", got \"" + format + "\"");
-  if (!doc.contains("format_version") || !doc.at("format_version").is_number_integer())
-    fail(where, "/format_version", "must be the integer 1");
-  if (doc.at("format_version").get<int>() != kFormatVersion)
-    fail(where, "/format_version",
-         "unsupported version " + doc.at("format_version").dump() + " (this build reads 1)");
+    top.fail("format", "must be \"" + std::string(kFormat) + "\", got \"" + format + "\"");
+  const json* version = top.find("format_version");
+  if (!version || !version->is_number_integer())
+    top.fail("format_version", "must be the integer 1");
+  if (version->get<int>() != kFormatVersion)
+    top.fail("format_version",
+             "unsupported version " + version->dump() + " (this build reads 1)");
 
   PaperType p;
-  p.name = required_string(doc, "name", where, "");
+  p.name = required_string(top, "name");
   if (!is_valid_paper_type_name(p.name))
-    fail(where, "/name",
-         "must match [a-z0-9][a-z0-9._-]* (at most 64 characters), got \"" + p.name + "\"");
-  if (doc.contains("description")) {
-    if (!doc.at("description").is_string())
-      fail(where, "/description", "must be a string, got " + describe(doc.at("description")));
-    p.description = doc.at("description").get<std::string>();
-  }
-  p.grammage_kg_m2 = parse_value(doc, "grammage_g_m2", 1e-3, kGrammageRange, where, "");
-  p.thickness_m = parse_value(doc, "thickness_m", 1.0, kThicknessRange, where, "");
-  p.density_kg_m3 = parse_optional_value(doc, "density_kg_m3", 1.0, kDensityRange, where, "");
+    top.fail("name",
+             "must match [a-z0-9][a-z0-9._-]* (at most 64 characters), got \"" + p.name + "\"");
+  p.description = top.string_or("description", "");
+  p.grammage_kg_m2 = parse_value(top, "grammage_g_m2", 1e-3, kGrammageRange);
+  p.thickness_m = parse_value(top, "thickness_m", 1.0, kThicknessRange);
+  p.density_kg_m3 = parse_optional_value(top, "density_kg_m3", 1.0, kDensityRange);
 
-  if (!doc.contains("young_modulus_pa")) fail(where, "/young_modulus_pa", "missing (required)");
-  const json& e = doc.at("young_modulus_pa");
-  if (!e.is_object())
-    fail(where, "/young_modulus_pa",
-         "must be an object with \"bending\" and optionally \"md\", \"cd\"");
-  reject_unknown_keys(e, {"bending", "md", "cd"}, where, "/young_modulus_pa");
-  p.young_modulus_bending_pa =
-      parse_value(e, "bending", 1.0, kModulusRange, where, "/young_modulus_pa");
-  p.young_modulus_md_pa = parse_optional_value(e, "md", 1.0, kModulusRange, where,
-                                               "/young_modulus_pa");
-  p.young_modulus_cd_pa = parse_optional_value(e, "cd", 1.0, kModulusRange, where,
-                                               "/young_modulus_pa");
-  if (doc.contains("poisson_ratio")) {
-    const json& nu = doc.at("poisson_ratio");
-    if (!nu.is_object())
-      fail(where, "/poisson_ratio", "must be an object with \"md_cd\" and/or \"cd_md\"");
-    reject_unknown_keys(nu, {"md_cd", "cd_md"}, where, "/poisson_ratio");
-    p.poisson_ratio_md_cd =
-        parse_optional_value(nu, "md_cd", 1.0, kPoissonRange, where, "/poisson_ratio");
-    p.poisson_ratio_cd_md =
-        parse_optional_value(nu, "cd_md", 1.0, kPoissonRange, where, "/poisson_ratio");
+  PaperObject e = child_object(top, "young_modulus_pa",
+                               "must be an object with \"bending\" and optionally \"md\", \"cd\"");
+  e.allow_only({"bending", "md", "cd"});
+  p.young_modulus_bending_pa = parse_value(e, "bending", 1.0, kModulusRange);
+  p.young_modulus_md_pa = parse_optional_value(e, "md", 1.0, kModulusRange);
+  p.young_modulus_cd_pa = parse_optional_value(e, "cd", 1.0, kModulusRange);
+  if (top.has("poisson_ratio")) {
+    PaperObject nu =
+        child_object(top, "poisson_ratio", "must be an object with \"md_cd\" and/or \"cd_md\"");
+    nu.allow_only({"md_cd", "cd_md"});
+    p.poisson_ratio_md_cd = parse_optional_value(nu, "md_cd", 1.0, kPoissonRange);
+    p.poisson_ratio_cd_md = parse_optional_value(nu, "cd_md", 1.0, kPoissonRange);
   }
   p.validate(where);
   return p;
