@@ -278,15 +278,30 @@ void FoldImportOptions::validate() const {
   if (frame < -1) throw InputError("frame", "must be a frame index (0, 1, ...) or -1 for automatic");
 }
 
-FoldImport parse_fold(std::string_view text, const std::string& source, const FoldImportOptions& options) {
-  options.validate();
-  // FOLD messages keep nlohmann's whole text.
-  const json root = parse_json<json>(text, source, {.short_message = false});
-  if (!root.is_object()) throw InputError(source, "a FOLD file is a JSON object, not " + describe(root));
-  FoldImport out;
-  FoldImportReport& report = out.report;
-  report.source = source;
-  report.fold_fraction = options.fold_fraction;
+namespace {
+
+// What parse_fold reads from the file before it builds a mesh: the chosen frames, the
+// topology frame's vertices, edges (with assignments and fold angles) and faces.
+struct FoldPattern {
+  std::vector<Frame> frames;
+  int cp = -1;      // the crease pattern's frame, or -1
+  int folded = -1;  // the folded state's frame, or -1
+  std::size_t topo_frame = 0;
+  std::vector<Vector3d> cp_coords, folded_coords;
+  std::size_t nv = 0;
+  std::vector<std::vector<std::uint32_t>> edges;
+  std::vector<char> assignment;
+  std::vector<double> angle_deg;
+  bool has_angles = false;  // the file gives edges_foldAngle
+  std::unordered_map<std::uint64_t, std::size_t> edge_of;
+  std::vector<std::vector<std::uint32_t>> faces;
+
+  const Frame& topo() const { return frames[topo_frame]; }
+  const Frame& frame(int i) const { return frames[static_cast<std::size_t>(i)]; }
+};
+
+// The file's title, creator and spec version for the report.
+void read_file_metadata(const json& root, FoldImportReport& report) {
   auto text_field = [&](const char* key) {
     auto it = root.find(key);
     return it != root.end() && it->is_string() ? it->get<std::string>() : std::string();
@@ -295,10 +310,11 @@ FoldImport parse_fold(std::string_view text, const std::string& source, const Fo
   if (report.title.empty()) report.title = text_field("frame_title");
   report.creator = text_field("file_creator");
   if (auto it = root.find("file_spec"); it != root.end() && it->is_number()) report.file_spec = it->get<double>();
-  const std::vector<Frame> frames = resolve_frames(root, source);
-  report.frames = frames.size();
+}
 
-  // Which frame is the crease pattern and which the folded state.
+// Which frame is the crease pattern and which the folded state.
+void choose_frames(FoldPattern& fp, const FoldImportOptions& options, const std::string& source) {
+  const std::vector<Frame>& frames = fp.frames;
   auto is_pattern = [&](std::size_t i) {
     if (frames[i].has_class("creasePattern")) return true;
     if (frames[i].has_class("foldedForm")) return false;
@@ -310,7 +326,8 @@ FoldImport parse_fold(std::string_view text, const std::string& source, const Fo
     const json* j = frames[i].find("vertices_coords");
     return j && j->is_array() ? j->size() : 0;
   };
-  int cp = -1, folded = -1;
+  int& cp = fp.cp;
+  int& folded = fp.folded;
   if (options.frame >= 0) {
     if (options.frame >= static_cast<int>(frames.size())) {
       throw InputError(source, "frame " + std::to_string(options.frame) + " was asked for, but the file has " +
@@ -338,73 +355,93 @@ FoldImport parse_fold(std::string_view text, const std::string& source, const Fo
     }
     if (cp < 0 && folded < 0) folded = 0;
   }
-  report.crease_pattern_frame = cp;
-  report.folded_frame = folded;
-  const Frame& topo = frames[static_cast<std::size_t>(cp >= 0 ? cp : folded)];
+  fp.topo_frame = static_cast<std::size_t>(cp >= 0 ? cp : folded);
+}
 
-  // Vertices.
+// Vertices: the crease pattern's (flat) and the folded state's, one count.
+void read_vertices(FoldPattern& fp, FoldImportReport& report) {
+  const int cp = fp.cp, folded = fp.folded;
   bool cp_planar = true;
-  const std::vector<Vector3d> cp_coords = cp >= 0 ? frames[static_cast<std::size_t>(cp)].coords(&cp_planar) : std::vector<Vector3d>{};
-  const std::vector<Vector3d> folded_coords = folded >= 0 ? frames[static_cast<std::size_t>(folded)].coords(nullptr) : std::vector<Vector3d>{};
-  const std::size_t nv = cp >= 0 ? cp_coords.size() : folded_coords.size();
-  if (nv == 0) topo.fail("vertices_coords", "is missing or empty; the file holds no geometry");
+  if (cp >= 0) fp.cp_coords = fp.frame(cp).coords(&cp_planar);
+  if (folded >= 0) fp.folded_coords = fp.frame(folded).coords(nullptr);
+  const std::size_t nv = cp >= 0 ? fp.cp_coords.size() : fp.folded_coords.size();
+  if (nv == 0) fp.topo().fail("vertices_coords", "is missing or empty; the file holds no geometry");
   if (cp >= 0 && !cp_planar) {
-    frames[static_cast<std::size_t>(cp)].fail("vertices_coords", "a crease pattern must be flat (z = 0), but a vertex has z != 0");
+    fp.frame(cp).fail("vertices_coords", "a crease pattern must be flat (z = 0), but a vertex has z != 0");
   }
-  if (cp >= 0 && folded >= 0 && folded_coords.size() != nv) {
-    frames[static_cast<std::size_t>(folded)].fail("vertices_coords", "has " + std::to_string(folded_coords.size()) +
-                                                                         " vertices, but the crease pattern has " + std::to_string(nv));
+  if (cp >= 0 && folded >= 0 && fp.folded_coords.size() != nv) {
+    fp.frame(folded).fail("vertices_coords", "has " + std::to_string(fp.folded_coords.size()) +
+                                                 " vertices, but the crease pattern has " + std::to_string(nv));
   }
+  fp.nv = nv;
   report.vertices = nv;
-  report.unit_m = unit_to_m(folded >= 0 ? frames[static_cast<std::size_t>(folded)] : topo, report.unit);
+  report.unit_m = unit_to_m(folded >= 0 ? fp.frame(folded) : fp.topo(), report.unit);
+}
 
-  // Edges and their assignments and fold angles.
-  const auto edges = topo.index_lists("edges_vertices", nv, 2);
+// edges_assignment: one of B, M, V, F, U, C, J per edge (U when absent).
+void read_assignments(FoldPattern& fp) {
+  const Frame& topo = fp.topo();
+  const auto& edges = fp.edges;
+  fp.assignment.assign(edges.size(), 'U');
+  const json* j = topo.find("edges_assignment");
+  if (!j) return;
+  if (!j->is_array() || j->size() != edges.size()) {
+    topo.fail("edges_assignment", "must be an array with one entry per edge (" + std::to_string(edges.size()) + ")");
+  }
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    const json& a = (*j)[e];
+    const std::string s = a.is_string() ? a.get<std::string>() : std::string();
+    const std::string known = "BMVFUCJ";
+    if (s.size() != 1 || known.find(static_cast<char>(std::toupper(static_cast<unsigned char>(s[0])))) == std::string::npos) {
+      topo.fail("edges_assignment[" + std::to_string(e) + "]", "is " + describe(a) + " (known: B, M, V, F, U, C, J)");
+    }
+    fp.assignment[e] = static_cast<char>(std::toupper(static_cast<unsigned char>(s[0])));
+  }
+}
+
+// edges_foldAngle in degrees (valley > 0), consistent with each edge's assignment.
+void read_fold_angles(FoldPattern& fp) {
+  const Frame& topo = fp.topo();
+  const auto& edges = fp.edges;
+  fp.angle_deg.assign(edges.size(), 0.0);
+  const json* angles = topo.find("edges_foldAngle");
+  if (!angles) angles = topo.find("edges_foldAngles");  // the name before spec 1.1
+  fp.has_angles = angles != nullptr;
+  if (!angles) return;
+  if (!angles->is_array() || angles->size() != edges.size()) {
+    topo.fail("edges_foldAngle", "must be an array with one number per edge (" + std::to_string(edges.size()) + ")");
+  }
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    const json& a = (*angles)[e];
+    const std::string field = "edges_foldAngle[" + std::to_string(e) + "]";
+    if (!a.is_number()) topo.fail(field, "must be a number (degrees), not " + describe(a));
+    const double deg = a.get<double>();
+    if (!std::isfinite(deg) || deg < -180.0 || deg > 180.0) topo.fail(field, "is " + short_number(deg) + "; fold angles lie in [-180, 180] degrees");
+    const char as = fp.assignment[e];
+    const bool wrong = (as == 'M' && deg > 0.0) || (as == 'V' && deg < 0.0) ||
+                       ((as == 'B' || as == 'F' || as == 'J' || as == 'C') && deg != 0.0);
+    if (wrong) {
+      topo.fail(field, "is " + short_number(deg) + " but the edge is assigned '" + std::string(1, as) +
+                           "' (valley > 0, mountain < 0, flat, border, cut and join edges 0)");
+    }
+    fp.angle_deg[e] = deg;
+  }
+}
+
+// Edges and their assignments and fold angles; each vertex pair names one edge.
+void read_edges(FoldPattern& fp, FoldImportReport& report) {
+  const Frame& topo = fp.topo();
+  fp.edges = topo.index_lists("edges_vertices", fp.nv, 2);
+  const auto& edges = fp.edges;
   for (std::size_t e = 0; e < edges.size(); ++e) {
     if (edges[e].size() != 2 || edges[e][0] == edges[e][1]) {
       topo.fail("edges_vertices[" + std::to_string(e) + "]", "must join two different vertices");
     }
   }
   report.edges = edges.size();
-  std::vector<char> assignment(edges.size(), 'U');
-  if (const json* j = topo.find("edges_assignment")) {
-    if (!j->is_array() || j->size() != edges.size()) {
-      topo.fail("edges_assignment", "must be an array with one entry per edge (" + std::to_string(edges.size()) + ")");
-    }
-    for (std::size_t e = 0; e < edges.size(); ++e) {
-      const json& a = (*j)[e];
-      const std::string s = a.is_string() ? a.get<std::string>() : std::string();
-      const std::string known = "BMVFUCJ";
-      if (s.size() != 1 || known.find(static_cast<char>(std::toupper(static_cast<unsigned char>(s[0])))) == std::string::npos) {
-        topo.fail("edges_assignment[" + std::to_string(e) + "]", "is " + describe(a) + " (known: B, M, V, F, U, C, J)");
-      }
-      assignment[e] = static_cast<char>(std::toupper(static_cast<unsigned char>(s[0])));
-    }
-  }
-  std::vector<double> angle_deg(edges.size(), 0.0);
-  const json* angles = topo.find("edges_foldAngle");
-  if (!angles) angles = topo.find("edges_foldAngles");  // the name before spec 1.1
-  if (angles) {
-    if (!angles->is_array() || angles->size() != edges.size()) {
-      topo.fail("edges_foldAngle", "must be an array with one number per edge (" + std::to_string(edges.size()) + ")");
-    }
-    for (std::size_t e = 0; e < edges.size(); ++e) {
-      const json& a = (*angles)[e];
-      const std::string field = "edges_foldAngle[" + std::to_string(e) + "]";
-      if (!a.is_number()) topo.fail(field, "must be a number (degrees), not " + describe(a));
-      const double deg = a.get<double>();
-      if (!std::isfinite(deg) || deg < -180.0 || deg > 180.0) topo.fail(field, "is " + short_number(deg) + "; fold angles lie in [-180, 180] degrees");
-      const char as = assignment[e];
-      const bool wrong = (as == 'M' && deg > 0.0) || (as == 'V' && deg < 0.0) ||
-                         ((as == 'B' || as == 'F' || as == 'J' || as == 'C') && deg != 0.0);
-      if (wrong) {
-        topo.fail(field, "is " + short_number(deg) + " but the edge is assigned '" + std::string(1, as) +
-                             "' (valley > 0, mountain < 0, flat, border, cut and join edges 0)");
-      }
-      angle_deg[e] = deg;
-    }
-  }
-  for (char a : assignment) {
+  read_assignments(fp);
+  read_fold_angles(fp);
+  for (char a : fp.assignment) {
     report.boundary += a == 'B';
     report.mountain += a == 'M';
     report.valley += a == 'V';
@@ -413,22 +450,52 @@ FoldImport parse_fold(std::string_view text, const std::string& source, const Fo
     report.cut += a == 'C';
     report.join += a == 'J';
   }
-  std::unordered_map<std::uint64_t, std::size_t> edge_of;
   for (std::size_t e = 0; e < edges.size(); ++e) {
-    if (!edge_of.emplace(key_of(edges[e][0], edges[e][1]), e).second) {
+    if (!fp.edge_of.emplace(key_of(edges[e][0], edges[e][1]), e).second) {
       topo.fail("edges_vertices[" + std::to_string(e) + "]", "repeats the edge " + std::to_string(edges[e][0]) + "-" +
                                                                std::to_string(edges[e][1]) + " of edge " +
-                                                               std::to_string(edge_of.at(key_of(edges[e][0], edges[e][1]))));
+                                                               std::to_string(fp.edge_of.at(key_of(edges[e][0], edges[e][1]))));
     }
   }
+}
 
-  // Faces: given, or traced from the edges of a crease pattern.
-  std::vector<std::vector<std::uint32_t>> faces = topo.index_lists("faces_vertices", nv, 3);
+// Every edge is a side of its faces: B and C of one face, the others of two.
+void check_edge_sides(const FoldPattern& fp) {
+  const Frame& topo = fp.topo();
+  const auto& faces = fp.faces;
+  const auto& edges = fp.edges;
+  std::unordered_map<std::uint64_t, std::vector<std::size_t>> faces_on;
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    for (std::size_t k = 0; k < faces[f].size(); ++k) faces_on[key_of(faces[f][k], faces[f][(k + 1) % faces[f].size()])].push_back(f);
+  }
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    auto it = faces_on.find(key_of(edges[e][0], edges[e][1]));
+    const std::size_t count = it == faces_on.end() ? 0 : it->second.size();
+    const std::string field = "edges_vertices[" + std::to_string(e) + "]";
+    const std::string name = "edge " + std::to_string(e) + " (" + std::to_string(edges[e][0]) + "-" + std::to_string(edges[e][1]) + ")";
+    if (count == 0) topo.fail(field, name + " is a side of no face");
+    const char a = fp.assignment[e];
+    if (a == 'B' && count == 2) {
+      topo.fail(field, name + " is assigned 'B' (border) but faces " + std::to_string(it->second[0]) + " and " +
+                           std::to_string(it->second[1]) + " share it");
+    }
+    if (a != 'B' && a != 'C' && a != 'U' && count == 1) {
+      topo.fail(field, name + " is assigned '" + std::string(1, a) + "' but only face " + std::to_string(it->second[0]) +
+                           " has it; a crease needs a face on each side");
+    }
+  }
+}
+
+// Faces: given, or traced from the edges of a crease pattern.
+void read_faces(FoldPattern& fp, const FoldImportOptions& options, const std::string& source, FoldImportReport& report) {
+  const Frame& topo = fp.topo();
+  auto& faces = fp.faces;
+  faces = topo.index_lists("faces_vertices", fp.nv, 3);
   if (!topo.find("faces_vertices")) {
-    if (cp < 0) topo.fail("faces_vertices", "is missing; faces can be traced from edges only in a flat crease pattern");
-    if (edges.empty()) topo.fail("faces_vertices", "is missing, and there are no edges_vertices to trace faces from");
+    if (fp.cp < 0) topo.fail("faces_vertices", "is missing; faces can be traced from edges only in a flat crease pattern");
+    if (fp.edges.empty()) topo.fail("faces_vertices", "is missing, and there are no edges_vertices to trace faces from");
     if (report.cut > 0) topo.fail("faces_vertices", "is missing; tracing faces around cut ('C') edges is not supported");
-    faces = trace_faces(cp_coords, edges, topo);
+    faces = trace_faces(fp.cp_coords, fp.edges, topo);
     report.faces_from_edges = true;
     if (faces.empty()) topo.fail("edges_vertices", "encloses no face");
   }
@@ -445,246 +512,282 @@ FoldImport parse_fold(std::string_view text, const std::string& source, const Fo
       topo.fail("faces_vertices[" + std::to_string(f) + "]", "visits a vertex twice (a slit inside a face); split it with 'C' edges instead");
     }
   }
-  // Every edge is a side of its faces: B and C of one face, the others of two.
-  {
-    std::unordered_map<std::uint64_t, std::vector<std::size_t>> faces_on;
-    for (std::size_t f = 0; f < faces.size(); ++f) {
-      for (std::size_t k = 0; k < faces[f].size(); ++k) faces_on[key_of(faces[f][k], faces[f][(k + 1) % faces[f].size()])].push_back(f);
-    }
-    for (std::size_t e = 0; e < edges.size(); ++e) {
-      auto it = faces_on.find(key_of(edges[e][0], edges[e][1]));
-      const std::size_t count = it == faces_on.end() ? 0 : it->second.size();
-      const std::string field = "edges_vertices[" + std::to_string(e) + "]";
-      const std::string name = "edge " + std::to_string(e) + " (" + std::to_string(edges[e][0]) + "-" + std::to_string(edges[e][1]) + ")";
-      if (count == 0) topo.fail(field, name + " is a side of no face");
-      const char a = assignment[e];
-      if (a == 'B' && count == 2) {
-        topo.fail(field, name + " is assigned 'B' (border) but faces " + std::to_string(it->second[0]) + " and " +
-                             std::to_string(it->second[1]) + " share it");
-      }
-      if (a != 'B' && a != 'C' && a != 'U' && count == 1) {
-        topo.fail(field, name + " is assigned '" + std::string(1, a) + "' but only face " + std::to_string(it->second[0]) +
-                             " has it; a crease needs a face on each side");
-      }
-    }
-  }
+  check_edge_sides(fp);
+}
 
-  if (cp < 0) {
-    // Only a folded state: a mesh to develop (slits along 'C' edges first).
-    std::vector<Vector3d> positions = folded_coords;
-    std::vector<Vector2d> none;
-    std::set<std::pair<std::uint32_t, std::uint32_t>> cuts;
-    for (std::size_t e = 0; e < edges.size(); ++e) {
-      if (assignment[e] == 'C') cuts.insert({edges[e][0], edges[e][1]});
-    }
-    std::vector<std::uint32_t> file_of(positions.size());
-    std::iota(file_of.begin(), file_of.end(), 0u);
-    detail::split_along_edges(positions, none, faces, cuts, &file_of);
-    PolygonSoup soup;
-    soup.positions = positions;
-    for (auto& p : soup.positions) p *= report.unit_m;
-    soup.polygons = faces;
-    soup.polygon_lines.resize(faces.size());
-    for (std::size_t f = 0; f < faces.size(); ++f) soup.polygon_lines[f] = static_cast<std::uint32_t>(f);
-    soup.polygon_lines_are_lines = false;
-    MeshImportOptions mesh_options = options.mesh;
-    mesh_options.merge_vertices = MeshImportOptions::Merge::Never;  // coincident FOLD vertices are distinct paper
-    MeshImport m = prepare_mesh_import(soup, MeshFormat::Obj, mesh_options, source);
-    out.mesh = std::move(m.mesh);
-    report.surface = std::move(m.report);
-    for (std::uint32_t v : m.vertex_origin) out.vertex_origin.push_back(file_of[v]);
-    Component trial;
-    apply(trial, out.mesh);  // prepare_mesh_import made sure the kernel accepts it
-    compare_angles(trial, out.vertex_origin, edge_of, assignment, angle_deg, angles != nullptr, 1.0, report);
-    report.method = "folded state from frame " + std::to_string(folded) + "; " +
-                    (report.surface.has_sheet ? "material coordinates by developing it" : "no crease pattern, and it does not develop");
-    return out;
+// The pairs of vertices of the 'C' (cut) edges.
+std::set<std::pair<std::uint32_t, std::uint32_t>> cut_edges(const FoldPattern& fp) {
+  std::set<std::pair<std::uint32_t, std::uint32_t>> cuts;
+  for (std::size_t e = 0; e < fp.edges.size(); ++e) {
+    if (fp.assignment[e] == 'C') cuts.insert({fp.edges[e][0], fp.edges[e][1]});
   }
+  return cuts;
+}
 
-  // A crease pattern: counter-clockwise faces (a file drawn with y down may run them all the
-  // other way), 'C' edges cut, non-convex faces divided (in the flat pattern).
-  std::vector<Vector3d> positions = cp_coords;  // placeholder for the folded state
+// Only a folded state: a mesh to develop (slits along 'C' edges first).
+FoldImport import_folded_state(FoldPattern& fp, const FoldImportOptions& options, const std::string& source,
+                               FoldImport out) {
+  FoldImportReport& report = out.report;
+  auto& faces = fp.faces;
+  std::vector<Vector3d> positions = fp.folded_coords;
+  std::vector<Vector2d> none;
+  const auto cuts = cut_edges(fp);
+  std::vector<std::uint32_t> file_of(positions.size());
+  std::iota(file_of.begin(), file_of.end(), 0u);
+  detail::split_along_edges(positions, none, faces, cuts, &file_of);
+  PolygonSoup soup;
+  soup.positions = positions;
+  for (auto& p : soup.positions) p *= report.unit_m;
+  soup.polygons = faces;
+  soup.polygon_lines.resize(faces.size());
+  for (std::size_t f = 0; f < faces.size(); ++f) soup.polygon_lines[f] = static_cast<std::uint32_t>(f);
+  soup.polygon_lines_are_lines = false;
+  MeshImportOptions mesh_options = options.mesh;
+  mesh_options.merge_vertices = MeshImportOptions::Merge::Never;  // coincident FOLD vertices are distinct paper
+  MeshImport m = prepare_mesh_import(soup, MeshFormat::Obj, mesh_options, source);
+  out.mesh = std::move(m.mesh);
+  report.surface = std::move(m.report);
+  for (std::uint32_t v : m.vertex_origin) out.vertex_origin.push_back(file_of[v]);
+  Component trial;
+  apply(trial, out.mesh);  // prepare_mesh_import made sure the kernel accepts it
+  compare_angles(trial, out.vertex_origin, fp.edge_of, fp.assignment, fp.angle_deg, fp.has_angles, 1.0, report);
+  report.method = "folded state from frame " + std::to_string(fp.folded) + "; " +
+                  (report.surface.has_sheet ? "material coordinates by developing it" : "no crease pattern, and it does not develop");
+  return out;
+}
+
+// A crease pattern laid out for meshing: its flat coordinates, its faces (counter-clockwise,
+// cut along 'C' edges, non-convex ones divided) and, for each vertex and face, the file's.
+struct FlatPattern {
+  std::vector<Vector3d> positions;  // the folded state once fold_pattern has run
   std::vector<Vector2d> pattern;
-  for (const Vector3d& p : cp_coords) pattern.push_back(p.head<2>());
-  const double cp_scale = [&] {
-    Eigen::AlignedBox2d box;
-    for (const auto& f : faces) {
-      for (std::uint32_t v : f) box.extend(pattern[v]);
-    }
-    return (box.max() - box.min()).maxCoeff();
-  }();
-  if (!(cp_scale > 0.0)) topo.fail("vertices_coords", "the crease pattern has zero extent");
-  {
-    std::size_t clockwise = 0;
-    for (const auto& f : faces) {
-      std::vector<Vector2d> q;
-      for (std::uint32_t v : f) q.push_back(pattern[v]);
-      const double a = geom::signed_area(q);
-      if (!(std::abs(a) > 1e-12 * cp_scale * cp_scale)) {
-        topo.fail("faces_vertices[" + std::to_string(&f - faces.data()) + "]", "has zero area in the crease pattern");
-      }
-      clockwise += a < 0.0;
-    }
-    if (clockwise == faces.size()) {
-      for (auto& f : faces) std::reverse(f.begin(), f.end());
-    } else if (clockwise > 0) {
-      for (std::size_t f = 0; f < faces.size(); ++f) {
-        std::vector<Vector2d> q;
-        for (std::uint32_t v : faces[f]) q.push_back(pattern[v]);
-        if (geom::signed_area(q) < 0.0) {
-          topo.fail("faces_vertices[" + std::to_string(f) + "]", "runs clockwise in the crease pattern while other faces run "
-                                                                 "counter-clockwise (faces overlap, or the orientation is mixed)");
-        }
-      }
-    }
-  }
-  std::vector<std::uint32_t> original(nv);  // vertex copies made by cuts -> file vertex
-  for (std::uint32_t v = 0; v < nv; ++v) original[v] = v;
-  {
-    std::set<std::pair<std::uint32_t, std::uint32_t>> cuts;
-    for (std::size_t e = 0; e < edges.size(); ++e) {
-      if (assignment[e] == 'C') cuts.insert({edges[e][0], edges[e][1]});
-    }
-    if (!cuts.empty()) {
-      std::vector<Vector3d> copies = positions;
-      const std::size_t before = copies.size();
-      detail::Faces split = faces;
-      detail::split_along_edges(copies, pattern, split, cuts);
-      // Each copy is a copy of the vertex it replaces in the same face corner.
-      original.resize(copies.size());
-      for (std::size_t f = 0; f < faces.size(); ++f) {
-        for (std::size_t k = 0; k < faces[f].size(); ++k) {
-          if (split[f][k] >= before) original[split[f][k]] = faces[f][k];
-        }
-      }
-      positions = std::move(copies);
-      faces = std::move(split);
-    }
-  }
+  double scale = 0.0;
+  std::vector<std::uint32_t> original;   // vertex copies made by cuts -> file vertex
   std::vector<std::size_t> face_origin;  // file face of each (divided) face
-  {
-    detail::Faces divided;
+  detail::Faces faces;
+};
+
+// Counter-clockwise faces: a file drawn with y down may run them all the other way.
+void orient_pattern_faces(const Frame& topo, FlatPattern& flat) {
+  auto& faces = flat.faces;
+  std::size_t clockwise = 0;
+  for (const auto& f : faces) {
+    std::vector<Vector2d> q;
+    for (std::uint32_t v : f) q.push_back(flat.pattern[v]);
+    const double a = geom::signed_area(q);
+    if (!(std::abs(a) > 1e-12 * flat.scale * flat.scale)) {
+      topo.fail("faces_vertices[" + std::to_string(&f - faces.data()) + "]", "has zero area in the crease pattern");
+    }
+    clockwise += a < 0.0;
+  }
+  if (clockwise == faces.size()) {
+    for (auto& f : faces) std::reverse(f.begin(), f.end());
+  } else if (clockwise > 0) {
     for (std::size_t f = 0; f < faces.size(); ++f) {
       std::vector<Vector2d> q;
-      for (std::uint32_t v : faces[f]) q.push_back(pattern[v]);
-      if (geom::is_convex_ccw(q, 0.5e-9 * cp_scale)) {
-        divided.push_back(faces[f]);
-        face_origin.push_back(f);
+      for (std::uint32_t v : faces[f]) q.push_back(flat.pattern[v]);
+      if (geom::signed_area(q) < 0.0) {
+        topo.fail("faces_vertices[" + std::to_string(f) + "]", "runs clockwise in the crease pattern while other faces run "
+                                                               "counter-clockwise (faces overlap, or the orientation is mixed)");
+      }
+    }
+  }
+}
+
+// 'C' edges cut: the vertices along them get one copy per side.
+void cut_pattern(const FoldPattern& fp, FlatPattern& flat) {
+  flat.original.resize(fp.nv);
+  for (std::uint32_t v = 0; v < fp.nv; ++v) flat.original[v] = v;
+  const auto cuts = cut_edges(fp);
+  if (cuts.empty()) return;
+  std::vector<Vector3d> copies = flat.positions;
+  const std::size_t before = copies.size();
+  detail::Faces split = flat.faces;
+  detail::split_along_edges(copies, flat.pattern, split, cuts);
+  // Each copy is a copy of the vertex it replaces in the same face corner.
+  flat.original.resize(copies.size());
+  for (std::size_t f = 0; f < flat.faces.size(); ++f) {
+    for (std::size_t k = 0; k < flat.faces[f].size(); ++k) {
+      if (split[f][k] >= before) flat.original[split[f][k]] = flat.faces[f][k];
+    }
+  }
+  flat.positions = std::move(copies);
+  flat.faces = std::move(split);
+}
+
+// Non-convex faces divided in the flat pattern.
+void divide_pattern_faces(const Frame& topo, FlatPattern& flat, FoldImportReport& report) {
+  detail::Faces divided;
+  for (std::size_t f = 0; f < flat.faces.size(); ++f) {
+    std::vector<Vector2d> q;
+    for (std::uint32_t v : flat.faces[f]) q.push_back(flat.pattern[v]);
+    if (geom::is_convex_ccw(q, 0.5e-9 * flat.scale)) {
+      divided.push_back(flat.faces[f]);
+      flat.face_origin.push_back(f);
+      continue;
+    }
+    for (const auto& part : detail::divide_polygon_2d(q, topo.where + ": faces_vertices[" + std::to_string(f) + "]")) {
+      std::vector<std::uint32_t> piece;
+      for (std::size_t i : part) piece.push_back(flat.faces[f][i]);
+      divided.push_back(std::move(piece));
+      flat.face_origin.push_back(f);
+    }
+    ++report.surface.split_polygons;
+  }
+  flat.faces = std::move(divided);
+}
+
+// The crease pattern flat, counter-clockwise, cut and divided.
+FlatPattern lay_out_pattern(const FoldPattern& fp, FoldImportReport& report) {
+  const Frame& topo = fp.topo();
+  FlatPattern flat;
+  flat.positions = fp.cp_coords;  // placeholder for the folded state
+  flat.faces = fp.faces;
+  for (const Vector3d& p : fp.cp_coords) flat.pattern.push_back(p.head<2>());
+  Eigen::AlignedBox2d box;
+  for (const auto& f : flat.faces) {
+    for (std::uint32_t v : f) box.extend(flat.pattern[v]);
+  }
+  flat.scale = (box.max() - box.min()).maxCoeff();
+  if (!(flat.scale > 0.0)) topo.fail("vertices_coords", "the crease pattern has zero extent");
+  orient_pattern_faces(topo, flat);
+  cut_pattern(fp, flat);
+  divide_pattern_faces(topo, flat, report);
+  return flat;
+}
+
+// Each face's rigid motion, breadth first from the root face: each face the rigid image of its
+// parent's frame turned about the shared crease. A face g right of its parent's side a -> b rises
+// towards the parent's front for a valley (rho > 0): a turn by -rho about a -> b. `order` gets
+// the faces in the order they were reached.
+std::vector<std::optional<Rigid>> face_motions(const FoldPattern& fp, const FlatPattern& flat,
+                                               const FoldImportOptions& options, std::vector<std::size_t>& order) {
+  const auto& faces = flat.faces;
+  auto edge_angle_rad = [&](std::uint32_t a, std::uint32_t b) -> std::optional<double> {
+    auto it = fp.edge_of.find(key_of(flat.original[a], flat.original[b]));
+    if (it == fp.edge_of.end()) return std::nullopt;  // a side made by dividing a face
+    return fp.angle_deg[it->second] * kDeg;
+  };
+  const std::size_t root_piece = static_cast<std::size_t>(
+      std::find(flat.face_origin.begin(), flat.face_origin.end(), options.root_face) - flat.face_origin.begin());
+  std::unordered_map<std::uint64_t, std::pair<std::size_t, std::size_t>> half;  // a->b: (face, k)
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    for (std::size_t k = 0; k < faces[f].size(); ++k) {
+      half.emplace((std::uint64_t{faces[f][k]} << 32) | faces[f][(k + 1) % faces[f].size()], std::make_pair(f, k));
+    }
+  }
+  std::vector<std::optional<Rigid>> motion(faces.size());
+  for (std::size_t seed : {root_piece}) {
+    motion[seed] = Rigid{};
+    std::deque<std::size_t> queue{seed};
+    while (!queue.empty()) {
+      const std::size_t f = queue.front();
+      queue.pop_front();
+      order.push_back(f);
+      for (std::size_t k = 0; k < faces[f].size(); ++k) {
+        const std::uint32_t a = faces[f][k], b = faces[f][(k + 1) % faces[f].size()];
+        auto it = half.find((std::uint64_t{b} << 32) | a);
+        if (it == half.end() || motion[it->second.first]) continue;
+        const double rho = edge_angle_rad(a, b).value_or(0.0) * options.fold_fraction;
+        const Vector3d pa = flat.positions[a], d = (flat.positions[b] - pa).normalized();
+        const Matrix3d turn = Eigen::AngleAxisd(-rho, d).toRotationMatrix();
+        Rigid local{turn, pa - turn * pa};
+        const Rigid& parent = *motion[f];
+        motion[it->second.first] = Rigid{parent.r * local.r, parent.r * local.t + parent.t};
+        queue.push_back(it->second.first);
+      }
+    }
+  }
+  return motion;
+}
+
+// Folds the pattern by its fold angles; each vertex lands where its first face puts it, and the
+// others must agree (the rotations around every vertex close).
+void fold_pattern(const FoldPattern& fp, FlatPattern& flat, const FoldImportOptions& options, const std::string& source,
+                  FoldImportReport& report) {
+  const auto& faces = flat.faces;
+  std::vector<std::size_t> order;
+  const std::vector<std::optional<Rigid>> motion = face_motions(fp, flat, options, order);
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    if (!motion[f]) {
+      throw InputError(source, "face " + std::to_string(flat.face_origin[f]) + " is not connected to root face " +
+                                   std::to_string(options.root_face) + " through creases; a crease pattern is one sheet");
+    }
+  }
+  std::vector<Vector3d> folded_at(flat.positions.size(), Vector3d::Constant(NAN));
+  std::vector<std::size_t> placed_by(flat.positions.size(), 0);
+  double worst = 0.0;
+  std::string worst_text;
+  for (std::size_t f : order) {
+    for (std::uint32_t v : faces[f]) {
+      const Vector3d p = (*motion[f])(flat.positions[v]);
+      if (!folded_at[v].allFinite()) {
+        folded_at[v] = p;
+        placed_by[v] = f;
         continue;
       }
-      for (const auto& part : detail::divide_polygon_2d(q, topo.where + ": faces_vertices[" + std::to_string(f) + "]")) {
-        std::vector<std::uint32_t> piece;
-        for (std::size_t i : part) piece.push_back(faces[f][i]);
-        divided.push_back(std::move(piece));
-        face_origin.push_back(f);
+      const double gap = (p - folded_at[v]).norm();
+      if (gap > worst) {
+        worst = gap;
+        worst_text = "vertex " + std::to_string(flat.original[v]) + " lands at " + point_text(folded_at[v] * report.unit_m) +
+                     " folded with face " + std::to_string(flat.face_origin[placed_by[v]]) + " and at " +
+                     point_text(p * report.unit_m) + " with face " + std::to_string(flat.face_origin[f]);
       }
-      ++report.surface.split_polygons;
     }
-    faces = std::move(divided);
   }
-  auto edge_angle_rad = [&](std::uint32_t a, std::uint32_t b) -> std::optional<double> {
-    auto it = edge_of.find(key_of(original[a], original[b]));
-    if (it == edge_of.end()) return std::nullopt;  // a side made by dividing a face
-    return angle_deg[it->second] * kDeg;
-  };
+  report.closure_mismatch_m = worst * report.unit_m;
+  if (worst > detail::kMaterialTolerance * flat.scale) {
+    throw InputError(source, "the fold angles are not consistent: " + worst_text + ", " + short_number(worst * report.unit_m) +
+                                 " m apart (the rotations around that vertex do not close; check edges_foldAngle, or "
+                                 "import the pattern flat with fold fraction 0)");
+  }
+  flat.positions = folded_at;
+}
 
+// The folded state of the pattern: the file's, the pattern laid flat, or folded here.
+void place_pattern(const FoldPattern& fp, FlatPattern& flat, const FoldImportOptions& options, const std::string& source,
+                   FoldImportReport& report) {
+  const int cp = fp.cp, folded = fp.folded;
   if (folded >= 0) {
-    for (std::size_t v = 0; v < positions.size(); ++v) positions[v] = folded_coords[original[v]];
+    for (std::size_t v = 0; v < flat.positions.size(); ++v) flat.positions[v] = fp.folded_coords[flat.original[v]];
     report.method = "crease pattern from frame " + std::to_string(cp) + ", folded state from frame " + std::to_string(folded);
-  } else if (!angles || options.fold_fraction == 0.0) {
-    report.method = !angles ? "crease pattern from frame " + std::to_string(cp) + ", laid flat (the file has no edges_foldAngle)"
-                            : "crease pattern from frame " + std::to_string(cp) + ", laid flat (fold fraction 0)";
+  } else if (!fp.has_angles || options.fold_fraction == 0.0) {
+    report.method = !fp.has_angles ? "crease pattern from frame " + std::to_string(cp) + ", laid flat (the file has no edges_foldAngle)"
+                                   : "crease pattern from frame " + std::to_string(cp) + ", laid flat (fold fraction 0)";
   } else {
-    // Fold the pattern: breadth first from the root face, each face the rigid image of its
-    // parent's frame turned about the shared crease. A face g right of its parent's side a -> b
-    // rises towards the parent's front for a valley (rho > 0): a turn by -rho about a -> b.
-    const std::size_t root_piece = static_cast<std::size_t>(std::find(face_origin.begin(), face_origin.end(), options.root_face) - face_origin.begin());
-    std::unordered_map<std::uint64_t, std::pair<std::size_t, std::size_t>> half;  // a->b: (face, k)
-    for (std::size_t f = 0; f < faces.size(); ++f) {
-      for (std::size_t k = 0; k < faces[f].size(); ++k) {
-        half.emplace((std::uint64_t{faces[f][k]} << 32) | faces[f][(k + 1) % faces[f].size()], std::make_pair(f, k));
-      }
-    }
-    std::vector<std::optional<Rigid>> motion(faces.size());
-    std::vector<std::size_t> order;
-    for (std::size_t seed : {root_piece}) {
-      motion[seed] = Rigid{};
-      std::deque<std::size_t> queue{seed};
-      while (!queue.empty()) {
-        const std::size_t f = queue.front();
-        queue.pop_front();
-        order.push_back(f);
-        for (std::size_t k = 0; k < faces[f].size(); ++k) {
-          const std::uint32_t a = faces[f][k], b = faces[f][(k + 1) % faces[f].size()];
-          auto it = half.find((std::uint64_t{b} << 32) | a);
-          if (it == half.end() || motion[it->second.first]) continue;
-          const double rho = edge_angle_rad(a, b).value_or(0.0) * options.fold_fraction;
-          const Vector3d pa = positions[a], d = (positions[b] - pa).normalized();
-          const Matrix3d turn = Eigen::AngleAxisd(-rho, d).toRotationMatrix();
-          Rigid local{turn, pa - turn * pa};
-          const Rigid& parent = *motion[f];
-          motion[it->second.first] = Rigid{parent.r * local.r, parent.r * local.t + parent.t};
-          queue.push_back(it->second.first);
-        }
-      }
-    }
-    for (std::size_t f = 0; f < faces.size(); ++f) {
-      if (!motion[f]) {
-        throw InputError(source, "face " + std::to_string(face_origin[f]) + " is not connected to root face " +
-                                     std::to_string(options.root_face) + " through creases; a crease pattern is one sheet");
-      }
-    }
-    // Each vertex where its first face puts it; the others must agree.
-    std::vector<Vector3d> folded_at(positions.size(), Vector3d::Constant(NAN));
-    std::vector<std::size_t> placed_by(positions.size(), 0);
-    double worst = 0.0;
-    std::string worst_text;
-    for (std::size_t f : order) {
-      for (std::uint32_t v : faces[f]) {
-        const Vector3d p = (*motion[f])(positions[v]);
-        if (!folded_at[v].allFinite()) {
-          folded_at[v] = p;
-          placed_by[v] = f;
-          continue;
-        }
-        const double gap = (p - folded_at[v]).norm();
-        if (gap > worst) {
-          worst = gap;
-          worst_text = "vertex " + std::to_string(original[v]) + " lands at " + point_text(folded_at[v] * report.unit_m) +
-                       " folded with face " + std::to_string(face_origin[placed_by[v]]) + " and at " +
-                       point_text(p * report.unit_m) + " with face " + std::to_string(face_origin[f]);
-        }
-      }
-    }
-    report.closure_mismatch_m = worst * report.unit_m;
-    if (worst > detail::kMaterialTolerance * cp_scale) {
-      throw InputError(source, "the fold angles are not consistent: " + worst_text + ", " + short_number(worst * report.unit_m) +
-                                   " m apart (the rotations around that vertex do not close; check edges_foldAngle, or "
-                                   "import the pattern flat with fold fraction 0)");
-    }
-    positions = folded_at;
+    fold_pattern(fp, flat, options, source, report);
     report.method = "crease pattern from frame " + std::to_string(cp) + ", folded here by its fold angles" +
                     (options.fold_fraction != 1.0 ? " x " + short_number(options.fold_fraction) : std::string());
   }
+}
 
-  // The ImportMesh: unused vertices dropped so its indices are the kernel's ids.
-  ImportMesh& mesh = out.mesh;
+// The ImportMesh: unused vertices dropped so its indices are the kernel's ids. Returns the
+// file's vertex of each mesh vertex.
+std::vector<std::uint32_t> build_pattern_mesh(const FlatPattern& flat, const FoldImportOptions& options,
+                                              const std::string& source, const FoldImportReport& report,
+                                              ImportMesh& mesh) {
   mesh.source = source;
-  std::vector<std::uint32_t> remap(positions.size(), 0xFFFFFFFFu), file_vertex;
-  for (const auto& f : faces) {
+  std::vector<std::uint32_t> remap(flat.positions.size(), 0xFFFFFFFFu), file_vertex;
+  for (const auto& f : flat.faces) {
     for (std::uint32_t v : f) remap[v] = 0;
   }
-  for (std::size_t v = 0; v < positions.size(); ++v) {  // in file order
+  for (std::size_t v = 0; v < flat.positions.size(); ++v) {  // in file order
     if (remap[v] == 0xFFFFFFFFu) continue;
     remap[v] = static_cast<std::uint32_t>(mesh.positions.size());
-    mesh.positions.push_back(options.mesh.placement.apply(positions[v] * report.unit_m));
-    mesh.material.push_back(pattern[v] * (report.unit_m * options.mesh.placement.scale));
-    file_vertex.push_back(original[v]);
+    mesh.positions.push_back(options.mesh.placement.apply(flat.positions[v] * report.unit_m));
+    mesh.material.push_back(flat.pattern[v] * (report.unit_m * options.mesh.placement.scale));
+    file_vertex.push_back(flat.original[v]);
   }
-  for (auto& f : faces) {
+  mesh.faces = flat.faces;
+  for (auto& f : mesh.faces) {
     for (std::uint32_t& v : f) v = remap[v];
   }
-  mesh.faces = faces;
+  return file_vertex;
+}
+
+// The surface report of the pattern's mesh (pieces, boundary loops, Euler characteristic).
+void describe_pattern_surface(const ImportMesh& mesh, const FlatPattern& flat, std::size_t nv, const std::string& source,
+                              FoldImportReport& report) {
   MeshImportReport& surface = report.surface;
   surface.source = source;
   surface.file_vertices = nv;
@@ -692,37 +795,73 @@ FoldImport parse_fold(std::string_view text, const std::string& source, const Fo
   surface.unused_vertices = nv - std::min<std::size_t>(nv, mesh.positions.size());
   surface.vertices = mesh.positions.size();
   surface.faces = mesh.faces.size();
-  {
-    std::vector<Vector3d> p = mesh.positions;
-    std::vector<Vector2d> none;
-    detail::Faces f = mesh.faces;
-    try {
-      const detail::SurfaceStats stats = detail::orient_surface(p, none, f, [&](std::size_t k) { return "face " + std::to_string(face_origin[k]); });
-      surface.pieces = stats.pieces;
-      surface.closed_pieces = stats.closed_pieces;
-      surface.boundary_loops = stats.boundary_loops;
-      surface.euler_characteristic = stats.euler;
-    } catch (const InputError& e) {
-      throw e.within(source);
-    }
+  std::vector<Vector3d> p = mesh.positions;
+  std::vector<Vector2d> none;
+  detail::Faces f = mesh.faces;
+  try {
+    const detail::SurfaceStats stats =
+        detail::orient_surface(p, none, f, [&](std::size_t k) { return "face " + std::to_string(flat.face_origin[k]); });
+    surface.pieces = stats.pieces;
+    surface.closed_pieces = stats.closed_pieces;
+    surface.boundary_loops = stats.boundary_loops;
+    surface.euler_characteristic = stats.euler;
+  } catch (const InputError& e) {
+    throw e.within(source);
   }
+}
+
+// A crease pattern: laid out flat, placed (folded), meshed and checked by the kernel.
+FoldImport import_crease_pattern(const FoldPattern& fp, const FoldImportOptions& options, const std::string& source,
+                                 FoldImport out) {
+  FoldImportReport& report = out.report;
+  FlatPattern flat = lay_out_pattern(fp, report);
+  place_pattern(fp, flat, options, source, report);
+  ImportMesh& mesh = out.mesh;
+  const std::vector<std::uint32_t> file_vertex = build_pattern_mesh(flat, options, source, report, mesh);
+  describe_pattern_surface(mesh, flat, fp.nv, source, report);
+  MeshImportReport& surface = report.surface;
   Component trial;
   try {
     analyse_defects(mesh, options.mesh.developable_tolerance_rad, surface);
     apply(trial, mesh);
   } catch (const InputError& e) {
-    throw e.within(source + ": the " + std::string(folded >= 0 ? "folded state of frame " + std::to_string(folded)
-                                                               : std::string("folded crease pattern")) +
+    throw e.within(source + ": the " + std::string(fp.folded >= 0 ? "folded state of frame " + std::to_string(fp.folded)
+                                                                  : std::string("folded crease pattern")) +
                    " is not a paper surface the kernel accepts");
   }
   surface.has_sheet = true;
   surface.sheet_from = "crease pattern";
   out.vertex_origin = file_vertex;
   // Laid flat, the assigned angles are not applied: nothing to compare them with.
-  const bool applied = folded >= 0 || (angles && options.fold_fraction > 0.0);
-  compare_angles(trial, file_vertex, edge_of, assignment, angle_deg, applied,
-                 folded >= 0 ? 1.0 : options.fold_fraction, report);
+  const bool applied = fp.folded >= 0 || (fp.has_angles && options.fold_fraction > 0.0);
+  compare_angles(trial, file_vertex, fp.edge_of, fp.assignment, fp.angle_deg, applied,
+                 fp.folded >= 0 ? 1.0 : options.fold_fraction, report);
   return out;
+}
+
+}  // namespace
+
+FoldImport parse_fold(std::string_view text, const std::string& source, const FoldImportOptions& options) {
+  options.validate();
+  // FOLD messages keep nlohmann's whole text.
+  const json root = parse_json<json>(text, source, {.short_message = false});
+  if (!root.is_object()) throw InputError(source, "a FOLD file is a JSON object, not " + describe(root));
+  FoldImport out;
+  FoldImportReport& report = out.report;
+  report.source = source;
+  report.fold_fraction = options.fold_fraction;
+  read_file_metadata(root, report);
+  FoldPattern fp;
+  fp.frames = resolve_frames(root, source);
+  report.frames = fp.frames.size();
+  choose_frames(fp, options, source);
+  report.crease_pattern_frame = fp.cp;
+  report.folded_frame = fp.folded;
+  read_vertices(fp, report);
+  read_edges(fp, report);
+  read_faces(fp, options, source, report);
+  if (fp.cp < 0) return import_folded_state(fp, options, source, std::move(out));
+  return import_crease_pattern(fp, options, source, std::move(out));
 }
 
 FoldImport read_fold_file(const std::filesystem::path& path, const FoldImportOptions& options) {

@@ -184,383 +184,451 @@ int positive_int_or(JsonObject& o, const std::string& key, int fallback) {
   return v;
 }
 
+// One reader per operation: the fields of its JSON object (op_from dispatches on "op").
+Operation create_sheet_from(JsonObject& o) {
+  CreateSheet s;
+  const std::string shape = o.string("shape");
+  if (shape == "rectangle") {
+    s.shape = CreateSheet::Shape::Rectangle;
+    s.width_m = o.number("width_m");
+    s.height_m = o.number("height_m");
+  } else if (shape == "polygon") {
+    s.shape = CreateSheet::Shape::RegularPolygon;
+    s.sides = integer_or(o, "sides", 0);
+    if (!o.has("sides")) o.fail("needs the field 'sides'");
+    s.radius_m = o.number("radius_m");
+  } else if (shape == "circle") {
+    s.shape = CreateSheet::Shape::Circle;
+    s.radius_m = o.number("radius_m");
+    s.segments = integer_or(o, "segments", 32);
+  } else if (shape == "outline") {
+    s.shape = CreateSheet::Shape::Outline;
+    const json& pts = o.at("outline_m");
+    if (!pts.is_array()) o.fail("outline_m", "must be an array of [u, v] points");
+    for (const json& p : pts) s.outline.push_back(o.as_vec2(p, "outline_m"));
+  } else {
+    o.fail("shape", "must be 'rectangle', 'polygon', 'circle' or 'outline', not '" + shape + "'");
+  }
+  return s;
+}
+
+Operation crease_from(JsonObject& o) {
+  Crease c;
+  if (o.has("face")) c.face = face_from(o, "face");
+  c.p0 = point_from(o, "p0");
+  c.p1 = point_from(o, "p1");
+  const std::string scope = o.string_or("scope", "region");
+  if (scope == "region") {
+    c.scope = Crease::Scope::Region;
+  } else if (scope == "face") {
+    c.scope = Crease::Scope::Face;
+  } else {
+    o.fail("scope", "must be 'region' or 'face', not '" + scope + "'");
+  }
+  return c;
+}
+
+Operation fold_from(JsonObject& o) {
+  Fold f;
+  f.edge = edge_from(o, "edge");
+  const double angle = o.number("angle_deg");
+  const std::string direction = o.string_or("direction", "valley");
+  if (direction != "valley" && direction != "mountain") {
+    o.fail("direction", "must be 'valley' or 'mountain', not '" + direction + "'");
+  }
+  if (angle < 0.0) o.fail("angle_deg", "must be >= 0; use \"direction\": \"mountain\"");
+  f.angle_deg = direction == "valley" ? angle : -angle;
+  if (o.has("moving")) f.moving_side = face_from(o, "moving");
+  return f;
+}
+
+Operation cut_from(JsonObject& o) {
+  Cut c;
+  c.edge = edge_from(o, "edge");
+  c.side = face_from(o, "side");
+  const std::string mode = o.string_or("mode", "remove");
+  if (mode == "remove") {
+    c.mode = Cut::Mode::Remove;
+  } else if (mode == "new_component") {
+    c.mode = Cut::Mode::NewComponent;
+    c.new_component = o.string("into");
+  } else {
+    o.fail("mode", "must be 'remove' or 'new_component', not '" + mode + "'");
+  }
+  return c;
+}
+
+Operation extend_from(JsonObject& o) {
+  Extend e;
+  e.edge = edge_from(o, "edge");
+  e.p0 = point_from(o, "p0");
+  e.p1 = point_from(o, "p1");
+  return e;
+}
+
+Operation transform_from(JsonObject& o) {
+  Transform t;
+  t.angle_deg = o.number_or("rotate_deg", 0.0);
+  t.axis = o.vec3_or("axis", Vector3d::UnitZ());
+  t.pivot = o.vec3_or("pivot", Vector3d::Zero());
+  t.translation = o.vec3_or("translate", Vector3d::Zero());
+  return t;
+}
+
+Operation corner_fold_from(JsonObject& o) {
+  CornerFold f;
+  f.face = optional_face(o);
+  f.p_start = point_from(o, "p_start");
+  f.p_end = point_from(o, "p_end");
+  f.turn = turn_from(o);
+  return f;
+}
+
+Operation edge_fold_from(JsonObject& o) {
+  EdgeFold f;
+  f.face = optional_face(o);
+  f.p0_start = point_from(o, "p0_start");
+  f.p0_end = point_from(o, "p0_end");
+  f.p1_start = point_from(o, "p1_start");
+  f.p1_end = point_from(o, "p1_end");
+  f.turn = turn_from(o);
+  return f;
+}
+
+Operation angled_fold_from(JsonObject& o) {
+  AngledFold f;
+  f.face = optional_face(o);
+  f.p0_start = point_from(o, "p0_start");
+  f.p1_end = point_from(o, "p1_end");
+  if (o.has("p0_end")) {
+    f.p0_end = o.vec3("p0_end");
+    if (o.has("direction")) o.fail("direction", "goes with angle_deg; p0_end gives the angle's sign");
+  }
+  if (o.has("angle_deg")) f.angle_deg = signed_angle_from(o, "angle_deg");
+  if (f.p0_end.has_value() == f.angle_deg.has_value()) o.fail("needs exactly one of 'p0_end' and 'angle_deg'");
+  return f;
+}
+
+Operation bend_from(JsonObject& o) {
+  Bend b;
+  b.face = optional_face(o);
+  b.p0_start = point_from(o, "p0_start");
+  b.p1_end = point_from(o, "p1_end");
+  if (o.has("p0_end")) b.p0_end = o.vec3("p0_end");
+  if (o.has("target_m")) b.target_m = o.vec2("target_m");
+  if (b.p0_end.has_value() == b.target_m.has_value()) o.fail("needs exactly one of 'p0_end' and 'target_m'");
+  b.strips = positive_int_or(o, "strips", b.strips);
+  const std::string mode = o.string_or("mode", "energy");
+  if (mode == "energy") {
+    b.mode = Bend::Mode::Energy;
+  } else if (mode == "cylinder") {
+    b.mode = Bend::Mode::Cylinder;
+  } else {
+    o.fail("mode", "must be 'energy' or 'cylinder', not '" + mode + "'");
+  }
+  b.turn = turn_from(o);
+  b.alpha = o.number_or("alpha", b.alpha);
+  b.beta = o.number_or("beta", b.beta);
+  return b;
+}
+
+Operation symmetric_fold_from(JsonObject& o) {
+  SymmetricFold f;
+  f.face = optional_face(o);
+  f.p0_start = point_from(o, "p0_start");
+  f.p1_start = point_from(o, "p1_start");
+  f.p0_end = point_from(o, "p0_end");
+  f.p1_end = point_from(o, "p1_end");
+  if (const json* curved = o.find("curved")) {
+    if (!curved->is_boolean()) o.fail("curved", "must be true or false");
+    f.curved = curved->get<bool>();
+  }
+  f.strips = positive_int_or(o, "strips", f.strips);
+  f.turn = turn_from(o);
+  f.alpha = o.number_or("alpha", f.alpha);
+  f.beta = o.number_or("beta", f.beta);
+  return f;
+}
+
+Operation move_peak_from(JsonObject& o) {
+  MovePeak m;
+  const int k = integer_or(o, "operation", -1);
+  if (k < 0) o.fail("operation", "must be the history record index of the symmetric fold or bend");
+  m.operation = static_cast<std::uint32_t>(k);
+  m.offset_m = o.vec2("offset_m");
+  return m;
+}
+
+Operation bridge_from(JsonObject& o) {
+  Bridge b;
+  b.edge = edge_from(o, "edge");
+  const json& to = o.at("to");
+  if (!to.is_array() || to.size() != 2) o.fail("to", "must be the far edge's two world points [[x, y, z], [x, y, z]]");
+  b.to_a = o.as_vec3(to[0], "to");
+  b.to_b = o.as_vec3(to[1], "to");
+  return b;
+}
+
+Operation extend_face_from(JsonObject& o) {
+  ExtendFace e;
+  e.face = face_from(o, "face");
+  e.width_m = o.number("width_m");
+  if (o.has("angle_deg")) e.angle_deg = signed_angle_from(o, "angle_deg");
+  return e;
+}
+
+Operation extend_component_from(JsonObject& o) {
+  ExtendComponent e;
+  e.thickness_m = o.number("thickness_m");
+  return e;
+}
+
+Operation scale_from(JsonObject& o) {
+  Scale sc;
+  sc.factor = o.number("factor");
+  sc.center = o.vec3_or("center", Vector3d::Zero());
+  return sc;
+}
+
+Operation paint_from(JsonObject& o) {
+  Paint pt;
+  pt.face = optional_face(o);
+  pt.appearance = o.string("appearance");
+  return pt;
+}
+
+Operation import_mesh_from(JsonObject& o) {
+  ImportMesh m;
+  m.source = o.string_or("source", "");
+  const json& positions = o.at("positions_m");
+  if (!positions.is_array()) o.fail("positions_m", "must be an array of [x, y, z] points");
+  for (const json& p : positions) m.positions.push_back(o.as_vec3(p, "positions_m"));
+  if (const json* material = o.find("material_m")) {
+    if (!material->is_array()) o.fail("material_m", "must be an array of [u, v] points");
+    for (const json& p : *material) m.material.push_back(o.as_vec2(p, "material_m"));
+  }
+  const json& faces = o.at("faces");
+  if (!faces.is_array()) o.fail("faces", "must be an array of vertex index lists");
+  for (std::size_t k = 0; k < faces.size(); ++k) {
+    const json& f = faces[k];
+    if (!f.is_array()) o.fail("faces", "entry " + std::to_string(k) + " must be an array of indices");
+    std::vector<std::uint32_t> face;
+    for (const json& i : f) {
+      if (!i.is_number_integer() || i.get<long long>() < 0 || i.get<long long>() > 0xFFFFFFFELL) {
+        o.fail("faces", "entry " + std::to_string(k) + " has a bad vertex index " + describe(i));
+      }
+      face.push_back(i.get<std::uint32_t>());
+    }
+    m.faces.push_back(std::move(face));
+  }
+  return m;
+}
+
+Operation undo_from(JsonObject&) { return Undo{}; }
+Operation redo_from(JsonObject&) { return Redo{}; }
+
+struct OperationReader {
+  const char* name;
+  Operation (*read)(JsonObject& o);
+};
+
+constexpr OperationReader kOperationReaders[] = {
+    {"create_sheet", create_sheet_from},
+    {"crease", crease_from},
+    {"fold", fold_from},
+    {"cut", cut_from},
+    {"extend", extend_from},
+    {"transform", transform_from},
+    {"corner_fold", corner_fold_from},
+    {"edge_fold", edge_fold_from},
+    {"angled_fold", angled_fold_from},
+    {"bend", bend_from},
+    {"symmetric_fold", symmetric_fold_from},
+    {"move_peak", move_peak_from},
+    {"bridge", bridge_from},
+    {"extend_face", extend_face_from},
+    {"extend_component", extend_component_from},
+    {"scale", scale_from},
+    {"paint", paint_from},
+    {"import_mesh", import_mesh_from},
+    {"undo", undo_from},
+    {"redo", redo_from},
+};
+
 Operation op_from(const json& j, const std::string& where) {
   if (!j.is_object()) throw InputError(where, "must be a JSON object, not " + describe(j));
   JsonObject o(j, where);
   const std::string name = o.string("op");
-  Operation result;
-  if (name == "create_sheet") {
-    CreateSheet s;
-    const std::string shape = o.string("shape");
-    if (shape == "rectangle") {
-      s.shape = CreateSheet::Shape::Rectangle;
-      s.width_m = o.number("width_m");
-      s.height_m = o.number("height_m");
-    } else if (shape == "polygon") {
-      s.shape = CreateSheet::Shape::RegularPolygon;
-      s.sides = integer_or(o, "sides", 0);
-      if (!o.has("sides")) o.fail("needs the field 'sides'");
-      s.radius_m = o.number("radius_m");
-    } else if (shape == "circle") {
-      s.shape = CreateSheet::Shape::Circle;
-      s.radius_m = o.number("radius_m");
-      s.segments = integer_or(o, "segments", 32);
-    } else if (shape == "outline") {
-      s.shape = CreateSheet::Shape::Outline;
-      const json& pts = o.at("outline_m");
-      if (!pts.is_array()) o.fail("outline_m", "must be an array of [u, v] points");
-      for (const json& p : pts) s.outline.push_back(o.as_vec2(p, "outline_m"));
-    } else {
-      o.fail("shape", "must be 'rectangle', 'polygon', 'circle' or 'outline', not '" + shape + "'");
-    }
-    result = s;
-  } else if (name == "crease") {
-    Crease c;
-    if (o.has("face")) c.face = face_from(o, "face");
-    c.p0 = point_from(o, "p0");
-    c.p1 = point_from(o, "p1");
-    const std::string scope = o.string_or("scope", "region");
-    if (scope == "region") {
-      c.scope = Crease::Scope::Region;
-    } else if (scope == "face") {
-      c.scope = Crease::Scope::Face;
-    } else {
-      o.fail("scope", "must be 'region' or 'face', not '" + scope + "'");
-    }
-    result = c;
-  } else if (name == "fold") {
-    Fold f;
-    f.edge = edge_from(o, "edge");
-    const double angle = o.number("angle_deg");
-    const std::string direction = o.string_or("direction", "valley");
-    if (direction != "valley" && direction != "mountain") {
-      o.fail("direction", "must be 'valley' or 'mountain', not '" + direction + "'");
-    }
-    if (angle < 0.0) o.fail("angle_deg", "must be >= 0; use \"direction\": \"mountain\"");
-    f.angle_deg = direction == "valley" ? angle : -angle;
-    if (o.has("moving")) f.moving_side = face_from(o, "moving");
-    result = f;
-  } else if (name == "cut") {
-    Cut c;
-    c.edge = edge_from(o, "edge");
-    c.side = face_from(o, "side");
-    const std::string mode = o.string_or("mode", "remove");
-    if (mode == "remove") {
-      c.mode = Cut::Mode::Remove;
-    } else if (mode == "new_component") {
-      c.mode = Cut::Mode::NewComponent;
-      c.new_component = o.string("into");
-    } else {
-      o.fail("mode", "must be 'remove' or 'new_component', not '" + mode + "'");
-    }
-    result = c;
-  } else if (name == "extend") {
-    Extend e;
-    e.edge = edge_from(o, "edge");
-    e.p0 = point_from(o, "p0");
-    e.p1 = point_from(o, "p1");
-    result = e;
-  } else if (name == "transform") {
-    Transform t;
-    t.angle_deg = o.number_or("rotate_deg", 0.0);
-    t.axis = o.vec3_or("axis", Vector3d::UnitZ());
-    t.pivot = o.vec3_or("pivot", Vector3d::Zero());
-    t.translation = o.vec3_or("translate", Vector3d::Zero());
-    result = t;
-  } else if (name == "corner_fold") {
-    CornerFold f;
-    f.face = optional_face(o);
-    f.p_start = point_from(o, "p_start");
-    f.p_end = point_from(o, "p_end");
-    f.turn = turn_from(o);
-    result = f;
-  } else if (name == "edge_fold") {
-    EdgeFold f;
-    f.face = optional_face(o);
-    f.p0_start = point_from(o, "p0_start");
-    f.p0_end = point_from(o, "p0_end");
-    f.p1_start = point_from(o, "p1_start");
-    f.p1_end = point_from(o, "p1_end");
-    f.turn = turn_from(o);
-    result = f;
-  } else if (name == "angled_fold") {
-    AngledFold f;
-    f.face = optional_face(o);
-    f.p0_start = point_from(o, "p0_start");
-    f.p1_end = point_from(o, "p1_end");
-    if (o.has("p0_end")) {
-      f.p0_end = o.vec3("p0_end");
-      if (o.has("direction")) o.fail("direction", "goes with angle_deg; p0_end gives the angle's sign");
-    }
-    if (o.has("angle_deg")) f.angle_deg = signed_angle_from(o, "angle_deg");
-    if (f.p0_end.has_value() == f.angle_deg.has_value()) o.fail("needs exactly one of 'p0_end' and 'angle_deg'");
-    result = f;
-  } else if (name == "bend") {
-    Bend b;
-    b.face = optional_face(o);
-    b.p0_start = point_from(o, "p0_start");
-    b.p1_end = point_from(o, "p1_end");
-    if (o.has("p0_end")) b.p0_end = o.vec3("p0_end");
-    if (o.has("target_m")) b.target_m = o.vec2("target_m");
-    if (b.p0_end.has_value() == b.target_m.has_value()) o.fail("needs exactly one of 'p0_end' and 'target_m'");
-    b.strips = positive_int_or(o, "strips", b.strips);
-    const std::string mode = o.string_or("mode", "energy");
-    if (mode == "energy") {
-      b.mode = Bend::Mode::Energy;
-    } else if (mode == "cylinder") {
-      b.mode = Bend::Mode::Cylinder;
-    } else {
-      o.fail("mode", "must be 'energy' or 'cylinder', not '" + mode + "'");
-    }
-    b.turn = turn_from(o);
-    b.alpha = o.number_or("alpha", b.alpha);
-    b.beta = o.number_or("beta", b.beta);
-    result = b;
-  } else if (name == "symmetric_fold") {
-    SymmetricFold f;
-    f.face = optional_face(o);
-    f.p0_start = point_from(o, "p0_start");
-    f.p1_start = point_from(o, "p1_start");
-    f.p0_end = point_from(o, "p0_end");
-    f.p1_end = point_from(o, "p1_end");
-    if (const json* curved = o.find("curved")) {
-      if (!curved->is_boolean()) o.fail("curved", "must be true or false");
-      f.curved = curved->get<bool>();
-    }
-    f.strips = positive_int_or(o, "strips", f.strips);
-    f.turn = turn_from(o);
-    f.alpha = o.number_or("alpha", f.alpha);
-    f.beta = o.number_or("beta", f.beta);
-    result = f;
-  } else if (name == "move_peak") {
-    MovePeak m;
-    const int k = integer_or(o, "operation", -1);
-    if (k < 0) o.fail("operation", "must be the history record index of the symmetric fold or bend");
-    m.operation = static_cast<std::uint32_t>(k);
-    m.offset_m = o.vec2("offset_m");
-    result = m;
-  } else if (name == "bridge") {
-    Bridge b;
-    b.edge = edge_from(o, "edge");
-    const json& to = o.at("to");
-    if (!to.is_array() || to.size() != 2) o.fail("to", "must be the far edge's two world points [[x, y, z], [x, y, z]]");
-    b.to_a = o.as_vec3(to[0], "to");
-    b.to_b = o.as_vec3(to[1], "to");
-    result = b;
-  } else if (name == "extend_face") {
-    ExtendFace e;
-    e.face = face_from(o, "face");
-    e.width_m = o.number("width_m");
-    if (o.has("angle_deg")) e.angle_deg = signed_angle_from(o, "angle_deg");
-    result = e;
-  } else if (name == "extend_component") {
-    ExtendComponent e;
-    e.thickness_m = o.number("thickness_m");
-    result = e;
-  } else if (name == "scale") {
-    Scale sc;
-    sc.factor = o.number("factor");
-    sc.center = o.vec3_or("center", Vector3d::Zero());
-    result = sc;
-  } else if (name == "paint") {
-    Paint pt;
-    pt.face = optional_face(o);
-    pt.appearance = o.string("appearance");
-    result = pt;
-  } else if (name == "import_mesh") {
-    ImportMesh m;
-    m.source = o.string_or("source", "");
-    const json& positions = o.at("positions_m");
-    if (!positions.is_array()) o.fail("positions_m", "must be an array of [x, y, z] points");
-    for (const json& p : positions) m.positions.push_back(o.as_vec3(p, "positions_m"));
-    if (const json* material = o.find("material_m")) {
-      if (!material->is_array()) o.fail("material_m", "must be an array of [u, v] points");
-      for (const json& p : *material) m.material.push_back(o.as_vec2(p, "material_m"));
-    }
-    const json& faces = o.at("faces");
-    if (!faces.is_array()) o.fail("faces", "must be an array of vertex index lists");
-    for (std::size_t k = 0; k < faces.size(); ++k) {
-      const json& f = faces[k];
-      if (!f.is_array()) o.fail("faces", "entry " + std::to_string(k) + " must be an array of indices");
-      std::vector<std::uint32_t> face;
-      for (const json& i : f) {
-        if (!i.is_number_integer() || i.get<long long>() < 0 || i.get<long long>() > 0xFFFFFFFELL) {
-          o.fail("faces", "entry " + std::to_string(k) + " has a bad vertex index " + describe(i));
-        }
-        face.push_back(i.get<std::uint32_t>());
-      }
-      m.faces.push_back(std::move(face));
-    }
-    result = std::move(m);
-  } else if (name == "undo") {
-    result = Undo{};
-  } else if (name == "redo") {
-    result = Redo{};
-  } else {
+  const auto* reader = std::find_if(std::begin(kOperationReaders), std::end(kOperationReaders),
+                                    [&](const OperationReader& r) { return name == r.name; });
+  if (reader == std::end(kOperationReaders)) {
     o.fail("op", "names an unknown operation '" + name +
                      "' (known: create_sheet, crease, fold, cut, extend, transform, corner_fold, "
                      "edge_fold, angled_fold, bend, symmetric_fold, move_peak, bridge, extend_face, "
                      "extend_component, scale, paint, import_mesh, undo, redo)");
   }
+  Operation result = reader->read(o);
   o.finish();
   return result;
 }
 
+// Writes one operation's fields into its JSON object ("op" is written by op_to).
+struct OperationWriter {
+  json& j;
+  void operator()(const CreateSheet& s) {
+    switch (s.shape) {
+      case CreateSheet::Shape::Rectangle:
+        j["shape"] = "rectangle";
+        j["width_m"] = s.width_m;
+        j["height_m"] = s.height_m;
+        break;
+      case CreateSheet::Shape::RegularPolygon:
+        j["shape"] = "polygon";
+        j["sides"] = s.sides;
+        j["radius_m"] = s.radius_m;
+        break;
+      case CreateSheet::Shape::Circle:
+        j["shape"] = "circle";
+        j["radius_m"] = s.radius_m;
+        j["segments"] = s.segments;
+        break;
+      case CreateSheet::Shape::Outline: {
+        j["shape"] = "outline";
+        json pts = json::array();
+        for (const auto& p : s.outline) pts.push_back(json::array({p.x(), p.y()}));
+        j["outline_m"] = pts;
+        break;
+      }
+    }
+  }
+  void operator()(const Crease& c) {
+    if (c.face) j["face"] = face_to(*c.face);
+    j["p0"] = point_to(c.p0);
+    j["p1"] = point_to(c.p1);
+    if (c.scope == Crease::Scope::Face) j["scope"] = "face";
+  }
+  void operator()(const Fold& f) {
+    j["edge"] = edge_to(f.edge);
+    j["angle_deg"] = std::abs(f.angle_deg);
+    j["direction"] = f.angle_deg < 0.0 ? "mountain" : "valley";
+    if (f.moving_side) j["moving"] = face_to(*f.moving_side);
+  }
+  void operator()(const Cut& c) {
+    j["edge"] = edge_to(c.edge);
+    j["side"] = face_to(c.side);
+    if (c.mode == Cut::Mode::NewComponent) {
+      j["mode"] = "new_component";
+      j["into"] = c.new_component;
+    }
+  }
+  void operator()(const Extend& e) {
+    j["edge"] = edge_to(e.edge);
+    j["p0"] = point_to(e.p0);
+    j["p1"] = point_to(e.p1);
+  }
+  void operator()(const Transform& t) {
+    // Everything that is not a default is written, so replay does exactly the same arithmetic.
+    if (t.angle_deg != 0.0) j["rotate_deg"] = t.angle_deg;
+    if (t.angle_deg != 0.0 || t.axis != Vector3d::UnitZ()) {
+      j["axis"] = json::array({t.axis.x(), t.axis.y(), t.axis.z()});
+    }
+    if (t.pivot != Vector3d::Zero()) j["pivot"] = json::array({t.pivot.x(), t.pivot.y(), t.pivot.z()});
+    j["translate"] = json::array({t.translation.x(), t.translation.y(), t.translation.z()});
+  }
+  void angle(double a) {
+    j["angle_deg"] = std::abs(a);
+    j["direction"] = a < 0.0 ? "mountain" : "valley";
+  }
+  void operator()(const CornerFold& f) {
+    if (f.face) j["face"] = face_to(*f.face);
+    j["p_start"] = point_to(f.p_start);
+    j["p_end"] = point_to(f.p_end);
+    j["direction"] = turn_name(f.turn);
+  }
+  void operator()(const EdgeFold& f) {
+    if (f.face) j["face"] = face_to(*f.face);
+    j["p0_start"] = point_to(f.p0_start);
+    j["p0_end"] = point_to(f.p0_end);
+    j["p1_start"] = point_to(f.p1_start);
+    j["p1_end"] = point_to(f.p1_end);
+    j["direction"] = turn_name(f.turn);
+  }
+  void operator()(const AngledFold& f) {
+    if (f.face) j["face"] = face_to(*f.face);
+    j["p0_start"] = point_to(f.p0_start);
+    j["p1_end"] = point_to(f.p1_end);
+    if (f.p0_end) j["p0_end"] = json::array({f.p0_end->x(), f.p0_end->y(), f.p0_end->z()});
+    if (f.angle_deg) angle(*f.angle_deg);
+  }
+  void operator()(const Bend& b) {
+    if (b.face) j["face"] = face_to(*b.face);
+    j["p0_start"] = point_to(b.p0_start);
+    j["p1_end"] = point_to(b.p1_end);
+    if (b.p0_end) j["p0_end"] = json::array({b.p0_end->x(), b.p0_end->y(), b.p0_end->z()});
+    if (b.target_m) j["target_m"] = json::array({b.target_m->x(), b.target_m->y()});
+    j["strips"] = b.strips;
+    j["mode"] = b.mode == Bend::Mode::Energy ? "energy" : "cylinder";
+    j["direction"] = turn_name(b.turn);
+    if (b.alpha != Bend{}.alpha) j["alpha"] = b.alpha;
+    if (b.beta != Bend{}.beta) j["beta"] = b.beta;
+  }
+  void operator()(const SymmetricFold& f) {
+    if (f.face) j["face"] = face_to(*f.face);
+    j["p0_start"] = point_to(f.p0_start);
+    j["p1_start"] = point_to(f.p1_start);
+    j["p0_end"] = point_to(f.p0_end);
+    j["p1_end"] = point_to(f.p1_end);
+    if (f.curved) {
+      j["curved"] = true;
+      j["strips"] = f.strips;
+    }
+    j["direction"] = turn_name(f.turn);
+    if (f.alpha != SymmetricFold{}.alpha) j["alpha"] = f.alpha;
+    if (f.beta != SymmetricFold{}.beta) j["beta"] = f.beta;
+  }
+  void operator()(const MovePeak& m) {
+    j["operation"] = m.operation;
+    j["offset_m"] = json::array({m.offset_m.x(), m.offset_m.y()});
+  }
+  void operator()(const Bridge& b) {
+    j["edge"] = edge_to(b.edge);
+    j["to"] = json::array({json::array({b.to_a.x(), b.to_a.y(), b.to_a.z()}),
+                           json::array({b.to_b.x(), b.to_b.y(), b.to_b.z()})});
+  }
+  void operator()(const ExtendFace& e) {
+    j["face"] = face_to(e.face);
+    j["width_m"] = e.width_m;
+    if (e.angle_deg != 0.0) angle(e.angle_deg);
+  }
+  void operator()(const ExtendComponent& e) { j["thickness_m"] = e.thickness_m; }
+  void operator()(const Scale& sc) {
+    j["factor"] = sc.factor;
+    j["center"] = json::array({sc.center.x(), sc.center.y(), sc.center.z()});
+  }
+  void operator()(const Paint& pt) {
+    if (pt.face) j["face"] = face_to(*pt.face);
+    j["appearance"] = pt.appearance;
+  }
+  void operator()(const ImportMesh& m) {
+    if (!m.source.empty()) j["source"] = m.source;
+    json positions = json::array();
+    for (const auto& p : m.positions) positions.push_back(json::array({p.x(), p.y(), p.z()}));
+    j["positions_m"] = positions;
+    if (!m.material.empty()) {
+      json material = json::array();
+      for (const auto& p : m.material) material.push_back(json::array({p.x(), p.y()}));
+      j["material_m"] = material;
+    }
+    j["faces"] = m.faces;
+  }
+  void operator()(const Undo&) {}
+  void operator()(const Redo&) {}
+};
+
 json op_to(const Operation& op) {
   json j;
   j["op"] = operation_name(op);
-  struct Visitor {
-    json& j;
-    void operator()(const CreateSheet& s) {
-      switch (s.shape) {
-        case CreateSheet::Shape::Rectangle:
-          j["shape"] = "rectangle";
-          j["width_m"] = s.width_m;
-          j["height_m"] = s.height_m;
-          break;
-        case CreateSheet::Shape::RegularPolygon:
-          j["shape"] = "polygon";
-          j["sides"] = s.sides;
-          j["radius_m"] = s.radius_m;
-          break;
-        case CreateSheet::Shape::Circle:
-          j["shape"] = "circle";
-          j["radius_m"] = s.radius_m;
-          j["segments"] = s.segments;
-          break;
-        case CreateSheet::Shape::Outline: {
-          j["shape"] = "outline";
-          json pts = json::array();
-          for (const auto& p : s.outline) pts.push_back(json::array({p.x(), p.y()}));
-          j["outline_m"] = pts;
-          break;
-        }
-      }
-    }
-    void operator()(const Crease& c) {
-      if (c.face) j["face"] = face_to(*c.face);
-      j["p0"] = point_to(c.p0);
-      j["p1"] = point_to(c.p1);
-      if (c.scope == Crease::Scope::Face) j["scope"] = "face";
-    }
-    void operator()(const Fold& f) {
-      j["edge"] = edge_to(f.edge);
-      j["angle_deg"] = std::abs(f.angle_deg);
-      j["direction"] = f.angle_deg < 0.0 ? "mountain" : "valley";
-      if (f.moving_side) j["moving"] = face_to(*f.moving_side);
-    }
-    void operator()(const Cut& c) {
-      j["edge"] = edge_to(c.edge);
-      j["side"] = face_to(c.side);
-      if (c.mode == Cut::Mode::NewComponent) {
-        j["mode"] = "new_component";
-        j["into"] = c.new_component;
-      }
-    }
-    void operator()(const Extend& e) {
-      j["edge"] = edge_to(e.edge);
-      j["p0"] = point_to(e.p0);
-      j["p1"] = point_to(e.p1);
-    }
-    void operator()(const Transform& t) {
-      // Everything that is not a default is written, so replay does exactly the same arithmetic.
-      if (t.angle_deg != 0.0) j["rotate_deg"] = t.angle_deg;
-      if (t.angle_deg != 0.0 || t.axis != Vector3d::UnitZ()) {
-        j["axis"] = json::array({t.axis.x(), t.axis.y(), t.axis.z()});
-      }
-      if (t.pivot != Vector3d::Zero()) j["pivot"] = json::array({t.pivot.x(), t.pivot.y(), t.pivot.z()});
-      j["translate"] = json::array({t.translation.x(), t.translation.y(), t.translation.z()});
-    }
-    void angle(double a) {
-      j["angle_deg"] = std::abs(a);
-      j["direction"] = a < 0.0 ? "mountain" : "valley";
-    }
-    void operator()(const CornerFold& f) {
-      if (f.face) j["face"] = face_to(*f.face);
-      j["p_start"] = point_to(f.p_start);
-      j["p_end"] = point_to(f.p_end);
-      j["direction"] = turn_name(f.turn);
-    }
-    void operator()(const EdgeFold& f) {
-      if (f.face) j["face"] = face_to(*f.face);
-      j["p0_start"] = point_to(f.p0_start);
-      j["p0_end"] = point_to(f.p0_end);
-      j["p1_start"] = point_to(f.p1_start);
-      j["p1_end"] = point_to(f.p1_end);
-      j["direction"] = turn_name(f.turn);
-    }
-    void operator()(const AngledFold& f) {
-      if (f.face) j["face"] = face_to(*f.face);
-      j["p0_start"] = point_to(f.p0_start);
-      j["p1_end"] = point_to(f.p1_end);
-      if (f.p0_end) j["p0_end"] = json::array({f.p0_end->x(), f.p0_end->y(), f.p0_end->z()});
-      if (f.angle_deg) angle(*f.angle_deg);
-    }
-    void operator()(const Bend& b) {
-      if (b.face) j["face"] = face_to(*b.face);
-      j["p0_start"] = point_to(b.p0_start);
-      j["p1_end"] = point_to(b.p1_end);
-      if (b.p0_end) j["p0_end"] = json::array({b.p0_end->x(), b.p0_end->y(), b.p0_end->z()});
-      if (b.target_m) j["target_m"] = json::array({b.target_m->x(), b.target_m->y()});
-      j["strips"] = b.strips;
-      j["mode"] = b.mode == Bend::Mode::Energy ? "energy" : "cylinder";
-      j["direction"] = turn_name(b.turn);
-      if (b.alpha != Bend{}.alpha) j["alpha"] = b.alpha;
-      if (b.beta != Bend{}.beta) j["beta"] = b.beta;
-    }
-    void operator()(const SymmetricFold& f) {
-      if (f.face) j["face"] = face_to(*f.face);
-      j["p0_start"] = point_to(f.p0_start);
-      j["p1_start"] = point_to(f.p1_start);
-      j["p0_end"] = point_to(f.p0_end);
-      j["p1_end"] = point_to(f.p1_end);
-      if (f.curved) {
-        j["curved"] = true;
-        j["strips"] = f.strips;
-      }
-      j["direction"] = turn_name(f.turn);
-      if (f.alpha != SymmetricFold{}.alpha) j["alpha"] = f.alpha;
-      if (f.beta != SymmetricFold{}.beta) j["beta"] = f.beta;
-    }
-    void operator()(const MovePeak& m) {
-      j["operation"] = m.operation;
-      j["offset_m"] = json::array({m.offset_m.x(), m.offset_m.y()});
-    }
-    void operator()(const Bridge& b) {
-      j["edge"] = edge_to(b.edge);
-      j["to"] = json::array({json::array({b.to_a.x(), b.to_a.y(), b.to_a.z()}),
-                             json::array({b.to_b.x(), b.to_b.y(), b.to_b.z()})});
-    }
-    void operator()(const ExtendFace& e) {
-      j["face"] = face_to(e.face);
-      j["width_m"] = e.width_m;
-      if (e.angle_deg != 0.0) angle(e.angle_deg);
-    }
-    void operator()(const ExtendComponent& e) { j["thickness_m"] = e.thickness_m; }
-    void operator()(const Scale& sc) {
-      j["factor"] = sc.factor;
-      j["center"] = json::array({sc.center.x(), sc.center.y(), sc.center.z()});
-    }
-    void operator()(const Paint& pt) {
-      if (pt.face) j["face"] = face_to(*pt.face);
-      j["appearance"] = pt.appearance;
-    }
-    void operator()(const ImportMesh& m) {
-      if (!m.source.empty()) j["source"] = m.source;
-      json positions = json::array();
-      for (const auto& p : m.positions) positions.push_back(json::array({p.x(), p.y(), p.z()}));
-      j["positions_m"] = positions;
-      if (!m.material.empty()) {
-        json material = json::array();
-        for (const auto& p : m.material) material.push_back(json::array({p.x(), p.y()}));
-        j["material_m"] = material;
-      }
-      j["faces"] = m.faces;
-    }
-    void operator()(const Undo&) {}
-    void operator()(const Redo&) {}
-  };
-  std::visit(Visitor{j}, op);
+  std::visit(OperationWriter{j}, op);
   return j;
 }
 
@@ -805,11 +873,8 @@ json appearance_to(const Appearance& a) {
   return j;
 }
 
-}  // namespace
-
-Scene parse_scene(std::string_view text, const std::string& source, const std::string& base_directory) {
-  const json root = parse_json<json>(text, source);
-  JsonObject top(root, source);
+// The file's format, version, name and units.
+void read_scene_header(JsonObject& top, Scene& scene) {
   const std::string format = top.string("format");
   if (format != kSceneFormat) {
     top.fail("format", "must be '" + std::string(kSceneFormat) + "', not '" + format + "'");
@@ -820,89 +885,99 @@ Scene parse_scene(std::string_view text, const std::string& source, const std::s
     top.fail("version", "is " + version.dump() + "; this program reads version " +
                             std::to_string(kSceneFormatVersion));
   }
-  Scene scene;
   scene.name = top.string_or("name", "scene");
   scene.description = top.string_or("description", "");
   const std::string units = top.string_or("units", "m");
+  // SI metres inside (docs/architecture.md, "Data model"); the message text is checked by tests.
   if (units != "m") top.fail("units", "must be 'm' (SI metres inside, DESIGN.md §3)");
+}
 
-  if (const json* settings = top.find("settings")) {
-    JsonObject s(*settings, source + ": settings");
-    scene.settings.physical_scale = s.number_or("physical_scale", 1.0);
-    if (!(scene.settings.physical_scale > 0.0)) s.fail("physical_scale", "must be positive");
-    scene.settings.paper_type = s.string_or("paper_type", scene.settings.paper_type);
-    if (scene.settings.paper_type.empty()) s.fail("paper_type", "must not be empty");
-    if (const json* ground = s.find("ground")) {
-      JsonObject g(*ground, source + ": settings.ground");
-      GroundPlane& gp = scene.settings.ground;
-      gp.height_m = g.number_or("height_m", 0.0);
-      gp.center_m = g.vec2_or("center_m", gp.center_m);
-      gp.size_m = g.vec2_or("size_m", gp.size_m);
-      if (!(gp.size_m.x() > 0.0 && gp.size_m.y() > 0.0)) g.fail("size_m", "must be positive");
-      gp.color = color_from(g, "color", gp.color);
-      g.finish();
+void read_ground(const json& ground, const std::string& source, GroundPlane& gp) {
+  JsonObject g(ground, source + ": settings.ground");
+  gp.height_m = g.number_or("height_m", 0.0);
+  gp.center_m = g.vec2_or("center_m", gp.center_m);
+  gp.size_m = g.vec2_or("size_m", gp.size_m);
+  if (!(gp.size_m.x() > 0.0 && gp.size_m.y() > 0.0)) g.fail("size_m", "must be positive");
+  gp.color = color_from(g, "color", gp.color);
+  g.finish();
+}
+
+// settings.supports' lists: the key views and the support thicknesses.
+void read_support_lists(JsonObject& o, SupportSettings& ss) {
+  if (const json* v = o.find("views")) {
+    if (!v->is_array()) o.fail("views", "must be an array of view names");
+    ss.views.emplace();
+    for (const json& name : *v) {
+      if (!name.is_string() || name.get<std::string>().empty()) o.fail("views", "must hold view names, not " + describe(name));
+      ss.views->push_back(name.get<std::string>());
     }
-    if (const json* supports = s.find("supports")) {
-      // §6.1's weights and thresholds; the search checks how they combine (kI + kD = 1 after
-      // command-line overrides), the file's values are checked one by one here.
-      JsonObject o(*supports, source + ": settings.supports");
-      SupportSettings& ss = scene.settings.supports;
-      auto fraction = [&](const char* key, std::optional<double>& out) {
-        if (!o.has(key)) return;
-        out = o.number(key);
-        if (!(*out >= 0.0 && *out <= 1.0)) o.fail(key, "must lie in [0, 1], not " + format_double(*out));
-      };
-      auto positive = [&](const char* key, std::optional<double>& out, bool zero_ok) {
-        if (!o.has(key)) return;
-        out = o.number(key);
-        if (!(*out > 0.0 || (zero_ok && *out == 0.0))) {
-          o.fail(key, std::string(zero_ok ? "must not be negative" : "must be positive") + ", not " + format_double(*out));
-        }
-      };
-      fraction("k_visibility", ss.k_visibility);
-      fraction("k_deformation", ss.k_deformation);
-      positive("s_min_m", ss.s_min_m, true);
-      if (o.has("min_margin_m")) ss.min_margin_m = o.number("min_margin_m");  // any length: < 0 tolerates, > 0 asks for room
-      if (o.has("base")) {
-        ss.base = o.string("base");
-        if (*ss.base != "support_polygon" && *ss.base != "contact_area") {
-          o.fail("base", "must be \"support_polygon\" or \"contact_area\", not \"" + *ss.base + "\"");
-        }
-      }
-      positive("d_m_m", ss.d_m_m, false);
-      positive("candidate_spacing_m", ss.candidate_spacing_m, false);
-      if (const json* v = o.find("views")) {
-        if (!v->is_array()) o.fail("views", "must be an array of view names");
-        ss.views.emplace();
-        for (const json& name : *v) {
-          if (!name.is_string() || name.get<std::string>().empty()) o.fail("views", "must hold view names, not " + describe(name));
-          ss.views->push_back(name.get<std::string>());
-        }
-      }
-      if (const json* t = o.find("thicknesses_m")) {
-        if (!t->is_array() || t->empty()) o.fail("thicknesses_m", "must be a non-empty array of side lengths");
-        ss.thicknesses_m.emplace();
-        for (const json& x : *t) {
-          const double side = o.as_number(x, "thicknesses_m");
-          if (!(side > 0.0)) o.fail("thicknesses_m", "must hold positive lengths, not " + format_double(side));
-          ss.thicknesses_m->push_back(side);
-        }
-      }
-      if (o.has("resolution_px")) {
-        ss.resolution_px = integer_or(o, "resolution_px", 0);
-        if (*ss.resolution_px < 16 || *ss.resolution_px > 8192) {
-          o.fail("resolution_px", "must lie in [16, 8192], not " + std::to_string(*ss.resolution_px));
-        }
-      }
-      if (const json* g = o.find("geodesic_distance")) {
-        if (!g->is_boolean()) o.fail("geodesic_distance", "must be true or false, not " + describe(*g));
-        ss.geodesic_distance = g->get<bool>();
-      }
-      o.finish();
-    }
-    s.finish();
   }
+  if (const json* t = o.find("thicknesses_m")) {
+    if (!t->is_array() || t->empty()) o.fail("thicknesses_m", "must be a non-empty array of side lengths");
+    ss.thicknesses_m.emplace();
+    for (const json& x : *t) {
+      const double side = o.as_number(x, "thicknesses_m");
+      if (!(side > 0.0)) o.fail("thicknesses_m", "must hold positive lengths, not " + format_double(side));
+      ss.thicknesses_m->push_back(side);
+    }
+  }
+}
 
+// §6.1's weights and thresholds; the search checks how they combine (kI + kD = 1 after
+// command-line overrides), the file's values are checked one by one here.
+void read_support_settings(const json& supports, const std::string& source, SupportSettings& ss) {
+  JsonObject o(supports, source + ": settings.supports");
+  auto fraction = [&](const char* key, std::optional<double>& out) {
+    if (!o.has(key)) return;
+    out = o.number(key);
+    if (!(*out >= 0.0 && *out <= 1.0)) o.fail(key, "must lie in [0, 1], not " + format_double(*out));
+  };
+  auto positive = [&](const char* key, std::optional<double>& out, bool zero_ok) {
+    if (!o.has(key)) return;
+    out = o.number(key);
+    if (!(*out > 0.0 || (zero_ok && *out == 0.0))) {
+      o.fail(key, std::string(zero_ok ? "must not be negative" : "must be positive") + ", not " + format_double(*out));
+    }
+  };
+  fraction("k_visibility", ss.k_visibility);
+  fraction("k_deformation", ss.k_deformation);
+  positive("s_min_m", ss.s_min_m, true);
+  if (o.has("min_margin_m")) ss.min_margin_m = o.number("min_margin_m");  // any length: < 0 tolerates, > 0 asks for room
+  if (o.has("base")) {
+    ss.base = o.string("base");
+    if (*ss.base != "support_polygon" && *ss.base != "contact_area") {
+      o.fail("base", "must be \"support_polygon\" or \"contact_area\", not \"" + *ss.base + "\"");
+    }
+  }
+  positive("d_m_m", ss.d_m_m, false);
+  positive("candidate_spacing_m", ss.candidate_spacing_m, false);
+  read_support_lists(o, ss);
+  if (o.has("resolution_px")) {
+    ss.resolution_px = integer_or(o, "resolution_px", 0);
+    if (*ss.resolution_px < 16 || *ss.resolution_px > 8192) {
+      o.fail("resolution_px", "must lie in [16, 8192], not " + std::to_string(*ss.resolution_px));
+    }
+  }
+  if (const json* g = o.find("geodesic_distance")) {
+    if (!g->is_boolean()) o.fail("geodesic_distance", "must be true or false, not " + describe(*g));
+    ss.geodesic_distance = g->get<bool>();
+  }
+  o.finish();
+}
+
+void read_settings(const json& settings, const std::string& source, SceneSettings& out) {
+  JsonObject s(settings, source + ": settings");
+  out.physical_scale = s.number_or("physical_scale", 1.0);
+  if (!(out.physical_scale > 0.0)) s.fail("physical_scale", "must be positive");
+  out.paper_type = s.string_or("paper_type", out.paper_type);
+  if (out.paper_type.empty()) s.fail("paper_type", "must not be empty");
+  if (const json* ground = s.find("ground")) read_ground(*ground, source, out.ground);
+  if (const json* supports = s.find("supports")) read_support_settings(*supports, source, out.supports);
+  s.finish();
+}
+
+// The key views, each a valid camera with its own name; settings.supports.views name them.
+void read_views(JsonObject& top, const std::string& source, Scene& scene) {
   if (const json* views = top.find("views")) {
     if (!views->is_array()) top.fail("views", "must be an array");
     for (std::size_t i = 0; i < views->size(); ++i) {
@@ -931,21 +1006,48 @@ Scene parse_scene(std::string_view text, const std::string& source, const std::s
     const bool known = std::any_of(scene.views.begin(), scene.views.end(), [&](const Camera& c) { return c.name == name; });
     if (!known) throw InputError(source + ": settings.supports", "field 'views' names '" + name + "', which is not a key view");
   }
+}
 
-  scene.base_directory = base_directory;
-  if (const json* appearances = top.find("appearances")) {
-    if (!appearances->is_array()) top.fail("appearances", "must be an array");
-    for (std::size_t i = 0; i < appearances->size(); ++i) {
-      const std::string where = source + ": appearances[" + std::to_string(i) + "]";
-      try {
-        scene.add_appearance(appearance_from((*appearances)[i], where));
-      } catch (const InputError& e) {
-        if (e.where().rfind(where, 0) == 0) throw;
-        throw e.within(where);
-      }
+void read_appearances(JsonObject& top, const std::string& source, Scene& scene) {
+  const json* appearances = top.find("appearances");
+  if (!appearances) return;
+  if (!appearances->is_array()) top.fail("appearances", "must be an array");
+  for (std::size_t i = 0; i < appearances->size(); ++i) {
+    const std::string where = source + ": appearances[" + std::to_string(i) + "]";
+    try {
+      scene.add_appearance(appearance_from((*appearances)[i], where));
+    } catch (const InputError& e) {
+      if (e.where().rfind(where, 0) == 0) throw;
+      throw e.within(where);
     }
   }
+}
 
+// A component's origin: the cut that made it, or §4.2's duplicate of another component.
+ComponentOrigin read_origin(const json& origin, FileComponent& fc) {
+  JsonObject o(origin, fc.where + ": origin");
+  ComponentOrigin org;
+  if (o.has("duplicate_of")) {
+    // §4.2 duplicate: a copy of another component after `operation` of its log entries
+    // (all of them if not given).
+    org.kind = ComponentOrigin::Kind::Duplicate;
+    org.component = o.string("duplicate_of");
+    fc.origin_operation_given = o.has("operation");
+    const int op = integer_or(o, "operation", 0);
+    if (op < 0) o.fail("operation", "must be a non-negative number of log entries");
+    org.operation = static_cast<std::uint32_t>(op);
+  } else {
+    org.component = o.string("component");
+    const int op = integer_or(o, "operation", -1);
+    if (op < 0) o.fail("operation", "must be the non-negative index of the cut in that log");
+    org.operation = static_cast<std::uint32_t>(op);
+  }
+  o.finish();
+  return org;
+}
+
+// The components' names, colours, origins and logs, each name used once.
+std::deque<FileComponent> read_components(JsonObject& top, const std::string& source) {
   const json& comps = top.at("components");
   if (!comps.is_array()) top.fail("components", "must be an array");
   std::deque<FileComponent> file_components;
@@ -959,27 +1061,7 @@ Scene parse_scene(std::string_view text, const std::string& source, const std::s
     if (c.has("back_color")) fc.back_color = color_from(c, "back_color", Vector3d::Zero());
     c.find("color");
     c.find("back_color");
-    if (const json* origin = c.find("origin")) {
-      JsonObject o(*origin, fc.where + ": origin");
-      ComponentOrigin org;
-      if (o.has("duplicate_of")) {
-        // §4.2 duplicate: a copy of another component after `operation` of its log entries
-        // (all of them if not given).
-        org.kind = ComponentOrigin::Kind::Duplicate;
-        org.component = o.string("duplicate_of");
-        fc.origin_operation_given = o.has("operation");
-        const int op = integer_or(o, "operation", 0);
-        if (op < 0) o.fail("operation", "must be a non-negative number of log entries");
-        org.operation = static_cast<std::uint32_t>(op);
-      } else {
-        org.component = o.string("component");
-        const int op = integer_or(o, "operation", -1);
-        if (op < 0) o.fail("operation", "must be the non-negative index of the cut in that log");
-        org.operation = static_cast<std::uint32_t>(op);
-      }
-      o.finish();
-      fc.origin = org;
-    }
+    if (const json* origin = c.find("origin")) fc.origin = read_origin(*origin, fc);
     const json& log = c.at("log");
     if (!log.is_array()) c.fail("log", "must be an array of operations");
     for (std::size_t k = 0; k < log.size(); ++k) {
@@ -992,17 +1074,32 @@ Scene parse_scene(std::string_view text, const std::string& source, const std::s
     }
     file_components.push_back(std::move(fc));
   }
-  const json* assembly = top.find("assembly");
-  if (assembly && !assembly->is_array()) top.fail("assembly", "must be an array");
-  top.finish();
+  return file_components;
+}
 
-  // Replay. Root components first, in file order; a cut into a new component creates that
-  // component during its source's replay, and its own log is replayed afterwards.
-  // Duplicates of `source` to be made once its log has `entries` entries replayed.
-  auto make_duplicates = [&](const std::string& original, std::size_t entries, bool at_end) {
-    for (FileComponent& d : file_components) {
+// Replays the components' logs into the scene. Root components first, in file order; a cut into
+// a new component creates that component during its source's replay, and its own log is
+// replayed afterwards. Duplicates are made once their original's log reaches their entry.
+class SceneReplay {
+ public:
+  SceneReplay(Scene& scene, std::deque<FileComponent>& files) : scene_(scene), files_(files) {}
+
+  void run() {
+    for (FileComponent& fc : files_) {
+      if (fc.origin) continue;
+      scene_.add_component(fc.name);
+      replay(fc);
+    }
+    replay_cut_components();
+    check_all_replayed();
+  }
+
+ private:
+  // Duplicates of `original` to be made once its log has `entries` entries replayed.
+  void make_duplicates(const std::string& original, std::size_t entries, bool at_end) {
+    for (FileComponent& d : files_) {
       if (!d.origin || d.origin->kind != ComponentOrigin::Kind::Duplicate || d.origin->component != original ||
-          scene.has_component(d.name)) {
+          scene_.has_component(d.name)) {
         continue;
       }
       if (!d.origin_operation_given) {
@@ -1012,14 +1109,15 @@ Scene parse_scene(std::string_view text, const std::string& source, const std::s
         continue;
       }
       try {
-        scene.duplicate(original, d.name);
+        scene_.duplicate(original, d.name);
       } catch (const InputError& e) {
         throw e.within(d.where + ": origin");
       }
     }
-  };
-  auto replay = [&](FileComponent& fc) {
-    SceneComponent& sc = scene.component(fc.name);
+  }
+
+  void replay(FileComponent& fc) {
+    SceneComponent& sc = scene_.component(fc.name);
     if (fc.color) sc.color = *fc.color;
     // The back side is the front colour unless given (one sheet of coloured paper).
     if (fc.back_color) {
@@ -1030,7 +1128,7 @@ Scene parse_scene(std::string_view text, const std::string& source, const std::s
     for (std::size_t k = 0; k < fc.log.size(); ++k) {
       make_duplicates(fc.name, k, false);
       try {
-        scene.apply(fc.name, fc.log[k]);
+        scene_.apply(fc.name, fc.log[k]);
       } catch (const InputError& e) {
         // Scene::apply prefixes "component 'NAME': operation K (...)"; use the file's path.
         const std::string prefix = "component '" + fc.name + "': ";
@@ -1041,31 +1139,32 @@ Scene parse_scene(std::string_view text, const std::string& source, const std::s
     }
     make_duplicates(fc.name, fc.log.size(), true);
     fc.replayed = true;
-  };
-  for (FileComponent& fc : file_components) {
-    if (fc.origin) continue;
-    scene.add_component(fc.name);
-    replay(fc);
   }
-  for (bool progress = true; progress;) {
-    progress = false;
-    for (FileComponent& fc : file_components) {
-      if (fc.replayed || !fc.origin || !scene.has_component(fc.name)) continue;
-      const SceneComponent& sc = scene.component(fc.name);
-      if (!sc.origin || !(*sc.origin == *fc.origin)) {
-        throw InputError(fc.where + ": origin",
-                         "says operation " + std::to_string(fc.origin->operation) + " of '" +
-                             fc.origin->component + "' made it, but it was made by " +
-                             (sc.origin ? "operation " + std::to_string(sc.origin->operation) +
-                                              " of '" + sc.origin->component + "'"
-                                        : "no cut"));
+
+  // Components made by cuts, once the cut that makes them has been replayed.
+  void replay_cut_components() {
+    for (bool progress = true; progress;) {
+      progress = false;
+      for (FileComponent& fc : files_) {
+        if (fc.replayed || !fc.origin || !scene_.has_component(fc.name)) continue;
+        const SceneComponent& sc = scene_.component(fc.name);
+        if (!sc.origin || !(*sc.origin == *fc.origin)) {
+          throw InputError(fc.where + ": origin",
+                           "says operation " + std::to_string(fc.origin->operation) + " of '" +
+                               fc.origin->component + "' made it, but it was made by " +
+                               (sc.origin ? "operation " + std::to_string(sc.origin->operation) +
+                                                " of '" + sc.origin->component + "'"
+                                          : "no cut"));
+        }
+        replay(fc);
+        progress = true;
       }
-      replay(fc);
-      progress = true;
     }
   }
-  for (const FileComponent& fc : file_components) {
-    if (!fc.replayed) {
+
+  void check_all_replayed() const {
+    for (const FileComponent& fc : files_) {
+      if (fc.replayed) continue;
       if (fc.origin->kind == ComponentOrigin::Kind::Duplicate) {
         throw InputError(fc.where + ": origin",
                          "'" + fc.origin->component + "' has no state after " +
@@ -1078,6 +1177,28 @@ Scene parse_scene(std::string_view text, const std::string& source, const std::s
                            "' is not a cut into it, or a later undo removed it)");
     }
   }
+
+  Scene& scene_;
+  std::deque<FileComponent>& files_;
+};
+
+}  // namespace
+
+Scene parse_scene(std::string_view text, const std::string& source, const std::string& base_directory) {
+  const json root = parse_json<json>(text, source);
+  JsonObject top(root, source);
+  Scene scene;
+  read_scene_header(top, scene);
+  if (const json* settings = top.find("settings")) read_settings(*settings, source, scene.settings);
+  read_views(top, source, scene);
+  scene.base_directory = base_directory;
+  read_appearances(top, source, scene);
+  std::deque<FileComponent> file_components = read_components(top, source);
+  const json* assembly = top.find("assembly");
+  if (assembly && !assembly->is_array()) top.fail("assembly", "must be an array");
+  top.finish();
+
+  SceneReplay(scene, file_components).run();
   std::vector<std::string> order;
   for (const FileComponent& fc : file_components) order.push_back(fc.name);
   scene.order_components(order);
