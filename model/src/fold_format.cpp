@@ -18,6 +18,7 @@
 #include "geometry.hpp"
 #include "mesh_surface.hpp"
 #include "papercraft/common/errors.hpp"
+#include "papercraft/common/format.hpp"
 #include "papercraft/common/files.hpp"
 #include "papercraft/common/json_reader.hpp"
 #include "papercraft/model/operations.hpp"
@@ -31,17 +32,6 @@ using Eigen::Vector3d;
 using json = nlohmann::json;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-
-std::string short_number(double x) {
-  std::ostringstream s;
-  s.precision(6);
-  s << x;
-  return s.str();
-}
-
-std::string point_text(const Vector3d& p) {
-  return "(" + short_number(p.x()) + ", " + short_number(p.y()) + ", " + short_number(p.z()) + ")";
-}
 
 // FOLD's quote of a value: its dump, cut to 40 characters and "..." when longer.
 std::string describe(const json& j) { return quote_json(j, 40, 40); }
@@ -273,7 +263,7 @@ void compare_angles(const Component& c, const std::vector<std::uint32_t>& file_v
 void FoldImportOptions::validate() const {
   mesh.validate();
   if (!std::isfinite(fold_fraction) || fold_fraction < 0.0 || fold_fraction > 1.0) {
-    throw InputError("fold fraction", "must be in [0, 1], not " + short_number(fold_fraction));
+    throw InputError("fold fraction", "must be in [0, 1], not " + format_significant(fold_fraction, 6));
   }
   if (frame < -1) throw InputError("frame", "must be a frame index (0, 1, ...) or -1 for automatic");
 }
@@ -416,12 +406,12 @@ void read_fold_angles(FoldPattern& fp) {
     const std::string field = "edges_foldAngle[" + std::to_string(e) + "]";
     if (!a.is_number()) topo.fail(field, "must be a number (degrees), not " + describe(a));
     const double deg = a.get<double>();
-    if (!std::isfinite(deg) || deg < -180.0 || deg > 180.0) topo.fail(field, "is " + short_number(deg) + "; fold angles lie in [-180, 180] degrees");
+    if (!std::isfinite(deg) || deg < -180.0 || deg > 180.0) topo.fail(field, "is " + format_significant(deg, 6) + "; fold angles lie in [-180, 180] degrees");
     const char as = fp.assignment[e];
     const bool wrong = (as == 'M' && deg > 0.0) || (as == 'V' && deg < 0.0) ||
                        ((as == 'B' || as == 'F' || as == 'J' || as == 'C') && deg != 0.0);
     if (wrong) {
-      topo.fail(field, "is " + short_number(deg) + " but the edge is assigned '" + std::string(1, as) +
+      topo.fail(field, "is " + format_significant(deg, 6) + " but the edge is assigned '" + std::string(1, as) +
                            "' (valley > 0, mountain < 0, flat, border, cut and join edges 0)");
     }
     fp.angle_deg[e] = deg;
@@ -729,15 +719,15 @@ void fold_pattern(const FoldPattern& fp, FlatPattern& flat, const FoldImportOpti
       const double gap = (p - folded_at[v]).norm();
       if (gap > worst) {
         worst = gap;
-        worst_text = "vertex " + std::to_string(flat.original[v]) + " lands at " + point_text(folded_at[v] * report.unit_m) +
+        worst_text = "vertex " + std::to_string(flat.original[v]) + " lands at " + geom::point_text(Vector3d(folded_at[v] * report.unit_m)) +
                      " folded with face " + std::to_string(flat.face_origin[placed_by[v]]) + " and at " +
-                     point_text(p * report.unit_m) + " with face " + std::to_string(flat.face_origin[f]);
+                     geom::point_text(Vector3d(p * report.unit_m)) + " with face " + std::to_string(flat.face_origin[f]);
       }
     }
   }
   report.closure_mismatch_m = worst * report.unit_m;
   if (worst > detail::kMaterialTolerance * flat.scale) {
-    throw InputError(source, "the fold angles are not consistent: " + worst_text + ", " + short_number(worst * report.unit_m) +
+    throw InputError(source, "the fold angles are not consistent: " + worst_text + ", " + format_significant(worst * report.unit_m, 6) +
                                  " m apart (the rotations around that vertex do not close; check edges_foldAngle, or "
                                  "import the pattern flat with fold fraction 0)");
   }
@@ -757,7 +747,7 @@ void place_pattern(const FoldPattern& fp, FlatPattern& flat, const FoldImportOpt
   } else {
     fold_pattern(fp, flat, options, source, report);
     report.method = "crease pattern from frame " + std::to_string(cp) + ", folded here by its fold angles" +
-                    (options.fold_fraction != 1.0 ? " x " + short_number(options.fold_fraction) : std::string());
+                    (options.fold_fraction != 1.0 ? " x " + format_significant(options.fold_fraction, 6) : std::string());
   }
 }
 
@@ -871,7 +861,7 @@ FoldImport read_fold_file(const std::filesystem::path& path, const FoldImportOpt
 
 std::string FoldImportReport::to_text() const {
   std::string s = "read " + source + " (FOLD";
-  if (file_spec > 0.0) s += " " + short_number(file_spec);
+  if (file_spec > 0.0) s += " " + format_significant(file_spec, 6);
   if (!creator.empty()) s += ", by " + creator;
   s += ")" + (title.empty() ? std::string() : ": '" + title + "'") + "\n";
   s += "frames: " + std::to_string(frames) + "; " + method + "\n";
@@ -879,13 +869,13 @@ std::string FoldImportReport::to_text() const {
        " B, " + std::to_string(mountain) + " M, " + std::to_string(valley) + " V, " + std::to_string(flat) + " F, " +
        std::to_string(unassigned) + " U, " + std::to_string(cut) + " C, " + std::to_string(join) + " J), " +
        std::to_string(faces) + " faces" + (faces_from_edges ? " traced from the edges" : "") + "; unit '" + unit + "' = " +
-       short_number(unit_m) + " m\n";
+       format_significant(unit_m, 6) + " m\n";
   if (crease_pattern_frame >= 0 && folded_frame < 0 && closure_mismatch_m > 0.0) {
-    s += "folding closes to " + short_number(closure_mismatch_m) + " m\n";
+    s += "folding closes to " + format_significant(closure_mismatch_m, 6) + " m\n";
   }
   s += "fold angles:";
   if (max_angle_difference_rad > 0.0 || crease_pattern_frame >= 0) {
-    s += " assigned and measured agree to " + short_number(max_angle_difference_rad * 180.0 / std::numbers::pi) + " deg;";
+    s += " assigned and measured agree to " + format_significant(max_angle_difference_rad * 180.0 / std::numbers::pi, 6) + " deg;";
   }
   s += " " + std::to_string(flat_folded_edges) + " edges folded flat (180 deg); " + std::to_string(sign_mismatches) +
        " M/V edges measure the other sign";

@@ -5,9 +5,27 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
+#include "papercraft/common/format.hpp"
+
 namespace papercraft::model::geom {
+
+/// A point in messages: "(x, y, z)", each coordinate with 6 significant digits
+/// (format_significant, as an std::ostream with precision(6) prints it).
+inline std::string point_text(const Eigen::Vector3d& p) {
+  return "(" + format_significant(p.x(), 6) + ", " + format_significant(p.y(), 6) + ", " +
+         format_significant(p.z(), 6) + ")";
+}
+/// A material point in messages: "(u, v)".
+inline std::string point_text(const Eigen::Vector2d& p) {
+  return "(" + format_significant(p.x(), 6) + ", " + format_significant(p.y(), 6) + ")";
+}
+/// A point given as 3D that may be a material point: "(u, v)" when `material`.
+inline std::string point_text(const Eigen::Vector3d& p, bool material) {
+  return material ? point_text(Eigen::Vector2d(p.x(), p.y())) : point_text(p);
+}
 
 inline double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   return a.x() * b.y() - a.y() * b.x();

@@ -16,6 +16,7 @@
 #include "geometry.hpp"
 #include "json_object.hpp"
 #include "papercraft/common/errors.hpp"
+#include "papercraft/common/format.hpp"
 #include "papercraft/common/files.hpp"
 #include "papercraft/common/json_reader.hpp"
 #include "papercraft/model/operations.hpp"
@@ -29,16 +30,6 @@ using Eigen::Vector3d;
 constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = kPi / 180.0;
 
-std::string fmt(double x) {
-  std::ostringstream s;
-  s.precision(6);
-  s << x;
-  return s.str();
-}
-std::string fmt(const Vector2d& p) { return "(" + fmt(p.x()) + ", " + fmt(p.y()) + ")"; }
-std::string fmt(const Vector3d& p) {
-  return "(" + fmt(p.x()) + ", " + fmt(p.y()) + ", " + fmt(p.z()) + ")";
-}
 
 // Where a ray meets a plane. `what` names the plane in messages. Refused when the plane is seen
 // more edge-on than the minimum angle (the point would be ill-determined) or lies behind the eye.
@@ -47,8 +38,8 @@ Vector3d intersect(const Ray& ray, const Plane& plane, double min_angle_deg,
   const double dn = ray.direction.dot(plane.normal);
   const double angle_deg = std::asin(std::min(1.0, std::abs(dn))) / kDeg;
   if (!(angle_deg >= min_angle_deg)) {
-    throw InputError(what + " is seen edge-on: the touch's ray meets it at " + fmt(angle_deg) +
-                     " degrees, less than min_ray_plane_angle_deg = " + fmt(min_angle_deg) +
+    throw InputError(what + " is seen edge-on: the touch's ray meets it at " + format_significant(angle_deg, 6) +
+                     " degrees, less than min_ray_plane_angle_deg = " + format_significant(min_angle_deg, 6) +
                      "; orbit the view first");
   }
   const double s = (plane.point - ray.origin).dot(plane.normal) / dn;
@@ -82,7 +73,7 @@ Vector2d ScreenCamera::project(const Vector3d& p) const {
   const Vector3d d = p - camera_.eye;
   const double z = d.dot(forward_);
   if (!(z > 0.0)) {
-    throw InputError("point " + fmt(p) + " is not in front of the camera (eye " + fmt(camera_.eye) +
+    throw InputError("point " + geom::point_text(p) + " is not in front of the camera (eye " + geom::point_text(camera_.eye) +
                      ")");
   }
   return {0.5 + 0.5 * d.dot(right_) / (z * tan_half_fov_ * aspect_),
@@ -95,7 +86,7 @@ void GestureOptions::validate() const {
   auto positive = [](double v, const char* name) {
     if (!(v > 0.0) || !std::isfinite(v)) {
       throw InputError(std::string("gesture option ") + name,
-                       "must be a positive number, not " + fmt(v));
+                       "must be a positive number, not " + format_significant(v, 6));
     }
   };
   positive(pick_radius, "pick_radius");
@@ -106,19 +97,19 @@ void GestureOptions::validate() const {
   positive(orbit_deg_per_height, "orbit_deg_per_height");
   if (!(drop_gap_m >= 0.0) || !std::isfinite(drop_gap_m)) {
     throw InputError("gesture option drop_gap_m",
-                     "must be a non-negative number, not " + fmt(drop_gap_m));
+                     "must be a non-negative number, not " + format_significant(drop_gap_m, 6));
   }
   if (!(rotate_threshold_deg > 0.0 && rotate_threshold_deg < 180.0)) {
     throw InputError("gesture option rotate_threshold_deg",
-                     "must be in (0, 180), not " + fmt(rotate_threshold_deg));
+                     "must be in (0, 180), not " + format_significant(rotate_threshold_deg, 6));
   }
   if (!(min_ray_plane_angle_deg > 0.0 && min_ray_plane_angle_deg < 90.0)) {
     throw InputError("gesture option min_ray_plane_angle_deg",
-                     "must be in (0, 90), not " + fmt(min_ray_plane_angle_deg));
+                     "must be in (0, 90), not " + format_significant(min_ray_plane_angle_deg, 6));
   }
   if (!(extend_face_angle_deg > 0.0 && extend_face_angle_deg <= 180.0)) {
     throw InputError("gesture option extend_face_angle_deg",
-                     "must be in (0, 180], not " + fmt(extend_face_angle_deg));
+                     "must be in (0, 180], not " + format_significant(extend_face_angle_deg, 6));
   }
   if (bend_strips < 1 || bend_strips > 256) {
     throw InputError("gesture option bend_strips",
@@ -344,7 +335,7 @@ struct Context {
   Pick start_pick(std::size_t i) const {
     const auto p = try_pick(touch(i).start);
     if (!p) {
-      throw InputError("touch " + std::to_string(i) + " starts at " + fmt(touch(i).start) +
+      throw InputError("touch " + std::to_string(i) + " starts at " + geom::point_text(touch(i).start) +
                        " and touches no face of " + scope);
     }
     return *p;
@@ -766,7 +757,7 @@ SymmetricFold symmetric_inputs(const Context& ctx, const Pick& f, bool curved) {
   if (!((e1 - e0).norm() < (s1 - s0).norm())) {
     throw InputError(std::string("a symmetric ") + (curved ? "bend" : "fold") +
                      " pinches the fingers together, but they move apart (" +
-                     fmt((s1 - s0).norm()) + " m to " + fmt((e1 - e0).norm()) +
+                     format_significant((s1 - s0).norm(), 6) + " m to " + format_significant((e1 - e0).norm(), 6) +
                      " m on the face's plane)");
   }
   s.p0_start = world(s0);
@@ -1343,7 +1334,7 @@ GestureResult recognize(const Scene& scene, const GestureState& state, const Ges
   for (std::size_t i = 0; i < gesture.touches.size(); ++i) {
     for (const Vector2d& t : {gesture.touches[i].start, gesture.touches[i].end}) {
       if (!t.allFinite() || t.x() < 0.0 || t.x() > 1.0 || t.y() < 0.0 || t.y() > 1.0) {
-        throw InputError("touch " + std::to_string(i) + " at " + fmt(t) +
+        throw InputError("touch " + std::to_string(i) + " at " + geom::point_text(t) +
                          " is outside the screen (normalized coordinates run from 0 to 1)");
       }
     }
@@ -1418,7 +1409,7 @@ void apply_effect(Scene& scene, GestureState& state, const GestureEffect& effect
     void operator()(const PaintEffect& e) { scene.paint(e.target, e.face, e.appearance); }
     void operator()(const TextureMappingEffect& e) {
       if (!(e.texture_size_m > 0.0) || !std::isfinite(e.texture_size_m)) {
-        throw InputError("texture size must be positive, not " + fmt(e.texture_size_m));
+        throw InputError("texture size must be positive, not " + format_significant(e.texture_size_m, 6));
       }
       scene.appearances.at(static_cast<std::size_t>(scene.appearance_index(e.appearance)))
           .texture_size_m = e.texture_size_m;
@@ -1481,7 +1472,7 @@ std::string describe(const GestureEffect& effect) {
       return "move " + list(e.components) + ": " + operation_to_json(e.motion);
     }
     std::string operator()(const ScaleEffect& e) const {
-      return "scale " + list(e.components) + " by " + fmt(e.factor) + " about " + fmt(e.center);
+      return "scale " + list(e.components) + " by " + format_significant(e.factor, 6) + " about " + geom::point_text(e.center);
     }
     std::string operator()(const PinEffect& e) const {
       return "pin '" + e.pin.a.component + "' on '" + e.pin.b.component + "'";
@@ -1497,11 +1488,11 @@ std::string describe(const GestureEffect& effect) {
       return "paint '" + e.target + "'" + (e.face ? " face" : "") + " with '" + e.appearance + "'";
     }
     std::string operator()(const TextureMappingEffect& e) const {
-      return "texture '" + e.appearance + "' size " + fmt(e.texture_size_m) + " m";
+      return "texture '" + e.appearance + "' size " + format_significant(e.texture_size_m, 6) + " m";
     }
     std::string operator()(const CameraEffect& e) const {
-      return "camera eye " + fmt(e.camera.eye) + " target " + fmt(e.camera.target) + " up " +
-             fmt(e.camera.up);
+      return "camera eye " + geom::point_text(e.camera.eye) + " target " + geom::point_text(e.camera.target) + " up " +
+             geom::point_text(e.camera.up);
     }
     std::string operator()(const SelectionEffect& e) const {
       return e.edge ? "select edge " + to_string(*e.edge) : std::string("clear the selection");

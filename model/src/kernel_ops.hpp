@@ -32,7 +32,6 @@ void require_finite(const Eigen::Vector3d& p, const std::string& what);
 void require_finite(const PointSpec& p, const std::string& what);
 void require_finite(const FaceSelector& s, const std::string& what);
 void require_finite(const EdgeSelector& s, const std::string& what);
-std::string format_number(double x);
 /// First live descendant of an edge (invalid if it was removed).
 EdgeId live_descendant(const Component& c, EdgeId e);
 }  // namespace detail

@@ -13,9 +13,11 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "geometry.hpp"
 #include "mesh_surface.hpp"
 #include "papercraft/common/errors.hpp"
 #include "papercraft/common/files.hpp"
+#include "papercraft/common/format.hpp"
 #include "papercraft/model/analysis.hpp"
 #include "papercraft/model/operations.hpp"
 
@@ -24,13 +26,6 @@ namespace {
 
 using Eigen::Vector2d;
 using Eigen::Vector3d;
-
-std::string short_number(double x) {
-  std::ostringstream s;
-  s.precision(6);
-  s << x;
-  return s.str();
-}
 
 // --- text scanning ---------------------------------------------------------------------------
 
@@ -701,11 +696,7 @@ struct BitsHash {
   }
 };
 
-std::string degrees(double rad) { return short_number(rad * 180.0 / std::numbers::pi) + " deg"; }
-
-std::string point_text(const Vector3d& p) {
-  return "(" + short_number(p.x()) + ", " + short_number(p.y()) + ", " + short_number(p.z()) + ")";
-}
+std::string degrees(double rad) { return format_significant(rad * 180.0 / std::numbers::pi, 6) + " deg"; }
 
 }  // namespace
 
@@ -746,7 +737,7 @@ PolygonSoup read_mesh_file(const std::filesystem::path& path) {
 
 void Placement::validate() const {
   if (!std::isfinite(scale) || !(scale > 0.0)) {
-    throw InputError("scale", "must be a positive finite factor (file units to metres), not " + short_number(scale));
+    throw InputError("scale", "must be a positive finite factor (file units to metres), not " + format_significant(scale, 6));
   }
   if (!translation_m.allFinite()) throw InputError("translation", "must be finite");
 }
@@ -760,7 +751,7 @@ Vector3d Placement::apply(const Vector3d& p) const {
 void MeshImportOptions::validate() const {
   placement.validate();
   if (!std::isfinite(developable_tolerance_rad) || developable_tolerance_rad < 0.0 || developable_tolerance_rad > 0.1) {
-    throw InputError("developable tolerance", "must be in [0, 0.1] rad, not " + short_number(developable_tolerance_rad));
+    throw InputError("developable tolerance", "must be in [0, 0.1] rad, not " + format_significant(developable_tolerance_rad, 6));
   }
 }
 
@@ -794,107 +785,120 @@ std::vector<double> analyse_defects(const ImportMesh& mesh, double tolerance_rad
   return out;
 }
 
-MeshImport prepare_mesh_import(const PolygonSoup& soup, MeshFormat format, const MeshImportOptions& options,
-                               const std::string& source) {
-  options.validate();
-  MeshImport out;
-  MeshImportReport& report = out.report;
-  report.source = source;
-  report.file_vertices = soup.positions.size();
-  report.file_polygons = soup.polygons.size();
-  if (soup.polygons.empty()) throw InputError(source, "the file holds no faces");
-  auto polygon_name = [&](std::size_t k) {
-    std::string s = "polygon " + std::to_string(k);
-    if (k < soup.polygon_lines.size()) {
-      s += soup.polygon_lines_are_lines ? " (line " + std::to_string(soup.polygon_lines[k]) + ")"
-                                        : " (element " + std::to_string(soup.polygon_lines[k]) + ")";
-    }
-    return s;
-  };
+namespace {
 
-  // Weld identical coordinates (bit patterns, with -0 as 0).
-  std::vector<std::uint32_t> weld(soup.positions.size());
-  const bool merge = options.merge_vertices == MeshImportOptions::Merge::Always ||
-                     (options.merge_vertices == MeshImportOptions::Merge::Auto && format == MeshFormat::Stl);
+// How a file's polygon is named in messages: its index and its line (text formats) or element.
+std::string polygon_name(const PolygonSoup& soup, std::size_t k) {
+  std::string s = "polygon " + std::to_string(k);
+  if (k < soup.polygon_lines.size()) {
+    s += soup.polygon_lines_are_lines ? " (line " + std::to_string(soup.polygon_lines[k]) + ")"
+                                      : " (element " + std::to_string(soup.polygon_lines[k]) + ")";
+  }
+  return s;
+}
+
+// The file's vertices placed, with identical coordinates welded when asked for, and their
+// texture coordinates while these stay consistent.
+struct PlacedVertices {
+  std::vector<std::uint32_t> weld;  // per file vertex: its vertex here
+  bool merge = false;
   std::vector<Vector3d> positions;
   std::vector<Vector2d> texture;
   std::vector<std::uint32_t> vertex_file;  // per vertex: its vertex in the file
-  bool texture_ok = !soup.texture.empty() && soup.texture.size() == soup.positions.size();
-  {
-    std::unordered_map<std::array<std::uint64_t, 3>, std::uint32_t, BitsHash> index_of;
-    for (std::size_t i = 0; i < soup.positions.size(); ++i) {
-      const Vector3d& p = soup.positions[i];
-      if (merge) {
-        const std::array<std::uint64_t, 3> key{std::bit_cast<std::uint64_t>(p.x() + 0.0), std::bit_cast<std::uint64_t>(p.y() + 0.0),
-                                               std::bit_cast<std::uint64_t>(p.z() + 0.0)};
-        auto [it, fresh] = index_of.emplace(key, static_cast<std::uint32_t>(positions.size()));
-        weld[i] = it->second;
-        if (!fresh) {
-          ++report.merged_vertices;
-          if (texture_ok && texture[it->second] != options.placement.scale * soup.texture[i]) texture_ok = false;
-          continue;
-        }
-      } else {
-        weld[i] = static_cast<std::uint32_t>(positions.size());
+  bool texture_ok = false;
+};
+
+// Weld identical coordinates (bit patterns, with -0 as 0).
+PlacedVertices place_vertices(const PolygonSoup& soup, MeshFormat format, const MeshImportOptions& options,
+                              MeshImportReport& report) {
+  PlacedVertices pv;
+  pv.weld.resize(soup.positions.size());
+  pv.merge = options.merge_vertices == MeshImportOptions::Merge::Always ||
+             (options.merge_vertices == MeshImportOptions::Merge::Auto && format == MeshFormat::Stl);
+  pv.texture_ok = !soup.texture.empty() && soup.texture.size() == soup.positions.size();
+  std::unordered_map<std::array<std::uint64_t, 3>, std::uint32_t, BitsHash> index_of;
+  for (std::size_t i = 0; i < soup.positions.size(); ++i) {
+    const Vector3d& p = soup.positions[i];
+    if (pv.merge) {
+      const std::array<std::uint64_t, 3> key{std::bit_cast<std::uint64_t>(p.x() + 0.0), std::bit_cast<std::uint64_t>(p.y() + 0.0),
+                                             std::bit_cast<std::uint64_t>(p.z() + 0.0)};
+      auto [it, fresh] = index_of.emplace(key, static_cast<std::uint32_t>(pv.positions.size()));
+      pv.weld[i] = it->second;
+      if (!fresh) {
+        ++report.merged_vertices;
+        if (pv.texture_ok && pv.texture[it->second] != options.placement.scale * soup.texture[i]) pv.texture_ok = false;
+        continue;
       }
-      positions.push_back(options.placement.apply(p));
-      vertex_file.push_back(static_cast<std::uint32_t>(i));
-      if (texture_ok) texture.push_back(options.placement.scale * soup.texture[i]);
+    } else {
+      pv.weld[i] = static_cast<std::uint32_t>(pv.positions.size());
     }
+    pv.positions.push_back(options.placement.apply(p));
+    pv.vertex_file.push_back(static_cast<std::uint32_t>(i));
+    if (pv.texture_ok) pv.texture.push_back(options.placement.scale * soup.texture[i]);
   }
-  const double scale = [&] {
-    detail::Faces all;
-    for (const auto& poly : soup.polygons) {
-      std::vector<std::uint32_t> f;
-      for (std::uint32_t i : poly) f.push_back(weld[i]);
-      all.push_back(std::move(f));
-    }
-    return detail::extent_of(positions, all);
-  }();
+  return pv;
+}
+
+// The placed mesh's extent, refusing a mesh of zero extent or with coordinates too large.
+double checked_extent(const PolygonSoup& soup, const PlacedVertices& pv, const std::string& source) {
+  detail::Faces all;
+  for (const auto& poly : soup.polygons) {
+    std::vector<std::uint32_t> f;
+    for (std::uint32_t i : poly) f.push_back(pv.weld[i]);
+    all.push_back(std::move(f));
+  }
+  const double scale = detail::extent_of(pv.positions, all);
   if (!(scale > 0.0)) throw InputError(source, "the mesh has zero extent (all its vertices coincide)");
   // Areas and normals multiply coordinates: past ~1e150 they overflow to infinity and every
   // later test (zero area, planarity) would give a wrong reason. Paper is never that large.
   constexpr double kLargestCoordinate = 1e100;
-  for (std::size_t i = 0; i < positions.size(); ++i) {
-    if (!(positions[i].cwiseAbs().maxCoeff() <= kLargestCoordinate)) {
-      const std::string where = "vertex " + std::to_string(vertex_file[i]) + " of the file";
-      char value[32];
-      std::snprintf(value, sizeof value, "%g", positions[i].cwiseAbs().maxCoeff());
-      throw InputError(source, where + " has a coordinate of magnitude " + value +
+  for (std::size_t i = 0; i < pv.positions.size(); ++i) {
+    if (!(pv.positions[i].cwiseAbs().maxCoeff() <= kLargestCoordinate)) {
+      const std::string where = "vertex " + std::to_string(pv.vertex_file[i]) + " of the file";
+      throw InputError(source, where + " has a coordinate of magnitude " +
+                                   format_significant(pv.positions[i].cwiseAbs().maxCoeff(), 6) +
                                    " (placed), beyond 1e100: too large to compute areas with");
     }
   }
+  return scale;
+}
 
-  // Clean polygons: drop repeated consecutive vertices; refuse (or drop) what has no area.
+// Why a cleaned polygon cannot be a face, or "" when it can.
+std::string degenerate_polygon_problem(const std::vector<std::uint32_t>& f, const PlacedVertices& pv, double scale) {
+  std::vector<std::uint32_t> sorted = f;
+  std::sort(sorted.begin(), sorted.end());
+  if (f.size() < 3) {
+    return "has fewer than 3 distinct vertices" + std::string(pv.merge ? " after welding identical points" : "");
+  }
+  if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) return "visits a vertex twice (a pinched polygon)";
+  std::vector<Vector3d> p;
+  for (std::uint32_t i : f) p.push_back(pv.positions[i]);
+  Vector3d area = Vector3d::Zero();
+  for (std::size_t a = 1; a + 1 < p.size(); ++a) area += (p[a] - p[0]).cross(p[a + 1] - p[0]);
+  if (!(0.5 * area.norm() > 1e-12 * scale * scale)) return "has zero area (its vertices are collinear)";
+  return {};
+}
+
+// Clean polygons: drop repeated consecutive vertices; refuse (or drop) what has no area.
+// `origin` gets the file polygon of each face.
+detail::Faces clean_polygons(const PolygonSoup& soup, const PlacedVertices& pv, double scale,
+                             const MeshImportOptions& options, const std::string& source, MeshImportReport& report,
+                             std::vector<std::size_t>& origin) {
   detail::Faces faces;
-  std::vector<std::size_t> origin;  // file polygon of each face
   for (std::size_t k = 0; k < soup.polygons.size(); ++k) {
     std::vector<std::uint32_t> f;
     for (std::uint32_t i : soup.polygons[k]) {
-      const std::uint32_t w = weld[i];
+      const std::uint32_t w = pv.weld[i];
       if (f.empty() || f.back() != w) f.push_back(w);
     }
     while (f.size() > 1 && f.front() == f.back()) f.pop_back();
-    std::string problem;
-    std::vector<std::uint32_t> sorted = f;
-    std::sort(sorted.begin(), sorted.end());
-    if (f.size() < 3) {
-      problem = "has fewer than 3 distinct vertices" + std::string(merge ? " after welding identical points" : "");
-    } else if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) {
-      problem = "visits a vertex twice (a pinched polygon)";
-    } else {
-      std::vector<Vector3d> p;
-      for (std::uint32_t i : f) p.push_back(positions[i]);
-      Vector3d area = Vector3d::Zero();
-      for (std::size_t a = 1; a + 1 < p.size(); ++a) area += (p[a] - p[0]).cross(p[a + 1] - p[0]);
-      if (!(0.5 * area.norm() > 1e-12 * scale * scale)) problem = "has zero area (its vertices are collinear)";
-    }
+    const std::string problem = degenerate_polygon_problem(f, pv, scale);
     if (!problem.empty()) {
       if (options.drop_degenerate_faces) {
         ++report.dropped_degenerate;
         continue;
       }
-      throw InputError(source, polygon_name(k) + " " + problem +
+      throw InputError(source, polygon_name(soup, k) + " " + problem +
                                    "; a degenerate face cannot be paper (drop_degenerate_faces / --drop-degenerate "
                                    "skips such faces)");
     }
@@ -902,57 +906,41 @@ MeshImport prepare_mesh_import(const PolygonSoup& soup, MeshFormat format, const
     origin.push_back(k);
   }
   if (faces.empty()) throw InputError(source, "no face is left after dropping degenerate ones");
+  return faces;
+}
 
-  // Drop unused vertices, so mesh indices and kernel ids agree.
-  {
-    // In file order, so a file written from a component reads back in the same order.
-    std::vector<std::uint32_t> remap(positions.size(), 0xFFFFFFFFu);
-    for (const auto& f : faces) {
-      for (std::uint32_t i : f) remap[i] = 0;
-    }
-    std::vector<Vector3d> kept;
-    std::vector<Vector2d> kept_texture;
-    std::vector<std::uint32_t> kept_origin;
-    for (std::size_t i = 0; i < positions.size(); ++i) {
-      if (remap[i] == 0xFFFFFFFFu) continue;
-      remap[i] = static_cast<std::uint32_t>(kept.size());
-      kept.push_back(positions[i]);
-      kept_origin.push_back(vertex_file[i]);
-      if (texture_ok) kept_texture.push_back(texture[i]);
-    }
-    vertex_file = std::move(kept_origin);
-    for (auto& f : faces) {
-      for (std::uint32_t& i : f) i = remap[i];
-    }
-    report.unused_vertices = positions.size() - kept.size();
-    positions = std::move(kept);
-    texture = std::move(kept_texture);
+// Drop unused vertices, so mesh indices and kernel ids agree.
+void drop_unused_vertices(PlacedVertices& pv, detail::Faces& faces, MeshImportReport& report) {
+  // In file order, so a file written from a component reads back in the same order.
+  std::vector<std::uint32_t> remap(pv.positions.size(), 0xFFFFFFFFu);
+  for (const auto& f : faces) {
+    for (std::uint32_t i : f) remap[i] = 0;
   }
-
-  const auto name = [&](std::size_t f) { return polygon_name(origin[f]); };
-  detail::SurfaceStats stats;
-  try {
-    std::vector<std::uint32_t> copied_from;
-    stats = detail::orient_surface(positions, texture, faces, name, &copied_from);
-    for (std::uint32_t v : copied_from) vertex_file.push_back(vertex_file[v]);
-  } catch (const InputError& e) {
-    throw e.within(source);
+  std::vector<Vector3d> kept;
+  std::vector<Vector2d> kept_texture;
+  std::vector<std::uint32_t> kept_origin;
+  for (std::size_t i = 0; i < pv.positions.size(); ++i) {
+    if (remap[i] == 0xFFFFFFFFu) continue;
+    remap[i] = static_cast<std::uint32_t>(kept.size());
+    kept.push_back(pv.positions[i]);
+    kept_origin.push_back(pv.vertex_file[i]);
+    if (pv.texture_ok) kept_texture.push_back(pv.texture[i]);
   }
-  out.vertex_origin = vertex_file;
-  report.flipped_faces = stats.flipped;
-  report.split_vertices = stats.split_vertices;
-  report.pieces = stats.pieces;
-  report.closed_pieces = stats.closed_pieces;
-  report.boundary_loops = stats.boundary_loops;
-  report.euler_characteristic = stats.euler;
+  pv.vertex_file = std::move(kept_origin);
+  for (auto& f : faces) {
+    for (std::uint32_t& i : f) i = remap[i];
+  }
+  report.unused_vertices = pv.positions.size() - kept.size();
+  pv.positions = std::move(kept);
+  pv.texture = std::move(kept_texture);
+}
 
-  // Planar convex faces, as the kernel needs (§3.2); others divided.
-  ImportMesh& mesh = out.mesh;
-  mesh.source = source;
-  mesh.positions = positions;
+// Planar convex faces, as the kernel needs (§3.2); others divided.
+void divide_into_convex_faces(const detail::Faces& faces, double scale, const detail::FaceNamer& name,
+                              const std::string& source, MeshImportReport& report, ImportMesh& mesh) {
   for (std::size_t f = 0; f < faces.size(); ++f) {
     std::vector<Vector3d> p;
-    for (std::uint32_t i : faces[f]) p.push_back(positions[i]);
+    for (std::uint32_t i : faces[f]) p.push_back(mesh.positions[i]);
     if (detail::is_planar_convex(p, scale)) {
       mesh.faces.push_back(faces[f]);
       continue;
@@ -970,6 +958,85 @@ MeshImport prepare_mesh_import(const PolygonSoup& soup, MeshFormat format, const
       mesh.faces.push_back(std::move(piece));
     }
   }
+}
+
+// The sheet: the texture coordinates when they are an isometric development, else the
+// surface developed (cut open if allowed); the kernel has the last word.
+void attach_sheet(const PlacedVertices& pv, double scale, const MeshImportOptions& options, MeshImport& out) {
+  MeshImportReport& report = out.report;
+  ImportMesh& mesh = out.mesh;
+  std::string texture_why;
+  if (options.use_texture_coordinates && !pv.texture.empty() && pv.texture.size() == mesh.positions.size() &&
+      detail::is_isometric_development(mesh.positions, pv.texture, mesh.faces, scale, &texture_why)) {
+    mesh.material = pv.texture;
+    report.sheet_from = "texture coordinates";
+  } else {
+    const detail::Development dev = detail::develop_surface(mesh.positions, mesh.faces, options.cut_to_develop, scale);
+    report.material_mismatch_m = dev.mismatch_m;
+    if (!dev.ok) {
+      report.no_sheet_reason = dev.reason;
+      return;
+    }
+    mesh.positions = dev.positions;
+    mesh.faces = dev.faces;
+    mesh.material = dev.material;
+    out.vertex_origin.clear();
+    for (std::uint32_t v : dev.source) out.vertex_origin.push_back(pv.vertex_file[v]);
+    report.cut_vertices = dev.cut_vertices;
+    report.sheet_from = dev.cut_vertices > 0 ? "development, cut open" : "development";
+  }
+  // The kernel has the last word on the sheet: a component that it refuses gets none.
+  try {
+    Component trial;
+    apply(trial, mesh);
+  } catch (const InputError& e) {
+    mesh.material.clear();
+    report.sheet_from.clear();
+    report.no_sheet_reason = std::string("the kernel refused the development: ") + e.what();
+    return;
+  }
+  report.has_sheet = true;
+  report.vertices = mesh.positions.size();
+}
+
+}  // namespace
+
+MeshImport prepare_mesh_import(const PolygonSoup& soup, MeshFormat format, const MeshImportOptions& options,
+                               const std::string& source) {
+  options.validate();
+  MeshImport out;
+  MeshImportReport& report = out.report;
+  report.source = source;
+  report.file_vertices = soup.positions.size();
+  report.file_polygons = soup.polygons.size();
+  if (soup.polygons.empty()) throw InputError(source, "the file holds no faces");
+  PlacedVertices pv = place_vertices(soup, format, options, report);
+  const double scale = checked_extent(soup, pv, source);
+  std::vector<std::size_t> origin;  // file polygon of each face
+  detail::Faces faces = clean_polygons(soup, pv, scale, options, source, report, origin);
+  drop_unused_vertices(pv, faces, report);
+
+  const auto name = [&](std::size_t f) { return polygon_name(soup, origin[f]); };
+  detail::SurfaceStats stats;
+  try {
+    std::vector<std::uint32_t> copied_from;
+    stats = detail::orient_surface(pv.positions, pv.texture, faces, name, &copied_from);
+    for (std::uint32_t v : copied_from) pv.vertex_file.push_back(pv.vertex_file[v]);
+  } catch (const InputError& e) {
+    throw e.within(source);
+  }
+  out.vertex_origin = pv.vertex_file;
+  report.flipped_faces = stats.flipped;
+  report.split_vertices = stats.split_vertices;
+  report.pieces = stats.pieces;
+  report.closed_pieces = stats.closed_pieces;
+  report.boundary_loops = stats.boundary_loops;
+  report.euler_characteristic = stats.euler;
+
+  ImportMesh& mesh = out.mesh;
+  mesh.source = source;
+  mesh.positions = pv.positions;
+  divide_into_convex_faces(faces, scale, name, source, report, mesh);
   report.vertices = mesh.positions.size();
   report.faces = mesh.faces.size();
 
@@ -985,43 +1052,12 @@ MeshImport prepare_mesh_import(const PolygonSoup& soup, MeshFormat format, const
   if (report.non_developable_vertices > 0) {
     report.no_sheet_reason = "not developable: " + std::to_string(report.non_developable_vertices) + " of " +
                              std::to_string(report.interior_vertices) + " interior vertices have an angle defect above " +
-                             short_number(options.developable_tolerance_rad) + " rad (largest " +
+                             format_significant(options.developable_tolerance_rad, 6) + " rad (largest " +
                              degrees(report.max_abs_defect_rad) + " at vertex " + std::to_string(report.worst_vertex) +
-                             " " + point_text(report.worst_position_m) + ")";
+                             " " + geom::point_text(report.worst_position_m) + ")";
     return out;
   }
-  std::string texture_why;
-  if (options.use_texture_coordinates && !texture.empty() && texture.size() == mesh.positions.size() &&
-      detail::is_isometric_development(mesh.positions, texture, mesh.faces, scale, &texture_why)) {
-    mesh.material = texture;
-    report.sheet_from = "texture coordinates";
-  } else {
-    const detail::Development dev = detail::develop_surface(mesh.positions, mesh.faces, options.cut_to_develop, scale);
-    report.material_mismatch_m = dev.mismatch_m;
-    if (!dev.ok) {
-      report.no_sheet_reason = dev.reason;
-      return out;
-    }
-    mesh.positions = dev.positions;
-    mesh.faces = dev.faces;
-    mesh.material = dev.material;
-    out.vertex_origin.clear();
-    for (std::uint32_t v : dev.source) out.vertex_origin.push_back(vertex_file[v]);
-    report.cut_vertices = dev.cut_vertices;
-    report.sheet_from = dev.cut_vertices > 0 ? "development, cut open" : "development";
-  }
-  // The kernel has the last word on the sheet: a component that it refuses gets none.
-  try {
-    Component trial;
-    apply(trial, mesh);
-  } catch (const InputError& e) {
-    mesh.material.clear();
-    report.sheet_from.clear();
-    report.no_sheet_reason = std::string("the kernel refused the development: ") + e.what();
-    return out;
-  }
-  report.has_sheet = true;
-  report.vertices = mesh.positions.size();
+  attach_sheet(pv, scale, options, out);
   return out;
 }
 
@@ -1058,8 +1094,8 @@ std::string MeshImportReport::to_text() const {
   s += "angle defects: " + std::to_string(interior_vertices) + " interior vertices, " +
        std::to_string(non_developable_vertices) + " not developable";
   if (interior_vertices > 0) {
-    s += "; largest |defect| " + degrees(max_abs_defect_rad) + " (" + short_number(max_abs_defect_rad) +
-         " rad) at vertex " + std::to_string(worst_vertex) + " " + point_text(worst_position_m);
+    s += "; largest |defect| " + degrees(max_abs_defect_rad) + " (" + format_significant(max_abs_defect_rad, 6) +
+         " rad) at vertex " + std::to_string(worst_vertex) + " " + geom::point_text(worst_position_m);
   }
   s += "\n";
   if (has_sheet) {
@@ -1117,7 +1153,7 @@ void put_float(std::string& out, double x) { put_le(out, std::bit_cast<std::uint
 
 void MeshExportOptions::validate() const {
   if (!std::isfinite(scale) || !(scale > 0.0)) {
-    throw InputError("scale", "must be a positive finite factor (metres to file units), not " + short_number(scale));
+    throw InputError("scale", "must be a positive finite factor (metres to file units), not " + format_significant(scale, 6));
   }
 }
 

@@ -10,6 +10,7 @@
 
 #include "geometry.hpp"
 #include "papercraft/common/errors.hpp"
+#include "papercraft/common/format.hpp"
 #include "papercraft/model/operation.hpp"
 #include "sheet.hpp"
 
@@ -24,20 +25,6 @@ std::uint64_t undirected(std::uint32_t a, std::uint32_t b) {
   return (std::uint64_t{a} << 32) | b;
 }
 std::uint64_t directed(std::uint32_t a, std::uint32_t b) { return (std::uint64_t{a} << 32) | b; }
-
-std::string point_text(const Vector3d& p) {
-  std::ostringstream s;
-  s.precision(6);
-  s << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
-  return s.str();
-}
-
-std::string number(double x) {
-  std::ostringstream s;
-  s.precision(3);
-  s << x;
-  return s.str();
-}
 
 struct UnionFind {
   std::vector<std::size_t> parent;
@@ -151,7 +138,7 @@ SurfaceStats orient_surface(std::vector<Vector3d>& positions, std::vector<Vector
       std::string faces_text;
       for (const auto& [g, j] : list) faces_text += (faces_text.empty() ? "" : ", ") + name(g);
       throw InputError("the edge between vertices " + std::to_string(a) + " and " + std::to_string(b) +
-                       " at " + point_text(positions[a]) + " - " + point_text(positions[b]) + " has " +
+                       " at " + geom::point_text(positions[a]) + " - " + geom::point_text(positions[b]) + " has " +
                        std::to_string(list.size()) + " faces (" + faces_text +
                        "); a paper surface has at most two faces on an edge (non-manifold edge)");
     }
@@ -185,7 +172,7 @@ SurfaceStats orient_surface(std::vector<Vector3d>& positions, std::vector<Vector
             throw InputError("the surface cannot be oriented consistently (it is non-orientable, "
                              "like a Moebius strip): " + name(f) + " and " + name(g) +
                              " disagree across the edge between vertices " + std::to_string(a) +
-                             " and " + std::to_string(b) + " at " + point_text(positions[a]));
+                             " and " + std::to_string(b) + " at " + geom::point_text(positions[a]));
           }
         }
       }
@@ -378,212 +365,242 @@ std::vector<std::vector<std::size_t>> divide_polygon(const std::vector<Vector3d>
   return out;
 }
 
-Development develop_surface(const std::vector<Vector3d>& positions, const Faces& faces, bool allow_cuts,
-                            double scale) {
-  Development dev;
-  const std::size_t nf = faces.size();
-  std::unordered_map<std::uint64_t, std::pair<std::uint32_t, std::uint32_t>> half;  // a->b: (face, k)
-  for (std::size_t f = 0; f < nf; ++f) {
-    for (std::size_t k = 0; k < faces[f].size(); ++k) {
-      half.emplace(directed(faces[f][k], faces[f][(k + 1) % faces[f].size()]),
-                   std::make_pair(static_cast<std::uint32_t>(f), static_cast<std::uint32_t>(k)));
+namespace {
+
+constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+
+// Unfolds a surface face by face onto the sheet: each piece (connected set of faces) from its
+// largest face, breadth first across shared edges, pieces laid side by side. corner[f][k] is
+// where corner k of face f lands; the corners are numbered offset[f] + k for the classes of
+// corners that become one sheet vertex.
+class SurfaceUnfolding {
+ public:
+  SurfaceUnfolding(const std::vector<Vector3d>& positions, const Faces& faces, double scale)
+      : positions_(positions), faces_(faces), scale_(scale), nf_(faces.size()), normal_(nf_), area_(nf_),
+        corner_(nf_), rank_(nf_, kNone), piece_of_(nf_, 0), offset_(nf_ + 1, 0) {
+    for (std::size_t f = 0; f < nf_; ++f) {
+      for (std::size_t k = 0; k < faces[f].size(); ++k) {
+        half_.emplace(directed(faces[f][k], faces[f][(k + 1) % faces[f].size()]),
+                      std::make_pair(static_cast<std::uint32_t>(f), static_cast<std::uint32_t>(k)));
+      }
+    }
+    for (std::size_t f = 0; f < nf_; ++f) {
+      const Vector3d a = face_vector_area(positions, faces[f]);
+      area_[f] = a.norm();
+      normal_[f] = a.normalized();
+    }
+    for (std::size_t f = 0; f < nf_; ++f) offset_[f + 1] = offset_[f] + faces[f].size();
+  }
+
+  void unfold_pieces() {
+    std::vector<char> seen(nf_, 0);
+    for (std::size_t seed = 0; seed < nf_; ++seed) {
+      if (seen[seed]) continue;
+      const std::vector<std::size_t> piece = collect_piece(seed, seen);
+      const std::size_t root = root_of(piece);
+      lay_root(root);
+      unfold_from(root);
+      place_piece(piece);
+      record_topology(piece);
     }
   }
-  std::vector<Vector3d> normal(nf);
-  std::vector<double> area(nf);
-  for (std::size_t f = 0; f < nf; ++f) {
-    const Vector3d a = face_vector_area(positions, faces[f]);
-    area[f] = a.norm();
-    normal[f] = a.normalized();
+
+  // Corners of a vertex that unfold to one point are one vertex on the sheet.
+  UnionFind corner_classes(bool allow_cuts) const {
+    UnionFind classes(offset_.back());
+    // On a disc every loop shrinks to a point, so the points of a vertex can differ only by
+    // rounding or by defects under the tolerance: it stays one vertex, never a cut. Elsewhere (a
+    // cylinder, a ring) they may lie apart, and with allow_cuts the surface is cut open there.
+    std::vector<std::size_t> first(positions_.size(), kNone);
+    for (std::size_t f = 0; f < nf_; ++f) {
+      if (allow_cuts && !disc_[piece_of_[f]]) continue;
+      for (std::size_t k = 0; k < faces_[f].size(); ++k) {
+        std::size_t& c = first[faces_[f][k]];
+        if (c == kNone) c = offset_[f] + k;
+        classes.unite(c, offset_[f] + k);
+      }
+    }
+    if (allow_cuts) unite_across_edges(classes);
+    return classes;
   }
-  // corner[f][k]: where corner k of face f lies on the sheet.
-  std::vector<std::vector<Vector2d>> corner(nf);
-  std::vector<std::size_t> rank(nf, std::numeric_limits<std::size_t>::max());  // visiting order
-  std::vector<char> seen(nf, 0);
-  std::size_t next_rank = 0;
-  double laid_max_u = -INFINITY;
-  std::vector<Eigen::AlignedBox2d> boxes;
-  std::vector<std::size_t> piece_of(nf, 0);
-  std::vector<char> disc;  // per piece
-  for (std::size_t seed = 0; seed < nf; ++seed) {
-    if (seen[seed]) continue;
-    // The piece's faces, then its largest face as the root (ties: lowest index).
+
+  // Each class: its point is the corner of the face unfolded first (class -> (rank, corner)).
+  std::unordered_map<std::size_t, std::pair<std::size_t, std::size_t>> representatives(UnionFind& classes) const {
+    std::unordered_map<std::size_t, std::pair<std::size_t, std::size_t>> representative;
+    for (std::size_t f = 0; f < nf_; ++f) {
+      for (std::size_t k = 0; k < faces_[f].size(); ++k) {
+        const std::size_t cls = classes.find(offset_[f] + k);
+        auto [it, fresh] = representative.emplace(cls, std::make_pair(rank_[f], offset_[f] + k));
+        if (!fresh && rank_[f] < it->second.first) it->second = {rank_[f], offset_[f] + k};
+      }
+    }
+    return representative;
+  }
+
+  Vector2d corner_point(std::size_t c) const {
+    const std::size_t h = static_cast<std::size_t>(std::upper_bound(offset_.begin(), offset_.end(), c) - offset_.begin()) - 1;
+    return corner_[h][c - offset_[h]];
+  }
+  std::size_t corner_index(std::size_t f, std::size_t k) const { return offset_[f] + k; }
+  std::size_t piece_of(std::size_t f) const { return piece_of_[f]; }
+  bool is_disc(std::size_t piece) const { return disc_[piece]; }
+
+ private:
+  // The piece's faces, reached across shared edges from `seed`.
+  std::vector<std::size_t> collect_piece(std::size_t seed, std::vector<char>& seen) const {
     std::vector<std::size_t> piece{seed};
     seen[seed] = 1;
     for (std::size_t i = 0; i < piece.size(); ++i) {
-      const auto& face = faces[piece[i]];
+      const auto& face = faces_[piece[i]];
       for (std::size_t k = 0; k < face.size(); ++k) {
-        auto it = half.find(directed(face[(k + 1) % face.size()], face[k]));
-        if (it != half.end() && !seen[it->second.first]) {
+        auto it = half_.find(directed(face[(k + 1) % face.size()], face[k]));
+        if (it != half_.end() && !seen[it->second.first]) {
           seen[it->second.first] = 1;
           piece.push_back(it->second.first);
         }
       }
     }
+    return piece;
+  }
+
+  // The piece's largest face (ties: lowest index).
+  std::size_t root_of(const std::vector<std::size_t>& piece) const {
     std::size_t root = piece[0];
     for (std::size_t f : piece) {
-      if (area[f] > area[root] || (area[f] == area[root] && f < root)) root = f;
+      if (area_[f] > area_[root] || (area_[f] == area_[root] && f < root)) root = f;
     }
-    // The root keeps world coordinates projected on its plane: a sheet lying in the XY plane
-    // front side up gets material (u, v) = (x, y), as create_sheet does.
-    {
-      const Vector3d n = normal[root];
-      Vector3d u = Vector3d::UnitX() - n.x() * n;
-      if (u.norm() < 0.5) u = Vector3d::UnitY() - n.y() * n;
-      u.normalize();
-      const Vector3d v = n.cross(u);
-      for (std::uint32_t i : faces[root]) corner[root].emplace_back(positions[i].dot(u), positions[i].dot(v));
-    }
-    rank[root] = next_rank++;
+    return root;
+  }
+
+  // The root keeps world coordinates projected on its plane: a sheet lying in the XY plane
+  // front side up gets material (u, v) = (x, y), as create_sheet does.
+  void lay_root(std::size_t root) {
+    const Vector3d n = normal_[root];
+    Vector3d u = Vector3d::UnitX() - n.x() * n;
+    if (u.norm() < 0.5) u = Vector3d::UnitY() - n.y() * n;
+    u.normalize();
+    const Vector3d v = n.cross(u);
+    for (std::uint32_t i : faces_[root]) corner_[root].emplace_back(positions_[i].dot(u), positions_[i].dot(v));
+    rank_[root] = next_rank_++;
+  }
+
+  void unfold_from(std::size_t root) {
     std::deque<std::size_t> queue{root};
     while (!queue.empty()) {
       const std::size_t f = queue.front();
       queue.pop_front();
-      const auto& face = faces[f];
+      const auto& face = faces_[f];
       for (std::size_t k = 0; k < face.size(); ++k) {
         const std::uint32_t a = face[k], b = face[(k + 1) % face.size()];
-        auto it = half.find(directed(b, a));
-        if (it == half.end()) continue;
+        auto it = half_.find(directed(b, a));
+        if (it == half_.end()) continue;
         const std::size_t g = it->second.first;
-        if (rank[g] != std::numeric_limits<std::size_t>::max()) continue;
+        if (rank_[g] != kNone) continue;
         // Unfold g about the shared edge: its own rigid frame on a -> b, placed on the sheet
         // along the edge's image in f. g lies right of a -> b (it runs b -> a), in 3D and on
         // the sheet alike, so the map keeps orientation.
-        const Vector3d e1 = (positions[b] - positions[a]).normalized();
-        const Vector3d e2 = normal[g].cross(e1);
-        const Vector2d ma = corner[f][k], mb = corner[f][(k + 1) % face.size()];
+        const Vector3d e1 = (positions_[b] - positions_[a]).normalized();
+        const Vector3d e2 = normal_[g].cross(e1);
+        const Vector2d ma = corner_[f][k], mb = corner_[f][(k + 1) % face.size()];
         const Vector2d d = (mb - ma).normalized(), d_perp(-d.y(), d.x());
-        for (std::uint32_t i : faces[g]) {
-          const Vector3d r = positions[i] - positions[a];
-          corner[g].push_back(ma + r.dot(e1) * d + r.dot(e2) * d_perp);
+        for (std::uint32_t i : faces_[g]) {
+          const Vector3d r = positions_[i] - positions_[a];
+          corner_[g].push_back(ma + r.dot(e1) * d + r.dot(e2) * d_perp);
         }
-        rank[g] = next_rank++;
+        rank_[g] = next_rank_++;
         queue.push_back(g);
       }
     }
-    // Lay pieces side by side where their sheets would overlap.
+  }
+
+  // Lay pieces side by side where their sheets would overlap.
+  void place_piece(const std::vector<std::size_t>& piece) {
     Eigen::AlignedBox2d box;
     for (std::size_t f : piece) {
-      for (const Vector2d& m : corner[f]) box.extend(m);
+      for (const Vector2d& m : corner_[f]) box.extend(m);
     }
     bool overlaps = false;
-    for (const auto& other : boxes) overlaps = overlaps || other.intersects(box);
+    for (const auto& other : boxes_) overlaps = overlaps || other.intersects(box);
     if (overlaps) {
-      const Vector2d shift(laid_max_u + 0.05 * scale - box.min().x(), 0.0);
+      const Vector2d shift(laid_max_u_ + 0.05 * scale_ - box.min().x(), 0.0);
       for (std::size_t f : piece) {
-        for (Vector2d& m : corner[f]) m += shift;
+        for (Vector2d& m : corner_[f]) m += shift;
       }
       box.translate(shift);
     }
-    laid_max_u = std::max(laid_max_u, box.max().x());
-    boxes.push_back(box);
-    // Is the piece a disc (Euler characteristic 1, one boundary loop)?
-    Faces own;
-    for (std::size_t f : piece) {
-      own.push_back(faces[f]);
-      piece_of[f] = disc.size();
-    }
-    SurfaceStats topology;
-    count_topology(positions, own, topology);
-    disc.push_back(topology.euler == 1 && topology.boundary_loops == 1);
+    laid_max_u_ = std::max(laid_max_u_, box.max().x());
+    boxes_.push_back(box);
   }
 
-  // Corners of a vertex that unfold to one point are one vertex on the sheet.
-  std::vector<std::size_t> offset(nf + 1, 0);
-  for (std::size_t f = 0; f < nf; ++f) offset[f + 1] = offset[f] + faces[f].size();
-  UnionFind classes(offset.back());
-  const double exact = kMaterialTolerance * scale, apart = kSeparateTolerance * scale;
-  // On a disc every loop shrinks to a point, so the points of a vertex can differ only by
-  // rounding or by defects under the tolerance: it stays one vertex, never a cut. Elsewhere (a
-  // cylinder, a ring) they may lie apart, and with allow_cuts the surface is cut open there.
-  {
-    std::vector<std::size_t> first(positions.size(), std::numeric_limits<std::size_t>::max());
-    for (std::size_t f = 0; f < nf; ++f) {
-      if (allow_cuts && !disc[piece_of[f]]) continue;
-      for (std::size_t k = 0; k < faces[f].size(); ++k) {
-        std::size_t& c = first[faces[f][k]];
-        if (c == std::numeric_limits<std::size_t>::max()) c = offset[f] + k;
-        classes.unite(c, offset[f] + k);
-      }
+  // Is the piece a disc (Euler characteristic 1, one boundary loop)?
+  void record_topology(const std::vector<std::size_t>& piece) {
+    Faces own;
+    for (std::size_t f : piece) {
+      own.push_back(faces_[f]);
+      piece_of_[f] = disc_.size();
     }
+    SurfaceStats topology;
+    count_topology(positions_, own, topology);
+    disc_.push_back(topology.euler == 1 && topology.boundary_loops == 1);
   }
-  if (allow_cuts) {
-    for (std::size_t f = 0; f < nf; ++f) {
-      if (disc[piece_of[f]]) continue;
-      const auto& face = faces[f];
+
+  // Off the discs, the corners on both sides of an edge that unfold to the same points.
+  void unite_across_edges(UnionFind& classes) const {
+    const double apart = kSeparateTolerance * scale_;
+    for (std::size_t f = 0; f < nf_; ++f) {
+      if (disc_[piece_of_[f]]) continue;
+      const auto& face = faces_[f];
       for (std::size_t k = 0; k < face.size(); ++k) {
         const std::uint32_t a = face[k], b = face[(k + 1) % face.size()];
-        auto it = half.find(directed(b, a));
-        if (it == half.end()) continue;
+        auto it = half_.find(directed(b, a));
+        if (it == half_.end()) continue;
         const std::size_t g = it->second.first, j = it->second.second;  // g runs b -> a at j
-        const std::size_t ga = offset[g] + (j + 1) % faces[g].size(), gb = offset[g] + j;
-        const std::size_t fa = offset[f] + k, fb = offset[f] + (k + 1) % face.size();
-        auto at = [&](std::size_t c) {
-          const std::size_t h = static_cast<std::size_t>(std::upper_bound(offset.begin(), offset.end(), c) - offset.begin()) - 1;
-          return corner[h][c - offset[h]];
-        };
-        if ((at(fa) - at(ga)).norm() <= apart && (at(fb) - at(gb)).norm() <= apart) {
+        const std::size_t ga = offset_[g] + (j + 1) % faces_[g].size(), gb = offset_[g] + j;
+        const std::size_t fa = offset_[f] + k, fb = offset_[f] + (k + 1) % face.size();
+        if ((corner_point(fa) - corner_point(ga)).norm() <= apart &&
+            (corner_point(fb) - corner_point(gb)).norm() <= apart) {
           classes.unite(fa, ga);
           classes.unite(fb, gb);
         }
       }
     }
   }
-  // Each class: its point is the corner of the face unfolded first; the others must agree.
-  std::unordered_map<std::size_t, std::pair<std::size_t, std::size_t>> representative;  // class -> (rank, corner)
-  for (std::size_t f = 0; f < nf; ++f) {
-    for (std::size_t k = 0; k < faces[f].size(); ++k) {
-      const std::size_t cls = classes.find(offset[f] + k);
-      auto [it, fresh] = representative.emplace(cls, std::make_pair(rank[f], offset[f] + k));
-      if (!fresh && rank[f] < it->second.first) it->second = {rank[f], offset[f] + k};
-    }
-  }
-  auto corner_point = [&](std::size_t c) {
-    const std::size_t h = static_cast<std::size_t>(std::upper_bound(offset.begin(), offset.end(), c) - offset.begin()) - 1;
-    return corner[h][c - offset[h]];
-  };
-  std::uint32_t worst_vertex = 0;
-  std::size_t worst_piece = 0;
-  for (std::size_t f = 0; f < nf; ++f) {
-    for (std::size_t k = 0; k < faces[f].size(); ++k) {
-      const std::size_t c = offset[f] + k;
-      const double gap = (corner_point(c) - corner_point(representative.at(classes.find(c)).second)).norm();
-      if (gap > dev.mismatch_m) {
-        dev.mismatch_m = gap;
-        worst_vertex = faces[f][k];
-        worst_piece = piece_of[f];
-      }
-    }
-  }
-  if (dev.mismatch_m > exact) {
-    const std::string where = "vertex " + std::to_string(worst_vertex) + " at " + point_text(positions[worst_vertex]);
-    if (!allow_cuts && !disc[worst_piece] && dev.mismatch_m > apart) {
-      dev.reason = "the surface unfolds without stretching but not into one piece: " + where +
-                   " unfolds to points " + number(dev.mismatch_m) +
-                   " m apart (it is not a disc: a cylinder or a ring needs a cut; cut_to_develop / "
-                   "--cut-to-develop cuts it open along edges)";
-    } else {
-      dev.reason = "unfolding face by face, " + where + " lands at points " + number(dev.mismatch_m) +
-                   " m apart, more than the " + number(exact) +
-                   " m the kernel's isometry check allows (angle defects just under the "
-                   "tolerance, or coordinates of low precision)";
-    }
-    return dev;
-  }
-  // One vertex per class; the first class of a vertex keeps its index.
+
+  const std::vector<Vector3d>& positions_;
+  const Faces& faces_;
+  double scale_;
+  std::size_t nf_;
+  std::unordered_map<std::uint64_t, std::pair<std::uint32_t, std::uint32_t>> half_;  // a->b: (face, k)
+  std::vector<Vector3d> normal_;
+  std::vector<double> area_;
+  std::vector<std::vector<Vector2d>> corner_;
+  std::vector<std::size_t> rank_;  // visiting order
+  std::size_t next_rank_ = 0;
+  double laid_max_u_ = -INFINITY;
+  std::vector<Eigen::AlignedBox2d> boxes_;
+  std::vector<std::size_t> piece_of_;
+  std::vector<char> disc_;  // per piece
+  std::vector<std::size_t> offset_;
+};
+
+// One vertex per class; the first class of a vertex keeps its index.
+void split_classes_into_vertices(const std::vector<Vector3d>& positions, const Faces& faces,
+                                 const SurfaceUnfolding& unfolding, UnionFind& classes,
+                                 const std::unordered_map<std::size_t, std::pair<std::size_t, std::size_t>>& representative,
+                                 Development& dev) {
   dev.positions = positions;
   dev.material.assign(positions.size(), Vector2d::Zero());
   dev.source.resize(positions.size());
   std::iota(dev.source.begin(), dev.source.end(), 0u);
   dev.faces = faces;
-  std::vector<std::size_t> first_class(positions.size(), std::numeric_limits<std::size_t>::max());
+  std::vector<std::size_t> first_class(positions.size(), kNone);
   std::unordered_map<std::size_t, std::uint32_t> copy_of;
-  for (std::size_t f = 0; f < nf; ++f) {
+  for (std::size_t f = 0; f < faces.size(); ++f) {
     for (std::size_t k = 0; k < faces[f].size(); ++k) {
       const std::uint32_t v = faces[f][k];
-      const std::size_t cls = classes.find(offset[f] + k);
-      const Vector2d m = corner_point(representative.at(cls).second);
-      if (first_class[v] == std::numeric_limits<std::size_t>::max()) {
+      const std::size_t cls = classes.find(unfolding.corner_index(f, k));
+      const Vector2d m = unfolding.corner_point(representative.at(cls).second);
+      if (first_class[v] == kNone) {
         first_class[v] = cls;
         dev.material[v] = m;
       }
@@ -599,6 +616,47 @@ Development develop_surface(const std::vector<Vector3d>& positions, const Faces&
       dev.faces[f][k] = it->second;
     }
   }
+}
+
+}  // namespace
+
+Development develop_surface(const std::vector<Vector3d>& positions, const Faces& faces, bool allow_cuts,
+                            double scale) {
+  Development dev;
+  SurfaceUnfolding unfolding(positions, faces, scale);
+  unfolding.unfold_pieces();
+  UnionFind classes = unfolding.corner_classes(allow_cuts);
+  const double exact = kMaterialTolerance * scale, apart = kSeparateTolerance * scale;
+  const auto representative = unfolding.representatives(classes);
+  std::uint32_t worst_vertex = 0;
+  std::size_t worst_piece = 0;
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    for (std::size_t k = 0; k < faces[f].size(); ++k) {
+      const std::size_t c = unfolding.corner_index(f, k);
+      const double gap = (unfolding.corner_point(c) - unfolding.corner_point(representative.at(classes.find(c)).second)).norm();
+      if (gap > dev.mismatch_m) {
+        dev.mismatch_m = gap;
+        worst_vertex = faces[f][k];
+        worst_piece = unfolding.piece_of(f);
+      }
+    }
+  }
+  if (dev.mismatch_m > exact) {
+    const std::string where = "vertex " + std::to_string(worst_vertex) + " at " + geom::point_text(positions[worst_vertex]);
+    if (!allow_cuts && !unfolding.is_disc(worst_piece) && dev.mismatch_m > apart) {
+      dev.reason = "the surface unfolds without stretching but not into one piece: " + where +
+                   " unfolds to points " + format_significant(dev.mismatch_m, 3) +
+                   " m apart (it is not a disc: a cylinder or a ring needs a cut; cut_to_develop / "
+                   "--cut-to-develop cuts it open along edges)";
+    } else {
+      dev.reason = "unfolding face by face, " + where + " lands at points " + format_significant(dev.mismatch_m, 3) +
+                   " m apart, more than the " + format_significant(exact, 3) +
+                   " m the kernel's isometry check allows (angle defects just under the "
+                   "tolerance, or coordinates of low precision)";
+    }
+    return dev;
+  }
+  split_classes_into_vertices(positions, faces, unfolding, classes, representative, dev);
   std::string why;
   if (!is_isometric_development(dev.positions, dev.material, dev.faces, scale, &why)) {
     dev.reason = "the unfolding is not isometric within the kernel's tolerance: " + why;
@@ -633,8 +691,8 @@ bool is_isometric_development(const std::vector<Vector3d>& positions, const std:
       for (const auto& pr : pairs) {
         if (std::abs(pr[0] - pr[1]) > 0.5 * (1e-7 * pr[1] + tol)) {
           if (why) {
-            *why = "face " + std::to_string(f) + ": a side or diagonal is " + number(pr[0]) + " m in 3D and " +
-                   number(pr[1]) + " m on the sheet";
+            *why = "face " + std::to_string(f) + ": a side or diagonal is " + format_significant(pr[0], 3) + " m in 3D and " +
+                   format_significant(pr[1], 3) + " m on the sheet";
           }
           return false;
         }

@@ -13,6 +13,7 @@
 
 #include "geometry.hpp"
 #include "papercraft/common/errors.hpp"
+#include "papercraft/common/format.hpp"
 #include "import.hpp"
 #include "kernel_ops.hpp"
 #include "sheet.hpp"
@@ -52,25 +53,15 @@ namespace {
 using Eigen::Vector2d;
 using Eigen::Vector3d;
 
-std::string fmt(double x) {
-  std::ostringstream s;
-  s.precision(6);
-  s << x;
-  return s.str();
-}
-
-std::string fmt(const Vector3d& p, bool two_d = false) {
-  return "(" + fmt(p.x()) + ", " + fmt(p.y()) + (two_d ? "" : ", " + fmt(p.z())) + ")";
-}
 
 void require_finite(double x, const std::string& what) {
-  if (!std::isfinite(x)) throw InputError(what + " is " + fmt(x) + "; it must be a finite number");
+  if (!std::isfinite(x)) throw InputError(what + " is " + format_significant(x, 6) + "; it must be a finite number");
 }
 
 void require_finite(const Vector3d& p, const std::string& what) {
   for (int i = 0; i < 3; ++i) {
     if (!std::isfinite(p[i])) {
-      throw InputError(what + " has a non-finite coordinate " + fmt(p[i]));
+      throw InputError(what + " has a non-finite coordinate " + format_significant(p[i], 6));
     }
   }
 }
@@ -279,8 +270,8 @@ EdgeId find_edge(const Component& c, const EdgeSelector& s, EdgePreference prefe
       }
       if (!best.valid() || best_d > tolerance) {
         throw InputError("no edge passes through " + std::string(material ? "material" : "world") +
-                         " point " + fmt(s.point, material) +
-                         (best.valid() ? " (nearest: " + to_string(best) + " at " + fmt(best_d) + " m)"
+                         " point " + geom::point_text(s.point, material) +
+                         (best.valid() ? " (nearest: " + to_string(best) + " at " + format_significant(best_d, 6) + " m)"
                                        : ""));
       }
       return best;
@@ -351,71 +342,96 @@ struct SplitPlan {
   bool left_first = true;           // nodes on_line[0]..on_line[1] are the left (s > 0) part
 };
 
-}  // namespace
+// A crossed edge: the crossing point in material coordinates, and the vertex and two child
+// edges it becomes once split.
+struct Crossing {
+  EdgeId edge;
+  Vector2d material;
+};
+struct SplitEdge {
+  VertexId vertex;
+  EdgeId first, second;  // edge.vertices[0] -> x, x -> edge.vertices[1]
+};
 
-
-// SPLIT (§4.1, §4.4) along the material line through m0 and m1, within `tx`: every face of the
-// flat region around `seed` (or `seed` alone) that the line crosses is divided. Returns the new
-// edges along the line. Throws InputError before changing anything if the line is unusable.
-std::vector<EdgeId> crease_in(Transaction& tx, FaceId seed, const Vector2d& m0, const Vector2d& m1,
-                              Crease::Scope scope, bool allow_existing) {
-  const Component& c = tx.component();
-  if ((m1 - m0).norm() < c.feature_tolerance()) {
-    throw InputError("the crease points coincide; they must define a line");
-  }
-  const Vector2d dir = (m1 - m0).normalized();
-
-  // The flat region: faces joined to the seed by creases (same plane, same sheet frame).
+// The flat region: faces joined to the seed by creases (same plane, same sheet frame); the seed
+// alone for Crease::Scope::Face.
+std::vector<FaceId> flat_region(const Component& c, FaceId seed, Crease::Scope scope) {
   std::vector<FaceId> region{seed};
-  {
-    std::vector<char> in(c.face_slots(), 0);
-    in[seed.index()] = 1;
-    if (scope == Crease::Scope::Region) {
-      for (std::size_t head = 0; head < region.size(); ++head) {
-        for (EdgeId e : c.face(region[head]).edges) {
-          const Edge& edge = c.edge(e);
-          if (edge.kind != EdgeKind::Crease) continue;
-          const FaceId g = edge.faces[0] == region[head] ? edge.faces[1] : edge.faces[0];
-          if (!in[g.index()]) {
-            in[g.index()] = 1;
-            region.push_back(g);
-          }
+  std::vector<char> in(c.face_slots(), 0);
+  in[seed.index()] = 1;
+  if (scope == Crease::Scope::Region) {
+    for (std::size_t head = 0; head < region.size(); ++head) {
+      for (EdgeId e : c.face(region[head]).edges) {
+        const Edge& edge = c.edge(e);
+        if (edge.kind != EdgeKind::Crease) continue;
+        const FaceId g = edge.faces[0] == region[head] ? edge.faces[1] : edge.faces[0];
+        if (!in[g.index()]) {
+          in[g.index()] = 1;
+          region.push_back(g);
         }
       }
     }
-    std::sort(region.begin(), region.end());
   }
+  std::sort(region.begin(), region.end());
+  return region;
+}
 
-  // Signed distances of the region's vertices to the line (material coordinates).
-  const double snap = c.snap_tolerance();
-  std::vector<double> s_of(c.vertex_slots(), std::numeric_limits<double>::quiet_NaN());
-  auto s = [&](VertexId v) {
-    double& d = s_of[v.index()];
+// SPLIT along one material line (§4.1, §4.4): plans every face split first (nothing changes
+// until all are known to be valid), then splits the crossed edges, the faces, and gives the
+// faces beside a split edge its new vertex.
+class LineSplit {
+ public:
+  LineSplit(Transaction& tx, const Vector2d& m0, const Vector2d& m1)
+      : tx_(tx), c_(tx.component()), m0_(m0), dir_((m1 - m0).normalized()),
+        snap_(c_.snap_tolerance()), s_of_(c_.vertex_slots(), std::numeric_limits<double>::quiet_NaN()) {}
+
+  // Signed distance of a vertex to the line (material coordinates), 0 within the snap tolerance.
+  double s(VertexId v) {
+    double& d = s_of_[v.index()];
     if (std::isnan(d)) {
-      d = geom::cross2(dir, c.material(v) - m0);
-      if (std::abs(d) <= snap) d = 0.0;
+      d = geom::cross2(dir_, c_.material(v) - m0_);
+      if (std::abs(d) <= snap_) d = 0.0;
     }
     return d;
-  };
+  }
 
-  // Plan every split first; nothing changes until all are known to be valid.
-  std::vector<SplitPlan> plans;
-  struct Crossing {
-    EdgeId edge;
-    Vector2d material;
-  };
-  std::vector<Crossing> crossings;
-  std::unordered_map<std::uint32_t, int> crossing_of_edge;
-  for (FaceId f : region) {
-    const Face& face = c.face(f);
-    bool pos = false, neg = false;
-    for (VertexId v : face.vertices) {
-      pos = pos || s(v) > 0.0;
-      neg = neg || s(v) < 0.0;
+  // Plans the split of every face of `region` the line crosses; returns how many it found.
+  std::size_t plan(const std::vector<FaceId>& region) {
+    for (FaceId f : region) {
+      if (auto p = plan_face(f)) plans_.push_back(std::move(*p));
     }
-    if (!(pos && neg)) continue;
-    SplitPlan plan;
-    plan.face = f;
+    return plans_.size();
+  }
+
+  // Carries the plans out; returns the new edges along the line, sorted.
+  std::vector<EdgeId> apply() {
+    split_crossed_edges();
+    std::vector<char> is_split_face(c_.face_slots(), 0);
+    for (const SplitPlan& plan : plans_) is_split_face[plan.face.index()] = 1;
+    std::vector<EdgeId> line_edges;
+    for (const SplitPlan& plan : plans_) line_edges.push_back(split_face(plan));
+    add_vertices_beside(is_split_face);
+    std::sort(line_edges.begin(), line_edges.end());
+    return line_edges;
+  }
+
+ private:
+  // The crossing on edge `e` (shared by both faces of the edge), made on first use.
+  int crossing_on(EdgeId e) {
+    auto it = crossing_of_edge_.find(e.value);
+    if (it != crossing_of_edge_.end()) return it->second;
+    // Interpolate along the edge's own direction so both faces agree on the point.
+    const Edge& edge = c_.edge(e);
+    const VertexId e0 = edge.vertices[0], e1 = edge.vertices[1];
+    const double t = s(e0) / (s(e0) - s(e1));
+    const int index = static_cast<int>(crossings_.size());
+    crossings_.push_back({e, c_.material(e0) + t * (c_.material(e1) - c_.material(e0))});
+    crossing_of_edge_.emplace(e.value, index);
+    return index;
+  }
+
+  // The face's boundary with crossing points inserted.
+  void add_nodes(const Face& face, SplitPlan& plan) {
     const std::size_t n = face.vertices.size();
     for (std::size_t i = 0; i < n; ++i) {
       const VertexId a = face.vertices[i], b = face.vertices[(i + 1) % n];
@@ -423,32 +439,62 @@ std::vector<EdgeId> crease_in(Transaction& tx, FaceId seed, const Vector2d& m0, 
       node.vertex = a;
       node.edge = face.edges[i];
       node.s = s(a);
-      node.material = c.material(a);
+      node.material = c_.material(a);
       plan.nodes.push_back(node);
       if (s(a) * s(b) < 0.0) {
         const EdgeId e = face.edges[i];
-        auto it = crossing_of_edge.find(e.value);
-        int index;
-        if (it == crossing_of_edge.end()) {
-          // Interpolate along the edge's own direction so both faces agree on the point.
-          const Edge& edge = c.edge(e);
-          const VertexId e0 = edge.vertices[0], e1 = edge.vertices[1];
-          const double t = s(e0) / (s(e0) - s(e1));
-          index = static_cast<int>(crossings.size());
-          crossings.push_back({e, c.material(e0) + t * (c.material(e1) - c.material(e0))});
-          crossing_of_edge.emplace(e.value, index);
-        } else {
-          index = it->second;
-        }
+        const int index = crossing_on(e);
         SplitPlan::Node x;
         x.crossing = index;
         x.edge = e;
         x.second_half = true;
         x.s = 0.0;
-        x.material = crossings[static_cast<std::size_t>(index)].material;
+        x.material = crossings_[static_cast<std::size_t>(index)].material;
         plan.nodes.push_back(x);
       }
     }
+  }
+
+  // Refuse slivers: each part must be wider than the feature tolerance.
+  void refuse_sliver(FaceId f, const Face& face, const SplitPlan& plan) {
+    const std::size_t m = plan.nodes.size();
+    std::vector<Vector2d> part_a, part_b;
+    for (std::size_t k = plan.on_line[0];; k = (k + 1) % m) {
+      part_a.push_back(plan.nodes[k].material);
+      if (k == plan.on_line[1]) break;
+    }
+    for (std::size_t k = plan.on_line[1];; k = (k + 1) % m) {
+      part_b.push_back(plan.nodes[k].material);
+      if (k == plan.on_line[0]) break;
+    }
+    const double width = std::min(geom::convex_width(part_a), geom::convex_width(part_b));
+    if (width >= c_.feature_tolerance()) return;
+    double nearest = INFINITY;
+    VertexId near_v;
+    for (VertexId v : face.vertices) {
+      if (s(v) != 0.0 && std::abs(s(v)) < nearest) {
+        nearest = std::abs(s(v));
+        near_v = v;
+      }
+    }
+    throw InputError("the crease line passes " + format_significant(nearest, 6) + " m from vertex " +
+                     to_string(near_v) + " of face " + to_string(f) +
+                     ", which would leave a sliver narrower than " +
+                     format_significant(c_.feature_tolerance(), 6) + " m; move the line or pass it through the vertex");
+  }
+
+  // The split of face `f`, or nothing when the line does not cross it.
+  std::optional<SplitPlan> plan_face(FaceId f) {
+    const Face& face = c_.face(f);
+    bool pos = false, neg = false;
+    for (VertexId v : face.vertices) {
+      pos = pos || s(v) > 0.0;
+      neg = neg || s(v) < 0.0;
+    }
+    if (!(pos && neg)) return std::nullopt;
+    SplitPlan plan;
+    plan.face = f;
+    add_nodes(face, plan);
     std::vector<std::size_t> zeros;
     for (std::size_t k = 0; k < plan.nodes.size(); ++k) {
       if (plan.nodes[k].s == 0.0) zeros.push_back(k);
@@ -460,95 +506,52 @@ std::vector<EdgeId> crease_in(Transaction& tx, FaceId seed, const Vector2d& m0, 
     plan.on_line[0] = zeros[0];
     plan.on_line[1] = zeros[1];
     plan.left_first = plan.nodes[(zeros[0] + 1) % plan.nodes.size()].s > 0.0;
-    // Refuse slivers: each part must be wider than the feature tolerance.
-    const std::size_t m = plan.nodes.size();
-    std::vector<Vector2d> part_a, part_b;
-    for (std::size_t k = zeros[0];; k = (k + 1) % m) {
-      part_a.push_back(plan.nodes[k].material);
-      if (k == zeros[1]) break;
-    }
-    for (std::size_t k = zeros[1];; k = (k + 1) % m) {
-      part_b.push_back(plan.nodes[k].material);
-      if (k == zeros[0]) break;
-    }
-    const double width = std::min(geom::convex_width(part_a), geom::convex_width(part_b));
-    if (width < c.feature_tolerance()) {
-      double nearest = INFINITY;
-      VertexId near_v;
-      for (VertexId v : face.vertices) {
-        if (s(v) != 0.0 && std::abs(s(v)) < nearest) {
-          nearest = std::abs(s(v));
-          near_v = v;
-        }
-      }
-      throw InputError("the crease line passes " + fmt(nearest) + " m from vertex " +
-                       to_string(near_v) + " of face " + to_string(f) +
-                       ", which would leave a sliver narrower than " +
-                       fmt(c.feature_tolerance()) + " m; move the line or pass it through the vertex");
-    }
-    plans.push_back(std::move(plan));
-  }
-  if (plans.empty()) {
-    bool touches = false;
-    for (VertexId v : c.face(seed).vertices) touches = touches || s(v) == 0.0;
-    if (touches && allow_existing) return {};
-    if (!touches) {
-      throw InputError("the crease line through " + fmt(Vector3d(m0.x(), m0.y(), 0), true) +
-                       " and " + fmt(Vector3d(m1.x(), m1.y(), 0), true) + " misses face " +
-                       to_string(seed) +
-                       (scope == Crease::Scope::Region ? " and its flat region" : ""));
-    }
-    throw InputError("the crease line runs along existing edges of face " + to_string(seed) +
-                     " (or touches only a corner); there is nothing to split");
+    refuse_sliver(f, face, plan);
+    return plan;
   }
 
   // Split every crossed edge once: a new vertex and two child edges.
-  struct SplitEdge {
-    VertexId vertex;
-    EdgeId first, second;  // edge.vertices[0] -> x, x -> edge.vertices[1]
-  };
-  std::vector<SplitEdge> split(crossings.size());
-  for (std::size_t k = 0; k < crossings.size(); ++k) {
-    const EdgeId e = crossings[k].edge;
-    const Edge parent = c.edge(e);
-    const VertexId e0 = parent.vertices[0], e1 = parent.vertices[1];
-    const double t = s(e0) / (s(e0) - s(e1));
-    const Vector3d p = c.position(e0) + t * (c.position(e1) - c.position(e0));
-    const VertexId x = tx.add_vertex(p, crossings[k].material);
-    const EdgeId first = tx.add_edge(e0, x, parent.kind, parent.fold_angle_rad);
-    const EdgeId second = tx.add_edge(x, e1, parent.kind, parent.fold_angle_rad);
-    for (EdgeId child : {first, second}) {
-      Edge& ce = tx.edge(child);
-      ce.faces = parent.faces;
-      ce.parent = e;
+  void split_crossed_edges() {
+    split_.resize(crossings_.size());
+    for (std::size_t k = 0; k < crossings_.size(); ++k) {
+      const EdgeId e = crossings_[k].edge;
+      const Edge parent = c_.edge(e);
+      const VertexId e0 = parent.vertices[0], e1 = parent.vertices[1];
+      const double t = s(e0) / (s(e0) - s(e1));
+      const Vector3d p = c_.position(e0) + t * (c_.position(e1) - c_.position(e0));
+      const VertexId x = tx_.add_vertex(p, crossings_[k].material);
+      const EdgeId first = tx_.add_edge(e0, x, parent.kind, parent.fold_angle_rad);
+      const EdgeId second = tx_.add_edge(x, e1, parent.kind, parent.fold_angle_rad);
+      for (EdgeId child : {first, second}) {
+        Edge& ce = tx_.edge(child);
+        ce.faces = parent.faces;
+        ce.parent = e;
+      }
+      Edge& pe = tx_.edge(e);
+      pe.children = {first, second};
+      tx_.hide(e);
+      split_[k] = {x, first, second};
     }
-    Edge& pe = tx.edge(e);
-    pe.children = {first, second};
-    tx.hide(e);
-    split[k] = {x, first, second};
   }
-  std::vector<EdgeId> line_edges;
-  std::vector<char> is_split_face(c.face_slots(), 0);
-  for (const SplitPlan& plan : plans) is_split_face[plan.face.index()] = 1;
 
-  for (const SplitPlan& plan : plans) {
+  // Concrete vertex and outgoing edge for every node of a plan.
+  void resolve_nodes(const SplitPlan& plan, std::vector<VertexId>& vid, std::vector<EdgeId>& out) const {
     const std::size_t m = plan.nodes.size();
-    // Concrete vertex and outgoing edge for every node.
-    std::vector<VertexId> vid(m);
-    std::vector<EdgeId> out(m);
+    vid.resize(m);
+    out.resize(m);
     for (std::size_t k = 0; k < m; ++k) {
       const SplitPlan::Node& node = plan.nodes[k];
-      vid[k] = node.crossing >= 0 ? split[static_cast<std::size_t>(node.crossing)].vertex : node.vertex;
+      vid[k] = node.crossing >= 0 ? split_[static_cast<std::size_t>(node.crossing)].vertex : node.vertex;
     }
     for (std::size_t k = 0; k < m; ++k) {
       const SplitPlan::Node& node = plan.nodes[k];
-      const auto it = crossing_of_edge.find(node.edge.value);
-      if (it == crossing_of_edge.end()) {
+      const auto it = crossing_of_edge_.find(node.edge.value);
+      if (it == crossing_of_edge_.end()) {
         out[k] = node.edge;
         continue;
       }
-      const SplitEdge& se = split[static_cast<std::size_t>(it->second)];
-      const Edge& parent = c.edge(node.edge);
+      const SplitEdge& se = split_[static_cast<std::size_t>(it->second)];
+      const Edge& parent = c_.edge(node.edge);
       const bool forwards = node.crossing >= 0
                                 ? vid[(k + 1) % m] == parent.vertices[1]
                                 : node.vertex == parent.vertices[0];
@@ -559,10 +562,17 @@ std::vector<EdgeId> crease_in(Transaction& tx, FaceId seed, const Vector2d& m0, 
         out[k] = forwards ? se.first : se.second;
       }
     }
+  }
+
+  // Divides one planned face into its two parts; returns the new crease between them.
+  EdgeId split_face(const SplitPlan& plan) {
+    const std::size_t m = plan.nodes.size();
+    std::vector<VertexId> vid;
+    std::vector<EdgeId> out;
+    resolve_nodes(plan, vid, out);
     const std::size_t z0 = plan.on_line[0], z1 = plan.on_line[1];
     // The new crease between the two line points; faces[0] traverses z0 -> z1.
-    const EdgeId crease_edge = tx.add_edge(vid[z0], vid[z1], EdgeKind::Crease, 0.0);
-    line_edges.push_back(crease_edge);
+    const EdgeId crease_edge = tx_.add_edge(vid[z0], vid[z1], EdgeKind::Crease, 0.0);
     auto build_part = [&](std::size_t from, std::size_t to) {
       std::vector<VertexId> pv;
       std::vector<EdgeId> pe;
@@ -576,49 +586,88 @@ std::vector<EdgeId> crease_in(Transaction& tx, FaceId seed, const Vector2d& m0, 
     };
     auto [va, ea] = build_part(z0, z1);  // closes z1 -> z0: traverses the crease backwards
     auto [vb, eb] = build_part(z1, z0);  // closes z0 -> z1: forwards
-    const FaceId part_a = tx.add_face(va, ea);
-    const FaceId part_b = tx.add_face(vb, eb);
+    const FaceId part_a = tx_.add_face(va, ea);
+    const FaceId part_b = tx_.add_face(vb, eb);
     {
-      Edge& ce = tx.edge(crease_edge);
+      Edge& ce = tx_.edge(crease_edge);
       ce.faces = {part_b, part_a};
     }
-    const std::int32_t appearance = c.face(plan.face).appearance;
+    const std::int32_t appearance = c_.face(plan.face).appearance;
     for (auto [part, edges] : {std::make_pair(part_a, &ea), std::make_pair(part_b, &eb)}) {
-      Face& pf = tx.face(part);
+      Face& pf = tx_.face(part);
       pf.parent = plan.face;
       pf.appearance = appearance;
       for (std::size_t k = 0; k + 1 < edges->size(); ++k) {
-        Edge& edge = tx.edge((*edges)[k]);
+        Edge& edge = tx_.edge((*edges)[k]);
         for (FaceId& slot : edge.faces) {
           if (slot == plan.face) slot = part;
         }
       }
     }
-    Face& old = tx.face(plan.face);
+    Face& old = tx_.face(plan.face);
     // §4.4: children[0] is the part left of the line direction p0 -> p1.
     old.children = plan.left_first ? std::array<FaceId, 2>{part_a, part_b}
                                    : std::array<FaceId, 2>{part_b, part_a};
-    tx.hide(plan.face);
+    tx_.hide(plan.face);
+    return crease_edge;
   }
 
   // Faces beside a split edge that are not split themselves (across a fold, or outside the
   // scope) gain the new vertex on that edge; they stay convex with a straight angle there.
-  for (std::size_t k = 0; k < crossings.size(); ++k) {
-    const EdgeId e = crossings[k].edge;
-    const Edge parent = c.edge(e);
-    for (FaceId g : parent.faces) {
-      if (!g.valid() || is_split_face[g.index()]) continue;
-      const std::size_t slot = c.edge_slot_in_face(g, e);
-      Face& gf = tx.face(g);
-      const bool forwards = gf.vertices[slot] == parent.vertices[0];
-      gf.vertices.insert(gf.vertices.begin() + static_cast<std::ptrdiff_t>(slot) + 1, split[k].vertex);
-      gf.edges[slot] = forwards ? split[k].first : split[k].second;
-      gf.edges.insert(gf.edges.begin() + static_cast<std::ptrdiff_t>(slot) + 1,
-                      forwards ? split[k].second : split[k].first);
+  void add_vertices_beside(const std::vector<char>& is_split_face) {
+    for (std::size_t k = 0; k < crossings_.size(); ++k) {
+      const EdgeId e = crossings_[k].edge;
+      const Edge parent = c_.edge(e);
+      for (FaceId g : parent.faces) {
+        if (!g.valid() || is_split_face[g.index()]) continue;
+        const std::size_t slot = c_.edge_slot_in_face(g, e);
+        Face& gf = tx_.face(g);
+        const bool forwards = gf.vertices[slot] == parent.vertices[0];
+        gf.vertices.insert(gf.vertices.begin() + static_cast<std::ptrdiff_t>(slot) + 1, split_[k].vertex);
+        gf.edges[slot] = forwards ? split_[k].first : split_[k].second;
+        gf.edges.insert(gf.edges.begin() + static_cast<std::ptrdiff_t>(slot) + 1,
+                        forwards ? split_[k].second : split_[k].first);
+      }
     }
   }
-  std::sort(line_edges.begin(), line_edges.end());
-  return line_edges;
+
+  Transaction& tx_;
+  const Component& c_;
+  Vector2d m0_, dir_;
+  double snap_;
+  std::vector<double> s_of_;
+  std::vector<SplitPlan> plans_;
+  std::vector<Crossing> crossings_;
+  std::unordered_map<std::uint32_t, int> crossing_of_edge_;
+  std::vector<SplitEdge> split_;
+};
+
+}  // namespace
+
+// SPLIT (§4.1, §4.4) along the material line through m0 and m1, within `tx`: every face of the
+// flat region around `seed` (or `seed` alone) that the line crosses is divided. Returns the new
+// edges along the line. Throws InputError before changing anything if the line is unusable.
+std::vector<EdgeId> crease_in(Transaction& tx, FaceId seed, const Vector2d& m0, const Vector2d& m1,
+                              Crease::Scope scope, bool allow_existing) {
+  const Component& c = tx.component();
+  if ((m1 - m0).norm() < c.feature_tolerance()) {
+    throw InputError("the crease points coincide; they must define a line");
+  }
+  LineSplit split(tx, m0, m1);
+  if (split.plan(flat_region(c, seed, scope)) == 0) {
+    bool touches = false;
+    for (VertexId v : c.face(seed).vertices) touches = touches || split.s(v) == 0.0;
+    if (touches && allow_existing) return {};
+    if (!touches) {
+      throw InputError("the crease line through " + geom::point_text(Vector2d(m0.x(), m0.y())) +
+                       " and " + geom::point_text(Vector2d(m1.x(), m1.y())) + " misses face " +
+                       to_string(seed) +
+                       (scope == Crease::Scope::Region ? " and its flat region" : ""));
+    }
+    throw InputError("the crease line runs along existing edges of face " + to_string(seed) +
+                     " (or touches only a corner); there is nothing to split");
+  }
+  return split.apply();
 }
 
 namespace {
@@ -644,7 +693,7 @@ std::uint32_t do_crease(Component& c, const Crease& op) {
   const Vector2d m0 = material_point(c, seed, op.p0);
   const Vector2d m1 = material_point(c, seed, op.p1);
   if ((m1 - m0).norm() < c.feature_tolerance()) {
-    throw InputError("crease points p0 " + fmt(op.p0.value) + " and p1 " + fmt(op.p1.value) +
+    throw InputError("crease points p0 " + geom::point_text(op.p0.value) + " and p1 " + geom::point_text(op.p1.value) +
                      " coincide; they must define a line");
   }
   Transaction tx(c, op);
@@ -728,9 +777,9 @@ std::vector<EdgeId> fold_in(Transaction& tx, EdgeId e, double target, std::optio
     const double orientation = a2.dot(rot_axis) >= 0.0 ? 1.0 : -1.0;
     double rho = edge.fold_angle_rad - theta * orientation;
     if (std::abs(rho) > pi * (1.0 + 1e-9)) {
-      throw InputError("folding edge " + to_string(e) + " to " + fmt(target * 180.0 / pi) +
+      throw InputError("folding edge " + to_string(e) + " to " + format_significant(target * 180.0 / pi, 6) +
                        " degrees would turn edge " + to_string(hinges[k]) + " on the same line to " +
-                       fmt(rho * 180.0 / pi) + " degrees, through face " + to_string(fixed));
+                       format_significant(rho * 180.0 / pi, 6) + " degrees, through face " + to_string(fixed));
     }
     new_angles[k] = std::clamp(rho, -pi, pi);
   }
@@ -776,7 +825,7 @@ std::uint32_t do_fold(Component& c, const Fold& op) {
   if (op.moving_side) require_finite(*op.moving_side, "fold moving side");
   const double pi = std::numbers::pi;
   if (std::abs(op.angle_deg) > 180.0) {
-    throw InputError("fold angle " + fmt(op.angle_deg) +
+    throw InputError("fold angle " + format_significant(op.angle_deg, 6) +
                      " degrees is outside [-180, 180] (a face cannot pass through another)");
   }
   const double target = std::clamp(op.angle_deg * (pi / 180.0), -pi, pi);
@@ -910,7 +959,7 @@ FaceId extend_in(Transaction& tx, EdgeId e, const Vector2d& q0, const Vector2d& 
     const double outward = -geom::cross2(mb - ma, q - ma) / len;
     if (outward < tol) {
       throw InputError(std::string("extend ") + name + " " +
-                       fmt(Vector3d(q.x(), q.y(), 0.0), true) +
+                       geom::point_text(Vector2d(q.x(), q.y())) +
                        " (material) is not outside edge " + to_string(e) + " of face " +
                        to_string(f) + "; the new face must lie beyond the boundary edge");
     }
@@ -935,7 +984,7 @@ FaceId extend_in(Transaction& tx, EdgeId e, const Vector2d& q0, const Vector2d& 
   poly.insert(poly.end(), extra.begin(), extra.end());
   if (geom::convex_width(poly) < tol) {
     throw InputError("the extension of edge " + to_string(e) + " would be narrower than " +
-                     fmt(tol) + " m");
+                     format_significant(tol, 6) + " m");
   }
   const FaceFrame frame = c.face_frame(f);
   std::vector<VertexId> fv{b, a};
@@ -1079,7 +1128,7 @@ FaceId resolve(const Component& c, const FaceSelector& s) {
       }
       if (!best.valid()) {
         throw InputError("no face contains " + std::string(material ? "material" : "world") +
-                         " point " + fmt(s.point, material));
+                         " point " + geom::point_text(s.point, material));
       }
       return best;
     }
@@ -1096,7 +1145,7 @@ Eigen::Vector2d material_point(const Component& c, FaceId f, const PointSpec& p)
   const FaceFrame frame = c.face_frame(f);
   const double off = frame.distance_to_plane(p.value);
   if (std::abs(off) > 1e-6 * c.length_scale()) {
-    throw InputError("world point " + fmt(p.value) + " is " + fmt(std::abs(off)) +
+    throw InputError("world point " + geom::point_text(p.value) + " is " + format_significant(std::abs(off), 6) +
                      " m from the plane of face " + to_string(f) +
                      " (project touches onto the face's plane first)");
   }
@@ -1167,7 +1216,6 @@ void require_finite(const Vector3d& p, const std::string& what) { model::require
 void require_finite(const PointSpec& p, const std::string& what) { model::require_finite(p, what); }
 void require_finite(const FaceSelector& s, const std::string& what) { model::require_finite(s, what); }
 void require_finite(const EdgeSelector& s, const std::string& what) { model::require_finite(s, what); }
-std::string format_number(double x) { return fmt(x); }
 EdgeId live_descendant(const Component& c, EdgeId e) { return model::live_descendant(c, e); }
 }  // namespace detail
 

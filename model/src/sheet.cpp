@@ -12,6 +12,7 @@
 
 #include "geometry.hpp"
 #include "papercraft/common/errors.hpp"
+#include "papercraft/common/format.hpp"
 
 namespace papercraft::model::detail {
 namespace {
@@ -21,17 +22,10 @@ using Traits = CGAL::Partition_traits_2<Kernel>;
 using Point = Traits::Point_2;
 using Polygon = Traits::Polygon_2;
 
-std::string fmt(double x) {
-  std::ostringstream s;
-  s.precision(6);
-  s << x;
-  return s.str();
-}
-
 void require_positive(double x, const char* what) {
-  if (!std::isfinite(x)) throw InputError(std::string(what) + " is " + fmt(x) + "; it must be finite");
+  if (!std::isfinite(x)) throw InputError(std::string(what) + " is " + format_significant(x, 6) + "; it must be finite");
   if (!(x > 0.0)) {
-    throw InputError(std::string(what) + " is " + fmt(x) +
+    throw InputError(std::string(what) + " is " + format_significant(x, 6) +
                      " m; a sheet needs positive size (zero-area sheet)");
   }
 }

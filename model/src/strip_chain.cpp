@@ -9,6 +9,7 @@
 
 #include "kernel_ops.hpp"
 #include "papercraft/common/errors.hpp"
+#include "papercraft/common/format.hpp"
 
 namespace papercraft::model::detail {
 
@@ -284,8 +285,8 @@ ChainSolution cylinder_chain(double width_m, int strips, const Eigen::Vector2d& 
   const double w = width_m / strips;
   const double reach = target.norm();
   if (!(reach < width_m * (1.0 - 1e-12))) {
-    throw InputError("the bend target is " + format_number(reach) + " m from l_fold, but the paper "
-                     "beyond it is only " + format_number(width_m) + " m long");
+    throw InputError("the bend target is " + format_significant(reach, 6) + " m from l_fold, but the paper "
+                     "beyond it is only " + format_significant(width_m, 6) + " m long");
   }
   if (!(reach > 0.0)) throw InputError("the bend target lies on l_fold");
   // n equal chords turning by δ reach w |sin(nδ/2) / sin(δ/2)|: decreasing in δ on [0, 2π/n].

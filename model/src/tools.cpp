@@ -12,6 +12,7 @@
 #include "geometry.hpp"
 #include "kernel_ops.hpp"
 #include "papercraft/common/errors.hpp"
+#include "papercraft/common/format.hpp"
 #include "papercraft/model/operations.hpp"
 #include "strip_chain.hpp"
 
@@ -22,7 +23,6 @@ using Eigen::Vector2d;
 using Eigen::Vector3d;
 constexpr double kPi = std::numbers::pi;
 
-std::string fmt(double x) { return format_number(x); }
 
 Vector2d perp(const Vector2d& d) { return {-d.y(), d.x()}; }
 
@@ -85,7 +85,7 @@ StripChain realize_chain(Transaction& tx, FaceId seed, const Vector2d& origin, c
     std::vector<EdgeId> made = crease_in(tx, f, m, m + along, Crease::Scope::Region, true);
     EdgeId line = made.empty() ? edge_on_line(c, m, along) : made.front();
     if (!line.valid()) {
-      throw InputError("the fold line through material point (" + fmt(m.x()) + ", " + fmt(m.y()) +
+      throw InputError("the fold line through material point (" + format_significant(m.x(), 6) + ", " + format_significant(m.y(), 6) +
                        ") does not cross the paper");
     }
     chain.lines.push_back(line);
@@ -140,7 +140,7 @@ Vector2d cross_section_target(const Component& c, const FoldLine& line, const Ve
 
 void check_turn_angle(double angle_rad) {
   if (!(std::abs(angle_rad) <= kPi)) {
-    throw InputError("fold angle " + fmt(angle_rad * 180.0 / kPi) + " degrees is outside [-180, 180]");
+    throw InputError("fold angle " + format_significant(angle_rad * 180.0 / kPi, 6) + " degrees is outside [-180, 180]");
   }
 }
 
@@ -245,7 +245,7 @@ std::uint32_t bend(Component& c, const Bend& op) {
   const Vector2d start = material_point(c, line.face, op.p0_start);
   const double D = (start - line.origin).dot(line.dir);  // distance from l_fold to the corner
   if (D / op.strips < 2.0 * c.feature_tolerance()) {
-    throw InputError("bend strips would be " + fmt(D / op.strips) + " m wide; use fewer strips");
+    throw InputError("bend strips would be " + format_significant(D / op.strips, 6) + " m wide; use fewer strips");
   }
   Vector2d target;
   if (op.target_m) {
@@ -300,8 +300,8 @@ std::uint32_t symmetric_fold(Component& c, const SymmetricFold& op) {
   const double w_orig = 0.5 * (s1 - s0).norm();
   const double w_bend = 0.5 * (e1 - e0).norm();
   if (!(w_bend < w_orig)) {
-    throw InputError("the pinch must bring the fingers together: they start " + fmt(2 * w_orig) +
-                     " m apart and end " + fmt(2 * w_bend) + " m apart");
+    throw InputError("the pinch must bring the fingers together: they start " + format_significant(2 * w_orig, 6) +
+                     " m apart and end " + format_significant(2 * w_bend, 6) + " m apart");
   }
   if (w_bend < c.feature_tolerance()) throw InputError("the fingers end on one point");
   const Vector2d dir = (e1 - e0).normalized();
@@ -344,9 +344,9 @@ std::uint32_t symmetric_fold(Component& c, const SymmetricFold& op) {
   }
   for (double a : angles) {
     if (std::abs(a) > kPi) {
-      throw InputError("the raised part would fold by " + fmt(a * 180.0 / kPi) +
+      throw InputError("the raised part would fold by " + format_significant(a * 180.0 / kPi, 6) +
                        " degrees at its " + (std::abs(a) == std::abs(angles[angles.size() / 2]) ? "peak" : "sides") +
-                       ", through itself: pinch less (w_bend / w_orig = " + fmt(w_bend / w_orig) + ")");
+                       ", through itself: pinch less (w_bend / w_orig = " + format_significant(w_bend / w_orig, 6) + ")");
     }
   }
   Transaction tx(c, op);
@@ -401,7 +401,7 @@ std::uint32_t move_peak(Component& c, const MovePeak& op) {
     }
     const double w = widths[0];
     if (!(std::abs(target.y()) < w)) {
-      throw InputError("the peak cannot rise to " + fmt(target.y()) + " m with panels " + fmt(w) + " m wide");
+      throw InputError("the peak cannot rise to " + format_significant(target.y(), 6) + " m with panels " + format_significant(w, 6) + " m wide");
     }
     const double theta = std::asin(target.y() / w);
     solved = {theta, -2.0 * theta, theta};
@@ -421,8 +421,8 @@ std::uint32_t move_peak(Component& c, const MovePeak& op) {
     problem.initial_angles = angles;
     const ChainSolution solution = solve_chain(problem);
     if (!solution.converged) {
-      throw InputError("the peak cannot move by (" + fmt(op.offset_m.x()) + ", " +
-                       fmt(op.offset_m.y()) + ") m: " + solution.message);
+      throw InputError("the peak cannot move by (" + format_significant(op.offset_m.x(), 6) + ", " +
+                       format_significant(op.offset_m.y(), 6) + ") m: " + solution.message);
     }
     solved = solution.angles;
   }
@@ -461,8 +461,8 @@ std::uint32_t bridge(Component& c, const Bridge& op) {
   // Flat: both far points in one plane with the edge.
   const Vector3d n_bridge = t.cross(op.to_a - a);
   if (n_bridge.norm() < tol || std::abs(n_bridge.normalized().dot(op.to_b - a)) > tol) {
-    throw InputError("the bridge from edge " + to_string(e) + " to the segment (" + fmt(op.to_a.x()) +
-                     ", " + fmt(op.to_a.y()) + ", " + fmt(op.to_a.z()) +
+    throw InputError("the bridge from edge " + to_string(e) + " to the segment (" + format_significant(op.to_a.x(), 6) +
+                     ", " + format_significant(op.to_a.y(), 6) + ", " + format_significant(op.to_a.z(), 6) +
                      ")-... is not flat: the two edges must lie in one plane");
   }
   // Far points unfolded about the edge into the face's plane: distance along the edge and from it.
@@ -557,7 +557,7 @@ std::uint32_t extend_face(Component& c, const ExtendFace& op) {
   require_finite(op.face, "extend_face face");
   require_finite(op.width_m, "extend_face width");
   require_finite(op.angle_deg, "extend_face angle");
-  if (!(op.width_m > 0.0)) throw InputError("extend_face width must be positive, not " + fmt(op.width_m) + " m");
+  if (!(op.width_m > 0.0)) throw InputError("extend_face width must be positive, not " + format_significant(op.width_m, 6) + " m");
   const double angle = op.angle_deg * kPi / 180.0;
   check_turn_angle(angle);
   const FaceId f = resolve(c, op.face);
@@ -642,7 +642,7 @@ std::uint32_t scale(Component& c, const Scale& op) {
   require_geometry(c);
   require_finite(op.factor, "scale factor");
   require_finite(op.center, "scale center");
-  if (!(op.factor > 0.0)) throw InputError("scale factor must be positive, not " + fmt(op.factor));
+  if (!(op.factor > 0.0)) throw InputError("scale factor must be positive, not " + format_significant(op.factor, 6));
   Transaction tx(c, op);
   for (VertexId v : c.live_vertices()) {
     Vertex& data = tx.vertex(v);

@@ -1039,8 +1039,7 @@ TEST(Gestures, BadGesturesAreRefusedWithTheirReasonAndChangeNothing) {
 
 // --- sessions ---------------------------------------------------------------------------------
 
-std::string num(double x) { return format_double(x); }
-std::string point(const Vector2d& t) { return "[" + num(t.x()) + ", " + num(t.y()) + "]"; }
+std::string point(const Vector2d& t) { return "[" + format_double(t.x()) + ", " + format_double(t.y()) + "]"; }
 std::string touch_json(const Touch& t) {
   return "{\"start\": " + point(t.start) + ", \"end\": " + point(t.end) + "}";
 }

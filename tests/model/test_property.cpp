@@ -7,6 +7,7 @@
 
 #include "fixtures.hpp"
 #include "geometry.hpp"
+#include "papercraft/common/format.hpp"
 #include "papercraft/model/analysis.hpp"
 #include "papercraft/model/scene_io.hpp"
 
@@ -264,7 +265,7 @@ void expect_isometric_planar_convex(const Component& c, const std::string& conte
     const double a3 = geom::vector_area(p).norm(), a2 = geom::signed_area(m);
     ASSERT_LE(std::abs(a3 - a2), 1e-9 * a2) << context << ": area of " << to_string(f) << " material " << [&] {
       std::string t;
-      for (auto& q : m) { char b[100]; std::snprintf(b, 100, "(%.17g,%.17g) ", q.x(), q.y()); t += b; }
+      for (auto& q : m) t += "(" + format_significant(q.x(), 17) + "," + format_significant(q.y(), 17) + ") ";
       return t + " width " + std::to_string(geom::convex_width(m)) + " created by " + std::to_string(face.created_by);
     }();
     ASSERT_TRUE(geom::is_convex_ccw(m, 1e-9 * c.length_scale())) << context << ": " << to_string(f);
