@@ -1,23 +1,22 @@
-# model/: the paper kernel (components, operations, history), scenes and their files.
+# model/: the paper kernel (components, operations, history), scenes and their files, and mesh and
+# FOLD input/output.
 papercraft_add_module(model
   SOURCES
-    src/component.cpp
-    src/transaction.cpp
-    src/operations.cpp
-    src/sheet.cpp
-    src/import.cpp
-    src/strip_chain.cpp
-    src/tools.cpp
-    src/gestures.cpp
-    src/texture.cpp
     src/analysis.cpp
+    src/component.cpp
+    src/fold_format.cpp
+    src/gestures.cpp
+    src/import.cpp
+    src/mesh_export.cpp
+    src/mesh_io.cpp
+    src/mesh_surface.cpp
+    src/operations.cpp
     src/scene.cpp
     src/scene_io.cpp
-    src/mesh_export.cpp
-    # --- mesh and FOLD input/output (issue 3) ---
-    src/mesh_surface.cpp
-    src/mesh_io.cpp
-    src/fold_format.cpp
-    # --- end mesh and FOLD ---
+    src/sheet.cpp
+    src/strip_chain.cpp
+    src/texture.cpp
+    src/tools.cpp
+    src/transaction.cpp
   PUBLIC_DEPS Eigen3::Eigen papercraft::common
   PRIVATE_DEPS CGAL::CGAL nlohmann_json::nlohmann_json Ceres::ceres OpenImageIO::OpenImageIO)

@@ -1,4 +1,4 @@
-// Kernel speed on a 10,000-face component (issue 2: crease, fold and undo each under 5 ms).
+// Kernel speed on a 10,000-face component (crease, fold and undo each under 5 ms).
 // The component is a 1 m square sheet creased into a 100 x 100 grid of 10,000 faces.
 #include <benchmark/benchmark.h>
 

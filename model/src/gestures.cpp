@@ -16,8 +16,8 @@
 #include "geometry.hpp"
 #include "json_object.hpp"
 #include "papercraft/common/errors.hpp"
-#include "papercraft/common/format.hpp"
 #include "papercraft/common/files.hpp"
+#include "papercraft/common/format.hpp"
 #include "papercraft/common/json_reader.hpp"
 #include "papercraft/model/operations.hpp"
 #include "papercraft/model/scene_io.hpp"
@@ -30,7 +30,6 @@ using Eigen::Vector3d;
 constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = kPi / 180.0;
 
-
 // Where a ray meets a plane. `what` names the plane in messages. Refused when the plane is seen
 // more edge-on than the minimum angle (the point would be ill-determined) or lies behind the eye.
 Vector3d intersect(const Ray& ray, const Plane& plane, double min_angle_deg,
@@ -38,9 +37,10 @@ Vector3d intersect(const Ray& ray, const Plane& plane, double min_angle_deg,
   const double dn = ray.direction.dot(plane.normal);
   const double angle_deg = std::asin(std::min(1.0, std::abs(dn))) / kDeg;
   if (!(angle_deg >= min_angle_deg)) {
-    throw InputError(what + " is seen edge-on: the touch's ray meets it at " + format_significant(angle_deg, 6) +
-                     " degrees, less than min_ray_plane_angle_deg = " + format_significant(min_angle_deg, 6) +
-                     "; orbit the view first");
+    throw InputError(
+        what + " is seen edge-on: the touch's ray meets it at " + format_significant(angle_deg, 6) +
+        " degrees, less than min_ray_plane_angle_deg = " + format_significant(min_angle_deg, 6) +
+        "; orbit the view first");
   }
   const double s = (plane.point - ray.origin).dot(plane.normal) / dn;
   if (!(s > 0.0)) throw InputError("the touch's ray meets " + what + " behind the eye");
@@ -73,8 +73,8 @@ Vector2d ScreenCamera::project(const Vector3d& p) const {
   const Vector3d d = p - camera_.eye;
   const double z = d.dot(forward_);
   if (!(z > 0.0)) {
-    throw InputError("point " + geom::point_text(p) + " is not in front of the camera (eye " + geom::point_text(camera_.eye) +
-                     ")");
+    throw InputError("point " + geom::point_text(p) + " is not in front of the camera (eye " +
+                     geom::point_text(camera_.eye) + ")");
   }
   return {0.5 + 0.5 * d.dot(right_) / (z * tan_half_fov_ * aspect_),
           0.5 + 0.5 * d.dot(up_) / (z * tan_half_fov_)};
@@ -335,8 +335,8 @@ struct Context {
   Pick start_pick(std::size_t i) const {
     const auto p = try_pick(touch(i).start);
     if (!p) {
-      throw InputError("touch " + std::to_string(i) + " starts at " + geom::point_text(touch(i).start) +
-                       " and touches no face of " + scope);
+      throw InputError("touch " + std::to_string(i) + " starts at " +
+                       geom::point_text(touch(i).start) + " and touches no face of " + scope);
     }
     return *p;
   }
@@ -757,8 +757,8 @@ SymmetricFold symmetric_inputs(const Context& ctx, const Pick& f, bool curved) {
   if (!((e1 - e0).norm() < (s1 - s0).norm())) {
     throw InputError(std::string("a symmetric ") + (curved ? "bend" : "fold") +
                      " pinches the fingers together, but they move apart (" +
-                     format_significant((s1 - s0).norm(), 6) + " m to " + format_significant((e1 - e0).norm(), 6) +
-                     " m on the face's plane)");
+                     format_significant((s1 - s0).norm(), 6) + " m to " +
+                     format_significant((e1 - e0).norm(), 6) + " m on the face's plane)");
   }
   s.p0_start = world(s0);
   s.p1_start = world(s1);
@@ -1409,7 +1409,8 @@ void apply_effect(Scene& scene, GestureState& state, const GestureEffect& effect
     void operator()(const PaintEffect& e) { scene.paint(e.target, e.face, e.appearance); }
     void operator()(const TextureMappingEffect& e) {
       if (!(e.texture_size_m > 0.0) || !std::isfinite(e.texture_size_m)) {
-        throw InputError("texture size must be positive, not " + format_significant(e.texture_size_m, 6));
+        throw InputError("texture size must be positive, not " +
+                         format_significant(e.texture_size_m, 6));
       }
       scene.appearances.at(static_cast<std::size_t>(scene.appearance_index(e.appearance)))
           .texture_size_m = e.texture_size_m;
@@ -1472,7 +1473,8 @@ std::string describe(const GestureEffect& effect) {
       return "move " + list(e.components) + ": " + operation_to_json(e.motion);
     }
     std::string operator()(const ScaleEffect& e) const {
-      return "scale " + list(e.components) + " by " + format_significant(e.factor, 6) + " about " + geom::point_text(e.center);
+      return "scale " + list(e.components) + " by " + format_significant(e.factor, 6) + " about " +
+             geom::point_text(e.center);
     }
     std::string operator()(const PinEffect& e) const {
       return "pin '" + e.pin.a.component + "' on '" + e.pin.b.component + "'";
@@ -1488,11 +1490,12 @@ std::string describe(const GestureEffect& effect) {
       return "paint '" + e.target + "'" + (e.face ? " face" : "") + " with '" + e.appearance + "'";
     }
     std::string operator()(const TextureMappingEffect& e) const {
-      return "texture '" + e.appearance + "' size " + format_significant(e.texture_size_m, 6) + " m";
+      return "texture '" + e.appearance + "' size " + format_significant(e.texture_size_m, 6) +
+             " m";
     }
     std::string operator()(const CameraEffect& e) const {
-      return "camera eye " + geom::point_text(e.camera.eye) + " target " + geom::point_text(e.camera.target) + " up " +
-             geom::point_text(e.camera.up);
+      return "camera eye " + geom::point_text(e.camera.eye) + " target " +
+             geom::point_text(e.camera.target) + " up " + geom::point_text(e.camera.up);
     }
     std::string operator()(const SelectionEffect& e) const {
       return e.edge ? "select edge " + to_string(*e.edge) : std::string("clear the selection");

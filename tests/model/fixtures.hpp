@@ -1,6 +1,6 @@
 #pragma once
-// Fixtures built in code (DESIGN.md §6): sheets, creased strips, and helpers that run the
-// invariant check after every operation.
+// Fixtures built in code (docs/architecture.md, "Tests"): sheets, creased strips, and helpers
+// that run the invariant check after every operation.
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// The example scenes of issue 3 (after PaperCraft3D §7.1): each loads, keeps every invariant and a
+// The example scenes (after PaperCraft3D §7.1): each loads, keeps every invariant and a
 // zero angle defect, has at least 8 components, pins, tapes, bends, colours or textures and 2-4 key
 // views, has the paper's size, and saves and loads back to the same components.
 #include <filesystem>

@@ -1039,7 +1039,9 @@ TEST(Gestures, BadGesturesAreRefusedWithTheirReasonAndChangeNothing) {
 
 // --- sessions ---------------------------------------------------------------------------------
 
-std::string point(const Vector2d& t) { return "[" + format_double(t.x()) + ", " + format_double(t.y()) + "]"; }
+std::string point(const Vector2d& t) {
+  return "[" + format_double(t.x()) + ", " + format_double(t.y()) + "]";
+}
 std::string touch_json(const Touch& t) {
   return "{\"start\": " + point(t.start) + ", \"end\": " + point(t.end) + "}";
 }

@@ -1,4 +1,4 @@
-// Property tests over 1,000 seeded random operation sequences (issue 2): after every operation
+// Property tests over 1,000 seeded random operation sequences: after every operation
 // the invariants hold; faces stay planar and convex; every edge length and face area is the same
 // in 3D and on the sheet (1e-9 relative); undo restores the exact previous state and redo
 // reproduces it; a refused operation changes nothing.

@@ -1,5 +1,5 @@
 #pragma once
-// The three error tiers of DESIGN.md §4.
+// The three error tiers (docs/architecture.md, "Errors").
 //  1. InvariantError: a broken invariant is a bug in our code (assertion that throws).
 //  2. InputError: bad input at a boundary (file, flag, operation whose line misses the face).
 //     The message names the file, element or value; the CLI exits with status 2.

@@ -1,6 +1,7 @@
 #pragma once
 // File output that never leaves anything half-written: content goes to a temporary file in the
-// destination's directory and is renamed into place only when complete (DESIGN.md §4).
+// destination's directory and is renamed into place only when complete (docs/architecture.md,
+// "Errors").
 
 #include <filesystem>
 #include <functional>
@@ -29,7 +30,8 @@ std::string read_text_file(const std::filesystem::path& path);
 
 /// A set of output files committed together: every file is first written to a temporary, and
 /// only commit() renames them all into place. If the set is destroyed without commit(), the
-/// temporaries are removed, so a failed job leaves no partial output (DESIGN.md §4).
+/// temporaries are removed, so a failed job leaves no partial output (docs/architecture.md,
+/// "Errors").
 class OutputSet {
  public:
   explicit OutputSet(std::filesystem::path directory);

@@ -1,7 +1,8 @@
 #pragma once
-// Typed index handles with stable ids (DESIGN.md §3). An id names one element for the life of a
-// component: ids are allocated in increasing order and never reused, not even after undo, so a
-// history record, a guide or an assembly step can keep naming an element.
+// Typed index handles with stable ids (docs/architecture.md, "Data model"). An id names one
+// element for the life of a component: ids are allocated in increasing order and never reused,
+// not even after undo, so a history record, a guide or an assembly step can keep naming an
+// element.
 
 #include <compare>
 #include <cstddef>

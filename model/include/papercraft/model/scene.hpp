@@ -27,8 +27,8 @@ struct Camera {
   void validate() const;
 };
 
-/// The ground plane z = height_m (DESIGN.md §3: Z is up, the ground is z = 0), drawn as a
-/// rectangle of size_m around center_m.
+/// The ground plane z = height_m (docs/architecture.md, "Data model": Z is up, the ground is
+/// z = 0), drawn as a rectangle of size_m around center_m.
 struct GroundPlane {
   double height_m = 0.0;
   Eigen::Vector2d center_m = Eigen::Vector2d::Zero();
