@@ -14,6 +14,9 @@ papercraft_add_module(fab
     src/support/candidates.cpp
     src/support/visibility.cpp
     src/support/supports.cpp
+    src/support/stability.cpp
+    src/support/deformation.cpp
+    src/support/greedy_search.cpp
     src/support/support_components.cpp
     src/print/unfold.cpp
     src/print/layout.cpp

@@ -208,15 +208,15 @@ std::vector<FacePiece> segment_faces(const FabScene& scene, double spacing) {
   return pieces;
 }
 
-std::vector<Candidate> make_candidates(const FabScene& scene, const std::vector<FacePiece>& pieces,
-                                       const SupportOptions& options, std::size_t* discarded) {
-  std::vector<Candidate> out;
-  auto push = [&](Candidate c) {
-    c.id = static_cast<int>(out.size());
-    out.push_back(std::move(c));
-  };
-  const double ground = scene.ground_height_m;
-  const double steep = options.steep_deg * std::numbers::pi / 180.0;
+namespace {
+
+// Appends a candidate with the next id.
+void push_candidate(std::vector<Candidate>& out, Candidate c) {
+  c.id = static_cast<int>(out.size());
+  out.push_back(std::move(c));
+}
+
+void add_ground_pieces(const FabScene& scene, const std::vector<FacePiece>& pieces, std::vector<Candidate>& out) {
   // Ground pieces first: the pre-selected supports (§5.1, §6.1 "All faces of the model already
   // lying on the ground are treated as pre-selected supports").
   for (const FacePiece& p : pieces) {
@@ -231,8 +231,14 @@ std::vector<Candidate> make_candidates(const FabScene& scene, const std::vector<
     c.footprint_area_m2 = p.area_m2;
     c.footprint_centroid = Vector2d(p.centroid.x(), p.centroid.y());
     for (const Vector3d& q : p.polygon) c.footprint.emplace_back(q.x(), q.y());
-    push(std::move(c));
+    push_candidate(out, std::move(c));
   }
+}
+
+void add_prisms(const FabScene& scene, const std::vector<FacePiece>& pieces, const SupportOptions& options,
+                std::vector<Candidate>& out) {
+  const double ground = scene.ground_height_m;
+  const double steep = options.steep_deg * std::numbers::pi / 180.0;
   // Prisms at every piece's centroid, at every thickness.
   for (const FacePiece& p : pieces) {
     const FabFace& f = scene.faces[static_cast<std::size_t>(p.face)];
@@ -253,7 +259,7 @@ std::vector<Candidate> make_candidates(const FabScene& scene, const std::vector<
         c.length_m = height;
         c.triangles = visible_body(c);
         fill_footprint(c);
-        push(std::move(c));
+        push_candidate(out, std::move(c));
       } else {
         // §5.1: "a regular support extended at an angle equal to half the angle between the face
         // normal and the ground normal": along the bisector of the glued side's normal and down.
@@ -274,11 +280,16 @@ std::vector<Candidate> make_candidates(const FabScene& scene, const std::vector<
           c.bottom = c.top + c.length_m * dir;
           c.triangles = visible_body(c);
           fill_footprint(c);
-          push(std::move(c));
+          push_candidate(out, std::move(c));
         }
       }
     }
   }
+}
+
+void add_tabs(const FabScene& scene, const SupportOptions& options, std::vector<Candidate>& out) {
+  const double ground = scene.ground_height_m;
+  const double steep = options.steep_deg * std::numbers::pi / 180.0;
   // Tabs: §5.1 "If there is a boundary edge on the lower end of the face, we can instead extend it
   // downward until it reaches the ground, and end it with a folded tab. This is only used when the
   // mass to support is small, and the distance from the boundary edge to the ground is small."
@@ -327,62 +338,67 @@ std::vector<Candidate> make_candidates(const FabScene& scene, const std::vector<
     for (const Vector3d& q : {a0, b0, Vector3d(b0 + out_dir), Vector3d(a0 + out_dir)}) c.footprint.emplace_back(q.x(), q.y());
     c.footprint_area_m2 = c.side_m * options.tab_depth_m;
     c.footprint_centroid = Vector2d(c.bottom.x(), c.bottom.y()) + 0.5 * out_dir.head<2>();
-    push(std::move(c));
+    push_candidate(out, std::move(c));
   }
+}
+
+void add_curvature_supports(const FabScene& scene, const SupportOptions& options, std::vector<Candidate>& out) {
   // Curvature supports: §5.1 "a single, optional curvature support that attaches to the middle
   // of the beginning and end strips of the bend".
-  if (options.curvature_supports) {
-    const double side = options.thicknesses_m[options.thicknesses_m.size() / 2];
-    const double s = scene.physical_scale;
-    for (std::size_t ci = 0; ci < scene.scene->components().size(); ++ci) {
-      const int m = scene.component_model[ci];
-      if (m < 0) continue;
-      const model::Component& comp = scene.scene->components()[ci].component;
-      for (std::size_t r = 0; r < comp.applied_count(); ++r) {
-        const auto& chain = comp.records()[r].chain;
-        if (!chain || chain->offsets_m.size() < 2) continue;
-        if (chain->kind != model::StripChain::Kind::Bend && chain->kind != model::StripChain::Kind::SymmetricBend) continue;
-        const double last_lo = chain->offsets_m[chain->offsets_m.size() - (chain->kind == model::StripChain::Kind::Bend ? 1 : 2)];
-        const double last_hi = chain->kind == model::StripChain::Kind::Bend ? chain->total_width_m : chain->offsets_m.back();
-        auto strip_centre = [&](double lo, double hi, int* face_out) {
-          Vector3d sum = Vector3d::Zero();
-          double area = 0.0;
-          for (std::size_t fi = 0; fi < scene.faces.size(); ++fi) {
-            const FabFace& f = scene.faces[fi];
-            if (f.component != static_cast<int>(ci)) continue;
-            const double t = (comp.face_material_centroid(f.face) - chain->origin_m).dot(chain->direction_m);
-            if (t <= lo || t >= hi) continue;
-            sum += f.area_m2 * f.vertex_average;
-            area += f.area_m2;
-            *face_out = static_cast<int>(fi);
-          }
-          return area > 0.0 ? Vector3d(sum / area) : Vector3d::Constant(NAN);
-        };
-        int first_face = -1, last_face = -1;
-        const Vector3d first = strip_centre(chain->offsets_m[0], chain->offsets_m[1], &first_face);
-        const Vector3d last = strip_centre(last_lo, last_hi, &last_face);
-        if (!first.allFinite() || !last.allFinite() || (first - last).norm() < 4 * side) continue;
-        (void)s;
-        Candidate c;
-        c.kind = Candidate::Kind::Curvature;
-        c.model = m;
-        c.face = first_face;
-        c.top = first;
-        c.bottom = last;
-        // Oriented towards the support, as for the other kinds: the strut runs to the end strip,
-        // which may lie behind the first strip's front.
-        const Vector3d first_normal = scene.faces[static_cast<std::size_t>(first_face)].normal;
-        c.attach_normal = (last - first).dot(first_normal) >= 0.0 ? first_normal : Vector3d(-first_normal);
-        c.side_m = side;
-        c.length_m = (last - first).norm();
-        c.triangles = visible_body(c);
-        c.curvature_component = static_cast<int>(ci);
-        c.curvature_record = static_cast<std::uint32_t>(r);
-        c.face_end = last_face;
-        push(std::move(c));
-      }
+  if (!options.curvature_supports) return;
+  const double side = options.thicknesses_m[options.thicknesses_m.size() / 2];
+  for (std::size_t ci = 0; ci < scene.scene->components().size(); ++ci) {
+    const int m = scene.component_model[ci];
+    if (m < 0) continue;
+    const model::Component& comp = scene.scene->components()[ci].component;
+    for (std::size_t r = 0; r < comp.applied_count(); ++r) {
+      const auto& chain = comp.records()[r].chain;
+      if (!chain || chain->offsets_m.size() < 2) continue;
+      if (chain->kind != model::StripChain::Kind::Bend && chain->kind != model::StripChain::Kind::SymmetricBend) continue;
+      const double last_lo = chain->offsets_m[chain->offsets_m.size() - (chain->kind == model::StripChain::Kind::Bend ? 1 : 2)];
+      const double last_hi = chain->kind == model::StripChain::Kind::Bend ? chain->total_width_m : chain->offsets_m.back();
+      auto strip_centre = [&](double lo, double hi, int* face_out) {
+        Vector3d sum = Vector3d::Zero();
+        double area = 0.0;
+        for (std::size_t fi = 0; fi < scene.faces.size(); ++fi) {
+          const FabFace& f = scene.faces[fi];
+          if (f.component != static_cast<int>(ci)) continue;
+          const double t = (comp.face_material_centroid(f.face) - chain->origin_m).dot(chain->direction_m);
+          if (t <= lo || t >= hi) continue;
+          sum += f.area_m2 * f.vertex_average;
+          area += f.area_m2;
+          *face_out = static_cast<int>(fi);
+        }
+        return area > 0.0 ? Vector3d(sum / area) : Vector3d::Constant(NAN);
+      };
+      int first_face = -1, last_face = -1;
+      const Vector3d first = strip_centre(chain->offsets_m[0], chain->offsets_m[1], &first_face);
+      const Vector3d last = strip_centre(last_lo, last_hi, &last_face);
+      if (!first.allFinite() || !last.allFinite() || (first - last).norm() < 4 * side) continue;
+      Candidate c;
+      c.kind = Candidate::Kind::Curvature;
+      c.model = m;
+      c.face = first_face;
+      c.top = first;
+      c.bottom = last;
+      // Oriented towards the support, as for the other kinds: the strut runs to the end strip,
+      // which may lie behind the first strip's front.
+      const Vector3d first_normal = scene.faces[static_cast<std::size_t>(first_face)].normal;
+      c.attach_normal = (last - first).dot(first_normal) >= 0.0 ? first_normal : Vector3d(-first_normal);
+      c.side_m = side;
+      c.length_m = (last - first).norm();
+      c.triangles = visible_body(c);
+      c.curvature_component = static_cast<int>(ci);
+      c.curvature_record = static_cast<std::uint32_t>(r);
+      c.face_end = last_face;
+      push_candidate(out, std::move(c));
     }
   }
+}
+
+// Drops the candidates that cross a face of the scene or are enclosed by their own model, and
+// renumbers the rest; the number dropped goes to `dropped_out`.
+std::vector<Candidate> discard_blocked(const FabScene& scene, std::vector<Candidate>& out, std::size_t* dropped_out) {
   // §6.1 "supports cannot pass through any model in the scene": test the trimmed bodies against
   // every face (the ground's faces too, so a support stops on a floor, not under it).
   std::vector<Triangle3> scene_triangles;
@@ -432,6 +448,21 @@ std::vector<Candidate> make_candidates(const FabScene& scene, const std::vector<
     c.id = static_cast<int>(kept.size());
     kept.push_back(std::move(c));
   }
+  *dropped_out = dropped;
+  return kept;
+}
+
+}  // namespace
+
+std::vector<Candidate> make_candidates(const FabScene& scene, const std::vector<FacePiece>& pieces,
+                                       const SupportOptions& options, std::size_t* discarded) {
+  std::vector<Candidate> out;
+  add_ground_pieces(scene, pieces, out);
+  add_prisms(scene, pieces, options, out);
+  add_tabs(scene, options, out);
+  add_curvature_supports(scene, options, out);
+  std::size_t dropped = 0;
+  std::vector<Candidate> kept = discard_blocked(scene, out, &dropped);
   if (discarded) *discarded = dropped;
   return kept;
 }

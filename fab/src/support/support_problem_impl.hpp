@@ -1,0 +1,111 @@
+#pragma once
+// Internal: the state of a SupportProblem, built once per scene and options and read by every
+// search. Its members are defined where the paper's terms are:
+//   stability.cpp      §5.2, Eqs. 2-3: c(m), the base c(m ∩ g), the support polygon, S and its margin
+//   deformation.cpp    §5.3, Eqs. 4-6: l_m, the samples, each candidate's reach, D; column buckling
+//   greedy_search.cpp  §6.1, Eq. 11: the greedy search (Impl::GreedySearch, run_greedy_search)
+//   supports.cpp       the options, the problem's construction and solve()
+
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "papercraft/fab/support/supports.hpp"
+#include "papercraft/sim/paper_type.hpp"
+
+namespace papercraft::fab {
+
+struct SupportProblem::Impl {
+  // Axis-aligned box of a candidate's triangles (empty for none), for the quick rejection
+  // detail::supports_intersect starts with.
+  struct Box3 {
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = Eigen::Vector3d::Constant(-INFINITY);
+    explicit Box3(const std::vector<Triangle>& triangles) {
+      for (const Triangle& t : triangles) {
+        for (const Eigen::Vector3d& p : {t.a, t.b, t.c}) {
+          lo = lo.cwiseMin(p);
+          hi = hi.cwiseMax(p);
+        }
+      }
+    }
+    bool overlaps(const Box3& o) const { return !((lo.array() > o.hi.array()).any() || (o.lo.array() > hi.array()).any()); }
+  };
+
+  struct Sample {
+    Eigen::Vector3d position;
+    int face = 0;
+    double l_m = 0.0;     // §5.3 l_m(v)
+    double weight = 0.0;  // area it stands for (load sharing)
+  };
+
+  // (sample, d_D) for the samples a candidate reaches within 2 l_m (Eq. 6's first branch).
+  struct Reach {
+    std::vector<std::uint32_t> sample;
+    std::vector<double> d_d;
+  };
+
+  // The terms Eq. 2's base is made of: the contacts' area-weighted footprint centroids and the
+  // hull of their corners (the support polygon).
+  struct BaseTerms {
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    double area = 0.0;
+    std::vector<Eigen::Vector2d> hull;
+  };
+
+  const FabScene& scene;
+  sim::PaperType paper;
+  SupportOptions options;
+  sim::SheetStiffness sheet;
+  double thickness_m = 0.0, modulus_pa = 0.0;
+  std::vector<Candidate> candidates;
+  std::size_t discarded = 0;
+  std::vector<std::vector<Sample>> samples;   // per model
+  /// Per model and sample: Eq. 6 for the nearest fold line (1 without fold supports), the value
+  /// each sample starts from before any support is added.
+  std::vector<std::vector<double>> baseline;
+  std::vector<Reach> reach;                   // per candidate
+  std::vector<ViewCamera> views;              // the selected key views
+  VisibilityOptions visibility_options;
+  std::vector<Coverage> coverage;             // per candidate, against the models alone
+  std::unique_ptr<VisibilityEngine> engine;   // the models alone: each solve() starts from a copy
+  std::vector<Box3> body_box;                 // per candidate, of its triangles
+  std::vector<Eigen::Vector2d> model_centroid_xy;  // Eq. 3 projected
+  double setup_seconds = 0.0;
+
+  Impl(const FabScene& s, const sim::PaperType& p, const SupportOptions& o) : scene(s), paper(p), options(o) {}
+
+  // Deformation, §5.3 (deformation.cpp).
+  double l_m(double tilt_rad) const;
+  void make_samples();
+  void make_baseline();
+  void make_reach();
+  std::vector<double> along_surface(const Candidate& c, const std::vector<double>& straight) const;
+  std::vector<std::pair<int, double>> loads(int m, const std::vector<int>& supports) const;
+  double critical_load(const Candidate& c) const;
+
+  // Stability, §5.2 (stability.cpp).
+  Eigen::Vector2d centroid_xy(const FabModel& m) const;
+  bool carries_ground_load(const Candidate& c) const { return c.kind != Candidate::Kind::Curvature; }
+  double stability(int m, const std::vector<int>& supports) const;
+  double stability(int m, const std::vector<int>& supports, SupportOptions::Base base) const;
+  BaseTerms base_terms(const std::vector<int>& supports) const;
+  double stability_of(int m, const BaseTerms& t, SupportOptions::Base base) const;
+  double stability_with(int m, const BaseTerms& now, int id, SupportOptions::Base base) const;
+  BaseTerms base_terms_with(const BaseTerms& now, int id) const;
+  double margin(int m, const std::vector<int>& supports) const;
+
+  // The greedy search of Eq. 11, §6.1 (greedy_search.cpp).
+  bool clash(int a, int b) const;
+  std::pair<int, int> best_lowering_pair(int m, const BaseTerms& base_now, double S, const std::vector<char>& available,
+                                         SupportOptions::Base base) const;
+  class GreedySearch;
+  /// One search over the models in `order` with `search_options` (those of a solve(), which may
+  /// differ from `options` in the search's weights and thresholds); `quiet` draws no progress line.
+  SupportResult run_greedy_search(const SupportOptions& search_options, const std::vector<int>& order,
+                                  const std::string& title, bool quiet) const;
+};
+
+}  // namespace papercraft::fab
