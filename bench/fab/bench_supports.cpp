@@ -1,4 +1,4 @@
-// Support placement (§5-6.1) on the jungle scene of §7.1, issue 5's budgets:
+// Support placement (§5-6.1) on the jungle scene of §7.1, against these budgets:
 //  - complete placement (candidate pool, samples, visibility coverages, greedy search) with at
 //    least 1,000 candidates and 4 key views at 512 x 512: under 2 s on this 2-core machine;
 //  - a sweep of 11 kD settings (0, 0.1, ..., 1) reusing the pool: under 2x one complete run.

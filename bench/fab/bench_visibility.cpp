@@ -1,5 +1,5 @@
 // Visibility (§5.4, Eq. 7) on the jungle scene of §7.1 with 4 key views at 512 x 512 and 1,000
-// candidate prisms 5-20 mm wide from random points of the models down to z = 0 (issue 5):
+// candidate prisms 5-20 mm wide from random points of the models down to z = 0:
 //   - building the cached buffers (single rays and 8-ray packets, Mrays/s),
 //   - coverage() + visibility_with() for every candidate (what one greedy step costs),
 //   - refresh() of every coverage after a support is added (a later step, no rays),
@@ -69,7 +69,7 @@ const Fixture& fixture() {
         for (model::VertexId v : vs) on_ground = on_ground && std::abs(c.position(v).z()) < 1e-6;
         for (std::size_t k = 1; k + 1 < vs.size(); ++k) {
           // Each fan triangle split in 4 at its edge midpoints: the same surface in the few
-          // thousand triangles issue 5's benchmark asks for (the faces alone give about 540).
+          // thousand triangles this benchmark wants (the faces alone give about 540).
           const Vector3d a = c.position(vs[0]), b = c.position(vs[k]), d = c.position(vs[k + 1]);
           const Vector3d ab = 0.5 * (a + b), bd = 0.5 * (b + d), da = 0.5 * (d + a);
           for (const Triangle& t : {Triangle{a, ab, da}, Triangle{ab, b, bd}, Triangle{da, bd, d},
@@ -95,7 +95,7 @@ const Fixture& fixture() {
       v.target = cam.target;
       v.up = cam.up;
       v.vertical_fov_deg = cam.vertical_fov_deg;
-      v.width_px = v.height_px = 512;  // issue 5's budget: 4 views at 512 x 512
+      v.width_px = v.height_px = 512;  // the budget's 4 views at 512 x 512
       x.views.push_back(v);
     }
     // Candidates from area-weighted random points of the models (seeded).

@@ -1,4 +1,4 @@
-// Visibility I(m) of §5.4, Eq. 7, by ray casting with Embree 3 (DESIGN.md §5).
+// Visibility I(m) of §5.4, Eq. 7, by ray casting with Embree 3 (docs/architecture.md, "Algorithm notes").
 //
 // Every view keeps an owner buffer and a depth buffer of the front-most surface per pixel. The
 // scene is cast once; a candidate support is cast only inside its conservative screen footprint,
@@ -629,7 +629,7 @@ VisibilityEngine::VisibilityEngine(std::vector<Triangle> triangles, std::vector<
   impl->triangles = std::move(triangles);
   impl->owner = std::move(owner);
 
-  // Render every view's buffers once (DESIGN.md §5).
+  // Render every view's buffers once (docs/architecture.md, "Algorithm notes").
   std::vector<float> xyz;
   xyz.reserve(impl->triangles.size() * 9);
   append_floats(xyz, impl->triangles);

@@ -1,5 +1,5 @@
 // Tests of the Embree visibility engine (§5.4, Eq. 7): pixel counts against analytic projections,
-// the hidden-behind-a-wall case of issue 5, the incremental path against re-rendering from
+// the case of a support hidden behind a wall from one view only, the incremental path against re-rendering from
 // scratch on seeded random scenes, single rays against packets, Fig. 8's images, bad input.
 
 #include <gtest/gtest.h>
@@ -173,7 +173,7 @@ TEST(Visibility, CandidateInFrontOfTheModelMovesItsPixelsToTheNumerator) {
   EXPECT_LT(s.rays_cast, 2 * k);
 }
 
-// Issue 5: "a support hidden behind a wall from one view but not from another".
+// A support hidden behind a wall from one view but not from another.
 struct WallScene {
   Tris triangles;
   std::vector<int> owner;

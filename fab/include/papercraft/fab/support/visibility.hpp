@@ -6,9 +6,9 @@
 // id buffer of the whole scene (other models occlude), and "model m with its supports" means the
 // pixels whose front-most surface belongs to model m or to one of its supports.
 //
-// DESIGN.md §5: each view's buffers are rendered once; a candidate support costs only the rays
-// within its own screen footprint, cast against the candidate alone and compared with the cached
-// depth, so a greedy step costs what the candidates cover on screen.
+// Each view's buffers are rendered once; a candidate support costs only the rays within its own
+// screen footprint, cast against the candidate alone and compared with the cached depth, so a
+// greedy step costs what the candidates cover on screen (docs/architecture.md, "Algorithm notes").
 //
 // In a greedy search (§6.1): coverage() once per candidate; per step, visibility_with() for each
 // candidate, add_support() for the chosen one, then refresh() every kept coverage (no rays; it
