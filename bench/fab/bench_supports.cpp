@@ -10,31 +10,22 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <memory>
 
-#include "papercraft/fab/support/fab_scene.hpp"
+#include "papercraft/fab/fabricate.hpp"
 #include "papercraft/fab/support/supports.hpp"
-#include "papercraft/model/scene_io.hpp"
-#include "papercraft/sim/paper_type.hpp"
 
 namespace {
 
 using namespace papercraft;
 
-struct Jungle {
-  model::Scene scene;
-  sim::PaperType paper;
-  fab::FabScene fab;
-};
-
-const Jungle& jungle() {
-  static const std::unique_ptr<Jungle> j = [] {
-    auto out = std::make_unique<Jungle>();
-    out->scene = model::load_scene(std::filesystem::path(PAPERCRAFT_SOURCE_DIR) / "data/scenes/jungle.json");
-    out->paper = sim::resolve_paper_type(out->scene.settings.paper_type);
-    out->fab = fab::build_fab_scene(out->scene, out->paper.grammage_kg_m2.value);
-    for (fab::ViewCamera& v : out->fab.views) v.width_px = v.height_px = 512;  // 4 views at 512 x 512
-    return out;
+// The jungle loaded as `fabricate` loads it, with its 4 key views at 512 x 512. Kept where it was
+// loaded (its FabScene points at the scene beside it).
+const fab::LoadedScene& jungle() {
+  static const fab::LoadedScene* j = [] {
+    static fab::LoadedScene loaded =
+        fab::load_for_fabrication(std::filesystem::path(PAPERCRAFT_SOURCE_DIR) / "data/scenes/jungle.json");
+    for (fab::ViewCamera& v : loaded.fab.views) v.width_px = v.height_px = 512;  // 4 views at 512 x 512
+    return &loaded;
   }();
   return *j;
 }
@@ -61,7 +52,7 @@ void record(benchmark::State& state, const fab::SupportResult& r) {
 
 // One complete run, as `papercraft fabricate --supports-only` does it (without writing files).
 void BM_JunglePlacement(benchmark::State& state) {
-  const Jungle& j = jungle();
+  const fab::LoadedScene& j = jungle();
   fab::SupportResult last;
   double construct_s = 0.0, solve_s = 0.0;
   for (auto _ : state) {
@@ -84,7 +75,7 @@ BENCHMARK(BM_JunglePlacement)->Unit(benchmark::kMillisecond)->Iterations(3)->Use
 // `papercraft sweep --param kD=0:1:0.1`: one pool, 11 searches, over state.range(0) threads
 // (0: one per core, as the command runs them; 1: one after another).
 void BM_JungleSweepKd11(benchmark::State& state) {
-  const Jungle& j = jungle();
+  const fab::LoadedScene& j = jungle();
   std::vector<fab::SupportOptions> settings;
   for (int k = 0; k <= 10; ++k) {
     fab::SupportOptions o = options();
@@ -110,7 +101,7 @@ BENCHMARK(BM_JungleSweepKd11)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->It
 
 // The search alone (the part a sweep repeats), for the split between setup and search.
 void BM_JungleSearchOnly(benchmark::State& state) {
-  const Jungle& j = jungle();
+  const fab::LoadedScene& j = jungle();
   const fab::SupportProblem problem(j.fab, j.paper, options());
   fab::SupportResult last;
   for (auto _ : state) {

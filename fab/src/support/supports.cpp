@@ -63,41 +63,40 @@ bool SupportResult::all_stable() const {
 
 void SupportOptions::validate() const {
   auto bad = [](const std::string& what, const std::string& why) { throw InputError(what, why); };
-  const auto num = [](double v) { return format_double(v); };
   for (const auto& [name, v] : {std::pair{"kI", k_visibility}, std::pair{"kD", k_deformation}}) {
-    if (!(v >= 0.0 && v <= 1.0)) bad(name, "must be in [0, 1], not " + num(v));
+    if (!(v >= 0.0 && v <= 1.0)) bad(name, "must be in [0, 1], not " + format_double(v));
   }
   if (std::abs(k_visibility + k_deformation - 1.0) > 1e-9) {
-    bad("kI + kD", "must be 1 (§6.1: \"the constraint that kI + kD = 1\"), not " + num(k_visibility) + " + " +
-                       num(k_deformation) + " = " + num(k_visibility + k_deformation));
+    bad("kI + kD", "must be 1 (§6.1: \"the constraint that kI + kD = 1\"), not " + format_double(k_visibility) + " + " +
+                       format_double(k_deformation) + " = " + format_double(k_visibility + k_deformation));
   }
-  if (!(s_min_m >= 0.0) || !std::isfinite(s_min_m)) bad("S_min", "must be a non-negative length in metres, not " + num(s_min_m));
-  if (uses_margin() && !std::isfinite(min_margin_m)) bad("min margin", "must be a finite length in metres, not " + num(min_margin_m));
-  if (!(d_m_m > 0.0) || !std::isfinite(d_m_m)) bad("d_m", "must be a positive length in metres, not " + num(d_m_m));
+  if (!(s_min_m >= 0.0) || !std::isfinite(s_min_m)) bad("S_min", "must be a non-negative length in metres, not " + format_double(s_min_m));
+  if (uses_margin() && !std::isfinite(min_margin_m)) bad("min margin", "must be a finite length in metres, not " + format_double(min_margin_m));
+  if (!(d_m_m > 0.0) || !std::isfinite(d_m_m)) bad("d_m", "must be a positive length in metres, not " + format_double(d_m_m));
   if (!(candidate_spacing_m > 0.0) || !std::isfinite(candidate_spacing_m)) {
-    bad("candidate spacing", "must be a positive length in metres, not " + num(candidate_spacing_m));
+    bad("candidate spacing", "must be a positive length in metres, not " + format_double(candidate_spacing_m));
   }
   if (thicknesses_m.empty()) bad("thicknesses", "need at least one support thickness");
   for (double t : thicknesses_m) {
-    if (!(t > 0.0) || !std::isfinite(t)) bad("thicknesses", "must be positive lengths in metres, not " + num(t));
+    if (!(t > 0.0) || !std::isfinite(t)) bad("thicknesses", "must be positive lengths in metres, not " + format_double(t));
     if (t >= candidate_spacing_m) {
-      bad("thicknesses", "a support side of " + num(t) + " m is not smaller than the candidate spacing " +
-                             num(candidate_spacing_m) + " m (§6.1 segments faces into pieces wider than a support)");
+      bad("thicknesses", "a support side of " + format_double(t) + " m is not smaller than the candidate spacing " +
+                             format_double(candidate_spacing_m) + " m (§6.1 segments faces into pieces wider than a support)");
     }
   }
   if (resolution_px < 16 || resolution_px > 8192) bad("resolution", "must be 16..8192 pixels, not " + std::to_string(resolution_px));
-  if (!(steep_deg > 0.0 && steep_deg < 90.0)) bad("steep angle", "must be in (0, 90) degrees, not " + num(steep_deg));
+  if (!(steep_deg > 0.0 && steep_deg < 90.0)) bad("steep angle", "must be in (0, 90) degrees, not " + format_double(steep_deg));
   if (!(tab_max_height_m >= 0.0) || !(tab_max_mass_kg >= 0.0) || !(tab_depth_m > 0.0)) {
     bad("tab limits", "must be non-negative (depth positive)");
   }
-  if (!(min_support_length_m >= 0.0)) bad("minimum support length", "must be non-negative, not " + num(min_support_length_m));
+  if (!(min_support_length_m >= 0.0)) bad("minimum support length", "must be non-negative, not " + format_double(min_support_length_m));
   if (!(sample_spacing_factor > 0.0 && sample_spacing_factor <= 2.0)) {
-    bad("sample spacing factor", "must be in (0, 2], not " + num(sample_spacing_factor));
+    bad("sample spacing factor", "must be in (0, 2], not " + format_double(sample_spacing_factor));
   }
   if (!(fold_support_min_deg > 0.0 && fold_support_min_deg <= 180.0)) {
-    bad("fold support angle", "must be in (0, 180] degrees, not " + num(fold_support_min_deg));
+    bad("fold support angle", "must be in (0, 180] degrees, not " + format_double(fold_support_min_deg));
   }
-  if (!(load_safety_factor >= 1.0)) bad("load safety factor", "must be at least 1, not " + num(load_safety_factor));
+  if (!(load_safety_factor >= 1.0)) bad("load safety factor", "must be at least 1, not " + format_double(load_safety_factor));
   if (max_supports_per_model < 0) bad("max supports", "must be non-negative, not " + std::to_string(max_supports_per_model));
   ground.validate();
 }

@@ -15,6 +15,7 @@
 #include <numeric>
 #include <set>
 
+#include "papercraft/fab/fabricate.hpp"
 #include "papercraft/fab/support/fab_scene.hpp"
 #include "papercraft/fab/support/supports.hpp"
 #include "papercraft/fab/support/visibility.hpp"
@@ -27,18 +28,12 @@ using namespace papercraft;
 using fab::Candidate;
 using fab::SupportOptions;
 
-struct Example {
-  model::Scene scene;
-  sim::PaperType paper;
-  fab::FabScene fab;
-};
-
+// An example scene loaded as `fabricate` loads it. Built in place (new, not make_unique, which
+// would move it): its FabScene points at the scene beside it.
+using Example = fab::LoadedScene;
 std::unique_ptr<Example> load_example(const std::string& name) {
-  auto e = std::make_unique<Example>();
-  e->scene = model::load_scene(std::string(PAPERCRAFT_SOURCE_DIR) + "/data/scenes/" + name + ".json");
-  e->paper = sim::resolve_paper_type(e->scene.settings.paper_type);
-  e->fab = fab::build_fab_scene(e->scene, e->paper.grammage_kg_m2.value);
-  return e;
+  return std::unique_ptr<Example>(
+      new Example(fab::load_for_fabrication(std::string(PAPERCRAFT_SOURCE_DIR) + "/data/scenes/" + name + ".json")));
 }
 
 SupportOptions weights(double k_visibility, std::vector<std::string> views = {}) {

@@ -8,12 +8,14 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <map>
 #include <set>
 #include <tuple>
 
 #include "papercraft/common/errors.hpp"
 #include "papercraft/common/files.hpp"
+#include "papercraft/fab/fabricate.hpp"
 #include "papercraft/fab/support/fab_scene.hpp"
 #include "papercraft/fab/print/guides.hpp"
 #include "papercraft/fab/support/support_components.hpp"
@@ -35,19 +37,14 @@ using Eigen::Vector3d;
 
 const std::string kScenes = std::string(PAPERCRAFT_SOURCE_DIR) + "/tests/fab/scenes/";
 
-struct Loaded {
-  model::Scene scene;
-  sim::PaperType paper;
-  fab::FabScene fab;
-};
-
-std::unique_ptr<Loaded> load(const std::string& name) {
-  auto out = std::make_unique<Loaded>();
-  out->scene = model::load_scene(kScenes + name);
-  out->paper = sim::resolve_paper_type(out->scene.settings.paper_type);
-  out->fab = fab::build_fab_scene(out->scene, out->paper.grammage_kg_m2.value);
-  return out;
+// A scene loaded as `fabricate` loads it. Built in place (new, not make_unique, which would move
+// it): its FabScene points at the scene beside it.
+using Loaded = fab::LoadedScene;
+std::unique_ptr<Loaded> load_loaded(const std::string& path, std::optional<double> physical_scale = std::nullopt) {
+  return std::unique_ptr<Loaded>(new Loaded(fab::load_for_fabrication(path, {}, physical_scale)));
 }
+
+std::unique_ptr<Loaded> load(const std::string& name) { return load_loaded(kScenes + name); }
 
 std::vector<int> ground_contacts(const fab::SupportProblem& problem, int model) {
   std::vector<int> ids;
@@ -356,12 +353,7 @@ TEST(Search, ShelfEndsStableWithEveryTerminationConditionMet) {
 
 // The stage set printed at `scale`, and the options its tests search with (128 px renders).
 std::unique_ptr<Loaded> stage_set_at(double scale) {
-  auto s = std::make_unique<Loaded>();
-  s->scene = model::load_scene(std::string(PAPERCRAFT_SOURCE_DIR) + "/data/scenes/stage_set.json");
-  s->scene.settings.physical_scale = scale;
-  s->paper = sim::resolve_paper_type(s->scene.settings.paper_type);
-  s->fab = fab::build_fab_scene(s->scene, s->paper.grammage_kg_m2.value);
-  return s;
+  return load_loaded(std::string(PAPERCRAFT_SOURCE_DIR) + "/data/scenes/stage_set.json", scale);
 }
 SupportOptions stage_set_options(const Loaded& s) {
   SupportOptions o = fab::apply_scene_settings(s.scene.settings.supports);
@@ -618,10 +610,11 @@ TEST(Visibility, SupportsUnderTheShelfAreHiddenFromTheFrontButNotFromTheSide) {
 
 TEST(SupportComponents, PrismsArePinnedToTheModelAndStandOnTheGround) {
   const auto s = load("shelf.json");
-  const fab::SupportProblem problem(s->fab, s->paper, SupportOptions{});
-  const fab::SupportResult r = problem.solve();
-  model::Scene scene = s->scene;
-  const std::vector<fab::AddedSupport> added = fab::add_supports_to_scene(scene, s->fab, r);
+  // place_supports adds them a paper thickness (printer paper's 0.1 mm) off the faces.
+  const fab::PlacedSupports placed = fab::place_supports(*s, SupportOptions{});
+  const fab::SupportResult& r = placed.result;
+  const model::Scene& scene = placed.supported;
+  const std::vector<fab::AddedSupport>& added = placed.added;
   ASSERT_EQ(added.size(), r.models[0].chosen.size());
   std::size_t prisms = 0;
   for (const fab::AddedSupport& a : added) {
@@ -858,14 +851,11 @@ namespace {
 class OnTheExampleScenes : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(OnTheExampleScenes, NoSupportCrossesTheFaceItIsGluedToOrTheGround) {
-  auto s = std::make_unique<Loaded>();
-  s->scene = model::load_scene(std::string(PAPERCRAFT_SOURCE_DIR) + "/data/scenes/" + GetParam() + ".json");
-  s->paper = sim::resolve_paper_type(s->scene.settings.paper_type);
-  s->fab = fab::build_fab_scene(s->scene, s->paper.grammage_kg_m2.value);
-  const fab::SupportProblem problem(s->fab, s->paper, SupportOptions{});
-  const fab::SupportResult r = problem.solve();
-  model::Scene scene = s->scene;
-  const std::vector<fab::AddedSupport> added = fab::add_supports_to_scene(scene, s->fab, r);
+  const auto s = load_loaded(std::string(PAPERCRAFT_SOURCE_DIR) + "/data/scenes/" + GetParam() + ".json");
+  const fab::PlacedSupports placed = fab::place_supports(*s, SupportOptions{});
+  const fab::SupportResult& r = placed.result;
+  const model::Scene& scene = placed.supported;
+  const std::vector<fab::AddedSupport>& added = placed.added;
   std::size_t kinds[5] = {0, 0, 0, 0, 0};
   for (const fab::AddedSupport& a : added) {
     const Candidate& cand = r.candidates[static_cast<std::size_t>(a.candidate)];
@@ -899,14 +889,12 @@ class SupportPinsAndSeams : public ::testing::TestWithParam<std::tuple<const cha
 TEST_P(SupportPinsAndSeams, EveryPinLiesOnItsFaceWithAGuideAndEveryTubeHasItsSeamTape) {
   const auto [name, scale] = GetParam();
   const std::string path = std::string(PAPERCRAFT_SOURCE_DIR) + "/data/scenes/" + name + ".json";
-  model::Scene scene = model::load_scene(path);
-  scene.settings.physical_scale = scale;
-  const sim::PaperType paper = sim::resolve_scene_paper_type(scene.settings.paper_type, path);
-  const fab::FabScene fab = fab::build_fab_scene(scene, paper.grammage_kg_m2.value);
-  const fab::SupportProblem problem(fab, paper, fab::apply_scene_settings(scene.settings.supports));
-  const fab::SupportResult r = problem.solve();
-  model::Scene supported = scene;
-  const std::vector<fab::AddedSupport> added = fab::add_supports_to_scene(supported, fab, r, paper.thickness_m.value);
+  const fab::LoadedScene loaded = fab::load_for_fabrication(path, {}, scale);
+  const model::Scene& scene = loaded.scene;
+  const sim::PaperType& paper = loaded.paper;
+  const fab::PlacedSupports placed = fab::place_supports(loaded, fab::resolve_support_options(scene, {}));
+  const model::Scene& supported = placed.supported;
+  const std::vector<fab::AddedSupport>& added = placed.added;
   fab::UnfoldOptions uo;
   uo.scale = scale;
   uo.printable = {2000.0, 2000.0, "2 x 2 m"};
