@@ -101,6 +101,7 @@ struct SupportProblem::Impl {
   bool clash(int a, int b) const;
   std::pair<int, int> best_lowering_pair(int m, const BaseTerms& base_now, double S, const std::vector<char>& available,
                                          SupportOptions::Base base) const;
+  /// One pass of the greedy search of Eq. 11 over the models in an order (greedy_search.cpp).
   class GreedySearch;
   /// One search over the models in `order` with `search_options` (those of a solve(), which may
   /// differ from `options` in the search's weights and thresholds); `quiet` draws no progress line.
