@@ -13,7 +13,7 @@ What is measured (bench/blender/README.md):
               0.01 mm^2 (the users' top complaint, REFERENCES.md)
   time        wall time of the add-on's operator (unfolding, tabs, page fit, writing its PDF)
 
-Two things the add-on needs (issue 6):
+Two things the add-on needs:
   * It rejects faces of area below 1e-6 and edges shorter than 1e-6 in Blender units, measured in
     the mesh's own coordinates. The mesh is therefore scaled up before it is handed over, so that
     one Blender unit is one millimetre of paper, and the add-on's divisor ("scale") is 1000
@@ -285,7 +285,7 @@ def read_ours(directory, printable_mm):
             if "polygon_mm" in face:
                 pts = [tuple(p) for p in face["polygon_mm"]]
                 faces_area += abs(polygon_area(pts))
-                pts = ccw(pts)  # faces are convex (DESIGN.md §3): a fan triangulates them
+                pts = ccw(pts)  # faces are convex (docs/architecture.md, "Data model"): a fan triangulates them
                 for i in range(1, len(pts) - 1):
                     t = [pts[0], pts[i], pts[i + 1]]
                     triangles.setdefault(sheet, []).append((bbox(t), t))

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Benchmark against Blender's "Export Paper Model" add-on (issue 6, "What must show it"): runs the
-# add-on headless on real meshes from Debian packages (REFERENCES.md: libcgal-demo's samples) at
+# Benchmark against Blender's "Export Paper Model" add-on, the peer unfolder people use: runs the
+# add-on headless on real meshes from Debian packages (libcgal-demo's samples) at
 # the same printed size, paper and margin as `papercraft unfold`, and writes
 # bench/blender/results/paper_model_<UTC date>.csv. See bench/blender/README.md.
 #

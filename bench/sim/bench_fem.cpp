@@ -113,7 +113,7 @@ double calculix_seconds(const ShellModel& model, CalculixShellElement element,
 
 void BM_CalculixLinearStatic(benchmark::State& state) {
   const ShellModel model = plate(static_cast<int>(state.range(0)));
-  const auto element = state.range(1) == 3 ? CalculixShellElement::kS3 : CalculixShellElement::kS6;
+  const auto element = state.range(1) == 3 ? CalculixShellElement::S3 : CalculixShellElement::S6;
   if (!calculix_available()) {
     state.SkipWithError("ccx not found (apt-get install calculix-ccx)");
     return;
@@ -151,7 +151,7 @@ void BM_OursAgainstCalculix(benchmark::State& state) {
     const ShellStaticResult r = solve_linear_static(model, o);
     ours = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     stats = r.stats;
-    ccx = calculix_seconds(model, CalculixShellElement::kS3, "ratio");
+    ccx = calculix_seconds(model, CalculixShellElement::S3, "ratio");
     state.SetIterationTime(ours + ccx);
   }
   state.counters["ours_s"] = ours;

@@ -28,7 +28,7 @@ BENCHMARK(BM_ElasticaShootingWithErrorEstimate)->Arg(1)->Arg(5)->Unit(benchmark:
 
 void BM_ElasticaCollocation(benchmark::State& state) {
   ElasticaOptions o;
-  o.method = ElasticaMethod::kCollocation;
+  o.method = ElasticaMethod::Collocation;
   o.collocation_intervals = static_cast<int>(state.range(0));
   o.estimate_error = false;
   for (auto _ : state) benchmark::DoNotOptimize(solve_heavy_elastica(5.0, 0.0, o));

@@ -57,7 +57,7 @@ std::string SupportBuckling::status_text() const { return to_string(status, solv
 
 GroundHold parse_ground_hold(const std::string& text) {
   // A scene's faces always rest on something that holds them sideways: not frictionless.
-  return fem::parse_ground_contact(text, {GroundHold::kGlued, GroundHold::kSticking});
+  return fem::parse_ground_contact(text, {GroundHold::Glued, GroundHold::Sticking});
 }
 
 void SimulateOptions::validate() const {
@@ -397,7 +397,10 @@ SupportBuckling buckle_support(const model::Scene& scene, int component, const S
   const model::SceneComponent& sc = scene.components()[static_cast<std::size_t>(component)];
   const model::Component& c = sc.component;
   const Vector3d axis = (support.bottom - support.top).normalized();
-  const auto [top_faces, foot_faces] = support_ends(scene, component, support, ground);
+  // Named members, not a structured binding: lambdas capture no structured bindings before clang 16.
+  const SupportEnds ends = support_ends(scene, component, support, ground);
+  const std::set<long>& top_faces = ends.top_faces;
+  const std::set<long>& foot_faces = ends.foot_faces;
   if (top_faces.empty() || foot_faces.empty()) {
     out.status = top_faces.empty() ? BucklingStatus::NoGluedTopTab : BucklingStatus::NoGluedFoot;
     return out;
@@ -461,11 +464,11 @@ SupportBuckling buckle_support(const model::Scene& scene, int component, const S
         const int na = model.node(part, q.a), nb0 = model.node(part, q.b0);
         const std::string label = "seam of '" + sc.name + "'";
         if (q.b1 >= 0) {
-          if (!held(na)) model.tie_interpolated(na, {nb0, model.node(part, q.b1)}, {1.0 - q.w1, q.w1}, fem::TieKind::kRigid, label);
+          if (!held(na)) model.tie_interpolated(na, {nb0, model.node(part, q.b1)}, {1.0 - q.w1, q.w1}, fem::TieKind::Rigid, label);
         } else if (!held(na)) {
-          model.tie(na, nb0, fem::TieKind::kRigid, label);
+          model.tie(na, nb0, fem::TieKind::Rigid, label);
         } else if (!held(nb0)) {
-          model.tie(nb0, na, fem::TieKind::kRigid, label);
+          model.tie(nb0, na, fem::TieKind::Rigid, label);
         }
       }
     }
@@ -482,7 +485,7 @@ SupportBuckling buckle_support(const model::Scene& scene, int component, const S
     bo.solver.show_progress = false;
     const fem::BucklingResult r = fem::solve_linear_buckling(model, bo);
     out.dofs = r.stats.dofs;
-    if (r.status != fem::AnalysisStatus::kSuccess || r.modes.empty()) {
+    if (r.status != fem::AnalysisStatus::Success || r.modes.empty()) {
       return std::string(fem::to_string(r.status)) + (r.reason.empty() ? "" : ": " + r.reason);
     }
     *critical = r.modes.front().load_factor * 1.0;
@@ -639,7 +642,7 @@ struct Joints {
     }
     if (slaves.empty()) return all_fixed;
     const std::size_t before = out.model.ties().size();
-    out.model.tie_to_part(slaves, part(onto).part, reach_m, fem::TieKind::kRigid, label);
+    out.model.tie_to_part(slaves, part(onto).part, reach_m, fem::TieKind::Rigid, label);
     note_ties(out.model, before, book);
     part(from).tied_nodes += static_cast<int>(slaves.size());
     *counter += static_cast<int>(slaves.size());
@@ -671,7 +674,7 @@ void Joints::glue_coincident_edges() {
     for (const auto& [a, b] : coincident_vertices(p.mesh.mesh, 1e-7 + 1e-6 * p.mesh_size_m)) {
       const int na = out.model.node(p.part, a), nb = out.model.node(p.part, b);
       if (!book.can_slave(nb)) continue;
-      out.model.tie(nb, na, fem::TieKind::kRigid, "seam of '" + p.component + "'");
+      out.model.tie(nb, na, fem::TieKind::Rigid, "seam of '" + p.component + "'");
       note_ties(out.model, out.model.ties().size() - 1, book);
       ++out.seam_ties;
     }
@@ -733,12 +736,12 @@ void Joints::tie_seam(const std::string& label, int pa, const model::Component& 
     const std::size_t before = out.model.ties().size();
     if (q.b1 >= 0) {
       if (book.can_slave(na)) {
-        out.model.tie_interpolated(na, {nb0, out.model.node(p.part, q.b1)}, {1.0 - q.w1, q.w1}, fem::TieKind::kRigid, label);
+        out.model.tie_interpolated(na, {nb0, out.model.node(p.part, q.b1)}, {1.0 - q.w1, q.w1}, fem::TieKind::Rigid, label);
       }
     } else if (book.can_slave(na)) {
-      out.model.tie(na, nb0, fem::TieKind::kRigid, label);
+      out.model.tie(na, nb0, fem::TieKind::Rigid, label);
     } else if (book.can_slave(nb0)) {
-      out.model.tie(nb0, na, fem::TieKind::kRigid, label);
+      out.model.tie(nb0, na, fem::TieKind::Rigid, label);
     }
     if (out.model.ties().size() == before) continue;
     note_ties(out.model, before, book);
@@ -801,7 +804,7 @@ void solve_statics(const model::Scene& scene, const SimulateOptions& options, Si
   lo.solver.show_progress = options.show_progress;
   out.statics = fem::solve_linear_static(out.model, lo);
   out.static_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (out.statics.status != fem::AnalysisStatus::kSuccess) {
+  if (out.statics.status != fem::AnalysisStatus::Success) {
     throw InputError("scene '" + scene.name + "'", std::string("the shell solve ended with ") +
                                                       fem::to_string(out.statics.status) + ": " + out.statics.reason);
   }

@@ -33,9 +33,9 @@ void CalibrateOptions::validate() const {
 int run_calibrate(const CalibrateOptions& options) {
   options.validate();
   sim::CalibrationOptions fit;
-  fit.model = options.model == "linear" ? sim::BendingModel::kLinear : sim::BendingModel::kElastica;
+  fit.model = options.model == "linear" ? sim::BendingModel::Linear : sim::BendingModel::Elastica;
   if (options.robust)
-    fit.loss = options.loss == "cauchy" ? sim::RobustLoss::kCauchy : sim::RobustLoss::kHuber;
+    fit.loss = options.loss == "cauchy" ? sim::RobustLoss::Cauchy : sim::RobustLoss::Huber;
   fit.loss_scale = options.loss_scale;
   fit.fit_clamp_angle_offset = options.fit_clamp_offset;
 
@@ -63,16 +63,16 @@ int run_calibrate(const CalibrateOptions& options) {
   if (!options.quiet) {
     std::printf("%s: %zu rows, %zu series, %s model%s\n", result.file.c_str(), data.rows.size(),
                 result.series.size(), sim::to_string(fit.model),
-                fit.loss == sim::RobustLoss::kNone
+                fit.loss == sim::RobustLoss::None
                     ? ""
                     : (std::string(", ") + sim::to_string(fit.loss) + " loss").c_str());
     for (const auto& s : result.series) {
       const sim::SeriesFit& f = s.fit(fit.model);
       const sim::SeriesFit& other =
-          s.fit(fit.model == sim::BendingModel::kLinear ? sim::BendingModel::kElastica
-                                                        : sim::BendingModel::kLinear);
+          s.fit(fit.model == sim::BendingModel::Linear ? sim::BendingModel::Elastica
+                                                        : sim::BendingModel::Linear);
       std::printf("  %s %s: ", s.paper_id.c_str(), sim::to_string(s.direction));
-      if (f.status == sim::FitStatus::kNoConvergence) {
+      if (f.status == sim::FitStatus::NoConvergence) {
         std::printf("FIT FAILED (%s)\n", f.reason.c_str());
         continue;
       }
@@ -85,10 +85,10 @@ int run_calibrate(const CalibrateOptions& options) {
                   format_fixed(f.bending_length_m * 1e3, 2).c_str(),
                   format_fixed(f.reduced_chi_square, 2).c_str(), f.observations,
                   format_fixed(s.min_length_m * 1e3, 0).c_str(), format_fixed(s.max_length_m * 1e3, 0).c_str());
-      if (other.status != sim::FitStatus::kNoConvergence)
+      if (other.status != sim::FitStatus::NoConvergence)
         std::printf("; %s model: E = %s GPa", sim::to_string(other.model),
                     format_fixed(other.young_modulus_pa * 1e-9, 3).c_str());
-      if (f.status == sim::FitStatus::kCovarianceFailed) std::printf(" (NO STANDARD ERROR)");
+      if (f.status == sim::FitStatus::CovarianceFailed) std::printf(" (NO STANDARD ERROR)");
       std::printf("\n");
     }
     std::printf("wrote %s:", report.output_dir.string().c_str());

@@ -25,23 +25,23 @@ const Rgb kReferenceColor{0.45, 0.45, 0.45};
 
 // Display unit of an observable: mm for deflections, degrees for angles.
 double display(TipObservable o, double si) {
-  return o == TipObservable::kVerticalDeflection ? si * 1e3 : sim::radians_to_degrees(si);
+  return o == TipObservable::VerticalDeflection ? si * 1e3 : sim::radians_to_degrees(si);
 }
 
 const char* axis_label(TipObservable o) {
   switch (o) {
-    case TipObservable::kVerticalDeflection:
+    case TipObservable::VerticalDeflection:
       return "tip deflection (mm)";
-    case TipObservable::kTipAngle:
+    case TipObservable::TipAngle:
       return "tip angle below horizontal (deg)";
-    case TipObservable::kChordAngle:
+    case TipObservable::ChordAngle:
       return "chord angle below horizontal (deg)";
   }
   return "";
 }
 
 std::string fit_note(const char* label, const sim::SeriesFit& f) {
-  if (f.status == FitStatus::kNoConvergence) return std::string(label) + ": fit failed";
+  if (f.status == FitStatus::NoConvergence) return std::string(label) + ": fit failed";
   return std::string(label) + ": E = " + format_fixed(f.young_modulus_pa * 1e-9, 3) + " +/- " +
          format_fixed(f.young_modulus_se_pa * 1e-9, 3) + " GPa (fit " +
          format_fixed(f.young_modulus_se_fit_pa * 1e-9, 3) + "), c = " +
@@ -67,7 +67,7 @@ PlotSeries model_curve(BendingModel model, TipObservable observable, double max_
       value = sim::predict_observable(model, observable, length, grammage, clamp_angle,
                                       bending_stiffness, offset, gravity);
     } else {
-      value = observable == TipObservable::kVerticalDeflection ? 0.0 : -clamp_angle;
+      value = observable == TipObservable::VerticalDeflection ? 0.0 : -clamp_angle;
     }
     s.x.push_back(length * 1e3);
     s.y.push_back(display(observable, value));
@@ -104,21 +104,21 @@ Figure calibration_figure(const sim::MeasurementSet& data, const sim::Calibratio
   const double g = result.options.gravity_m_s2;
   for (const auto& s : result.series) {
     const double clamp = data.rows[s.rows.front()].clamp_angle_rad;
-    for (TipObservable o : {TipObservable::kVerticalDeflection, TipObservable::kTipAngle,
-                            TipObservable::kChordAngle}) {
+    for (TipObservable o : {TipObservable::VerticalDeflection, TipObservable::TipAngle,
+                            TipObservable::ChordAngle}) {
       const sim::SeriesFit& fit_e = s.elastica;
       const sim::SeriesFit& fit_l = s.linear;
       const sim::SeriesFit& any =
-          fit_e.status != FitStatus::kNoConvergence ? fit_e : fit_l;
+          fit_e.status != FitStatus::NoConvergence ? fit_e : fit_l;
       PlotSeries points;
       points.label = "data";
-      points.style = SeriesStyle::kMarkers;
+      points.style = SeriesStyle::Markers;
       points.color = kDataColor;
       for (const auto& r : any.residuals) {
         if (r.observable != o) continue;
         points.x.push_back(r.strip_length_m * 1e3);
         points.y.push_back(display(o, r.measured));
-        points.y_error.push_back(o == TipObservable::kVerticalDeflection
+        points.y_error.push_back(o == TipObservable::VerticalDeflection
                                      ? r.uncertainty * 1e3
                                      : sim::radians_to_degrees(r.uncertainty));
       }
@@ -126,8 +126,8 @@ Figure calibration_figure(const sim::MeasurementSet& data, const sim::Calibratio
         // Both fits failed: plot the raw rows.
         for (std::size_t idx : s.rows) {
           const auto& row = data.rows[idx];
-          std::optional<double> v = o == TipObservable::kVerticalDeflection ? row.tip_deflection_m
-                                    : o == TipObservable::kTipAngle         ? row.tip_angle_rad
+          std::optional<double> v = o == TipObservable::VerticalDeflection ? row.tip_deflection_m
+                                    : o == TipObservable::TipAngle         ? row.tip_angle_rad
                                                                             : row.chord_angle_rad;
           if (!v) continue;
           points.x.push_back(row.strip_length_m * 1e3);
@@ -140,23 +140,23 @@ Figure calibration_figure(const sim::MeasurementSet& data, const sim::Calibratio
       panel.x_label = "strip length (mm)";
       panel.y_label = axis_label(o);
       const double max_length = 1.08 * s.max_length_m;
-      if (fit_e.status != FitStatus::kNoConvergence)
-        panel.series.push_back(model_curve(BendingModel::kElastica, o, max_length,
+      if (fit_e.status != FitStatus::NoConvergence)
+        panel.series.push_back(model_curve(BendingModel::Elastica, o, max_length,
                                            s.grammage_kg_m2, clamp, fit_e.bending_stiffness_n_m,
                                            fit_e.clamp_angle_offset_rad, "elastica fit",
-                                           SeriesStyle::kLine, kElasticaColor, g));
-      if (fit_l.status != FitStatus::kNoConvergence)
-        panel.series.push_back(model_curve(BendingModel::kLinear, o, max_length,
+                                           SeriesStyle::Line, kElasticaColor, g));
+      if (fit_l.status != FitStatus::NoConvergence)
+        panel.series.push_back(model_curve(BendingModel::Linear, o, max_length,
                                            s.grammage_kg_m2, clamp, fit_l.bending_stiffness_n_m,
                                            fit_l.clamp_angle_offset_rad, "linear fit (Eq. 4)",
-                                           SeriesStyle::kDashedLine, kLinearColor, g));
+                                           SeriesStyle::DashedLine, kLinearColor, g));
       if (reference) {
         const double e = reference->young_modulus_pa(s.direction);
         const double s_b = e * std::pow(s.thickness_m, 3) / 12.0;
         panel.series.push_back(model_curve(
-            BendingModel::kElastica, o, max_length, s.grammage_kg_m2, clamp, s_b, 0.0,
+            BendingModel::Elastica, o, max_length, s.grammage_kg_m2, clamp, s_b, 0.0,
             reference->name + " (E = " + format_fixed(e * 1e-9, 2) + " GPa), elastica",
-            SeriesStyle::kDottedLine, kReferenceColor, g));
+            SeriesStyle::DottedLine, kReferenceColor, g));
       }
       panel.series.push_back(points);
       if (s.linear_limit_length_m > 0.0) {
@@ -194,7 +194,7 @@ CalibrationReportOutcome write_calibration_report(const sim::MeasurementSet& dat
     if (!result.all_converged(result.options.model)) {
       bool ok = true;
       for (const auto& s : result.series)
-        if (s.paper_id == id && s.fit(result.options.model).status != FitStatus::kConverged)
+        if (s.paper_id == id && s.fit(result.options.model).status != FitStatus::Converged)
           ok = false;
       if (!ok) {
         outcome.paper_ids_failed.push_back(id);

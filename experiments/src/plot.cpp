@@ -12,6 +12,7 @@
 
 #include "papercraft/common/errors.hpp"
 #include "papercraft/common/files.hpp"
+#include "papercraft/common/format.hpp"
 
 namespace papercraft::experiments {
 namespace {
@@ -51,9 +52,7 @@ std::string tick_label(double v, double step) {
   int decimals = 0;
   if (step < 1.0) decimals = static_cast<int>(std::ceil(-std::log10(step) - 1e-9));
   decimals = std::clamp(decimals, 0, 6);
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, std::abs(v) < 0.5 * step * 1e-6 ? 0.0 : v);
-  return buffer;
+  return format_fixed(std::abs(v) < 0.5 * step * 1e-6 ? 0.0 : v, decimals);
 }
 
 void set_color(cairo_t* cr, const Rgb& c) { cairo_set_source_rgb(cr, c[0], c[1], c[2]); }
@@ -138,7 +137,7 @@ void draw_panel(cairo_t* cr, const PlotPanel& p, const Box& outer) {
   for (const auto& s : p.series) {
     set_color(cr, s.color);
     cairo_set_line_width(cr, s.line_width_pt);
-    if (s.style == SeriesStyle::kMarkers) {
+    if (s.style == SeriesStyle::Markers) {
       for (std::size_t i = 0; i < s.x.size(); ++i) {
         if (!s.y_error.empty() && s.y_error[i] > 0) {
           cairo_set_line_width(cr, 0.8);
@@ -152,8 +151,8 @@ void draw_panel(cairo_t* cr, const PlotPanel& p, const Box& outer) {
       }
       continue;
     }
-    const double dash = s.style == SeriesStyle::kDashedLine ? 6.0 : 1.5;
-    if (s.style != SeriesStyle::kLine) cairo_set_dash(cr, &dash, 1, 0.0);
+    const double dash = s.style == SeriesStyle::DashedLine ? 6.0 : 1.5;
+    if (s.style != SeriesStyle::Line) cairo_set_dash(cr, &dash, 1, 0.0);
     for (std::size_t i = 0; i < s.x.size(); ++i) {
       if (i == 0) cairo_move_to(cr, px(s.x[i]), py(s.y[i]));
       else cairo_line_to(cr, px(s.x[i]), py(s.y[i]));
@@ -175,14 +174,14 @@ void draw_panel(cairo_t* cr, const PlotPanel& p, const Box& outer) {
     if (s.label.empty()) continue;
     set_color(cr, s.color);
     const double lx = plot.x0 + 8.0;
-    if (s.style == SeriesStyle::kMarkers) {
+    if (s.style == SeriesStyle::Markers) {
       cairo_new_sub_path(cr);
       cairo_arc(cr, lx + 9.0, y - 3.0, 2.6, 0, 2 * kPi);
       cairo_fill(cr);
     } else {
       cairo_set_line_width(cr, s.line_width_pt);
-      const double dash = s.style == SeriesStyle::kDashedLine ? 6.0 : 1.5;
-      if (s.style != SeriesStyle::kLine) cairo_set_dash(cr, &dash, 1, 0.0);
+      const double dash = s.style == SeriesStyle::DashedLine ? 6.0 : 1.5;
+      if (s.style != SeriesStyle::Line) cairo_set_dash(cr, &dash, 1, 0.0);
       cairo_move_to(cr, lx, y - 3.0);
       cairo_line_to(cr, lx + 18.0, y - 3.0);
       cairo_stroke(cr);

@@ -113,12 +113,12 @@ std::string synthesize_cantilever_csv(const SyntheticCantileverOptions& options)
         const bool outlier =
             std::find(s.outlier_rows.begin(), s.outlier_rows.end(), row) != s.outlier_rows.end();
         auto exact = [&](sim::TipObservable o) {
-          return sim::predict_observable(sim::BendingModel::kElastica, o, length,
+          return sim::predict_observable(sim::BendingModel::Elastica, o, length,
                                          s.grammage_kg_m2, s.clamp_angle_rad, s_b);
         };
         std::string deflection, tip, chord;
         if (s.record_deflection) {
-          double d = exact(sim::TipObservable::kVerticalDeflection) +
+          double d = exact(sim::TipObservable::VerticalDeflection) +
                      s.deflection_noise_m * normal.next() +
                      (outlier ? s.outlier_deflection_m : 0.0);
           d = std::max(0.0, round_to(d, s.deflection_resolution_m));
@@ -130,8 +130,8 @@ std::string synthesize_cantilever_csv(const SyntheticCantileverOptions& options)
           a = std::max(-s.clamp_angle_rad, round_to(a, s.angle_resolution_rad));
           return number(radians_to_degrees(a));
         };
-        if (s.record_tip_angle) tip = angle_text(sim::TipObservable::kTipAngle);
-        if (s.record_chord_angle) chord = angle_text(sim::TipObservable::kChordAngle);
+        if (s.record_tip_angle) tip = angle_text(sim::TipObservable::TipAngle);
+        if (s.record_chord_angle) chord = angle_text(sim::TipObservable::ChordAngle);
         const std::vector<std::string> fields = {
             s.paper_id,
             sim::to_string(s.direction),
@@ -184,7 +184,7 @@ SyntheticCantileverOptions synthetic_preset(const std::string& name) {
     // (data/papers/printer-80gsm.json).
     SyntheticSeries md;
     md.paper_id = "printer-80gsm";
-    md.direction = sim::GrainDirection::kMachine;
+    md.direction = sim::GrainDirection::Machine;
     md.young_modulus_pa = 3.2e9;
     md.thickness_m = 100e-6;
     md.thickness_uncertainty_m = 3e-6;
@@ -194,7 +194,7 @@ SyntheticCantileverOptions synthetic_preset(const std::string& name) {
     md.specimens_per_length = 2;
     md.deflection_noise_m = 0.5e-3;
     SyntheticSeries cd = md;
-    cd.direction = sim::GrainDirection::kCross;
+    cd.direction = sim::GrainDirection::Cross;
     cd.young_modulus_pa = 1.6e9;
     o.series = {md, cd};
     return o;
@@ -205,7 +205,7 @@ SyntheticCantileverOptions synthetic_preset(const std::string& name) {
                 "reading error; demonstrates angle observables and papercraft calibrate --robust.";
     SyntheticSeries s;
     s.paper_id = "photo-paper";
-    s.direction = sim::GrainDirection::kMachine;
+    s.direction = sim::GrainDirection::Machine;
     s.young_modulus_pa = 1.5e9;  // PaperCraft3D section 5.3, taken as the assumed truth
     s.thickness_m = 250e-6;
     s.thickness_uncertainty_m = 8e-6;

@@ -629,8 +629,8 @@ GestureResult recognize_extend(const Context& ctx) {
     const Vector3d s1 = ctx.on_face(ctx.touch(1).start, f), e1 = ctx.on_face(ctx.touch(1).end, f);
     const auto x0 = crossed_edges(c, f.face, s0, e0), x1 = crossed_edges(c, f.face, s1, e1);
     EdgeId crossed;
-    for (const auto& [e, lambda] : x0) {
-      (void)lambda;
+    for (const auto& crossing : x0) {
+      const EdgeId e = crossing.first;  // a named copy: lambdas capture no structured bindings before clang 16
       const bool both =
           std::any_of(x1.begin(), x1.end(), [&](const auto& y) { return y.first == e; });
       if (both) {

@@ -889,7 +889,7 @@ void read_scene_header(JsonObject& top, Scene& scene) {
   scene.description = top.string_or("description", "");
   const std::string units = top.string_or("units", "m");
   // SI metres inside (docs/architecture.md, "Data model"); the message text is checked by tests.
-  if (units != "m") top.fail("units", "must be 'm' (SI metres inside, DESIGN.md §3)");
+  if (units != "m") top.fail("units", "must be 'm' (SI metres inside, docs/scene-format.md)");
 }
 
 void read_ground(const json& ground, const std::string& source, GroundPlane& gp) {

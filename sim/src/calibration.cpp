@@ -17,16 +17,16 @@
 namespace papercraft::sim {
 
 const char* to_string(BendingModel model) {
-  return model == BendingModel::kLinear ? "linear" : "elastica";
+  return model == BendingModel::Linear ? "linear" : "elastica";
 }
 
 const char* to_string(RobustLoss loss) {
   switch (loss) {
-    case RobustLoss::kNone:
+    case RobustLoss::None:
       return "none";
-    case RobustLoss::kHuber:
+    case RobustLoss::Huber:
       return "huber";
-    case RobustLoss::kCauchy:
+    case RobustLoss::Cauchy:
       return "cauchy";
   }
   return "unknown";
@@ -34,11 +34,11 @@ const char* to_string(RobustLoss loss) {
 
 const char* to_string(FitStatus status) {
   switch (status) {
-    case FitStatus::kConverged:
+    case FitStatus::Converged:
       return "converged";
-    case FitStatus::kNoConvergence:
+    case FitStatus::NoConvergence:
       return "no_convergence";
-    case FitStatus::kCovarianceFailed:
+    case FitStatus::CovarianceFailed:
       return "covariance_failed";
   }
   return "unknown";
@@ -46,11 +46,11 @@ const char* to_string(FitStatus status) {
 
 const char* to_string(TipObservable observable) {
   switch (observable) {
-    case TipObservable::kVerticalDeflection:
+    case TipObservable::VerticalDeflection:
       return "tip_deflection";
-    case TipObservable::kTipAngle:
+    case TipObservable::TipAngle:
       return "tip_angle";
-    case TipObservable::kChordAngle:
+    case TipObservable::ChordAngle:
       return "chord_angle";
   }
   return "unknown";
@@ -62,7 +62,7 @@ void CalibrationOptions::validate() const {
   };
   if (!(loss_scale >= 0.0) || !std::isfinite(loss_scale))
     bad("loss_scale", "must be >= 0 (0 = default for the loss), got " + format_double(loss_scale));
-  if (loss == RobustLoss::kNone && loss_scale > 0.0)
+  if (loss == RobustLoss::None && loss_scale > 0.0)
     bad("loss_scale", "is set but no robust loss is chosen");
   if (!(gravity_m_s2 > 0.0) || !std::isfinite(gravity_m_s2))
     bad("gravity_m_s2", "must be positive, got " + format_double(gravity_m_s2));
@@ -82,11 +82,11 @@ void CalibrationOptions::validate() const {
 double CalibrationOptions::effective_loss_scale() const {
   if (loss_scale > 0.0) return loss_scale;
   switch (loss) {
-    case RobustLoss::kHuber:
+    case RobustLoss::Huber:
       return 1.345;  // Huber: 95 % asymptotic efficiency at the normal (Holland & Welsch 1977)
-    case RobustLoss::kCauchy:
+    case RobustLoss::Cauchy:
       return 2.385;  // Cauchy: 95 % efficiency at the normal (Holland & Welsch 1977)
-    case RobustLoss::kNone:
+    case RobustLoss::None:
       return 0.0;
   }
   return 0.0;
@@ -94,7 +94,7 @@ double CalibrationOptions::effective_loss_scale() const {
 
 bool CalibrationResult::all_converged(BendingModel model) const {
   return std::all_of(series.begin(), series.end(), [&](const SeriesCalibration& s) {
-    return s.fit(model).status == FitStatus::kConverged;
+    return s.fit(model).status == FitStatus::Converged;
   });
 }
 
@@ -111,25 +111,25 @@ Prediction predict_dimensionless(BendingModel model, TipObservable observable, d
                                  double nominal_alpha, double alpha,
                                  const ElasticaOptions& elastica) {
   Prediction p;
-  if (model == BendingModel::kLinear) {
+  if (model == BendingModel::Linear) {
     // Linear theory about the clamp direction: normal deflection u = κ cos α / 8 (over L), tip
     // rotation κ cos α / 6; the strip does not shorten.
     const double ca = std::cos(alpha);
     const double sa = std::sin(alpha);
     switch (observable) {
-      case TipObservable::kVerticalDeflection: {
+      case TipObservable::VerticalDeflection: {
         // Drop below the nominal straight tip: sin α_nom − sin α + (κ cos α / 8) cos α.
         p.value = std::sin(nominal_alpha) - sa + kappa * ca * ca / 8.0;
         p.d_dkappa = ca * ca / 8.0;
         p.d_dalpha = -ca - kappa * 2.0 * sa * ca / 8.0;
         break;
       }
-      case TipObservable::kTipAngle:
+      case TipObservable::TipAngle:
         p.value = -alpha + kappa * ca / 6.0;
         p.d_dkappa = ca / 6.0;
         p.d_dalpha = -1.0 - kappa * sa / 6.0;
         break;
-      case TipObservable::kChordAngle: {
+      case TipObservable::ChordAngle: {
         const double u = kappa * ca / 8.0;
         p.value = -alpha + std::atan(u);
         p.d_dkappa = (ca / 8.0) / (1.0 + u * u);
@@ -146,17 +146,17 @@ Prediction predict_dimensionless(BendingModel model, TipObservable observable, d
   if (!sol.usable()) return p;
   const ElasticaTip& t = sol.tip;
   switch (observable) {
-    case TipObservable::kVerticalDeflection:
+    case TipObservable::VerticalDeflection:
       p.value = std::sin(nominal_alpha) + t.y_down;
       p.d_dkappa = t.dy_down_dkappa;
       p.d_dalpha = t.dy_down_dalpha;
       break;
-    case TipObservable::kTipAngle:
+    case TipObservable::TipAngle:
       p.value = t.angle_rad;
       p.d_dkappa = t.dangle_dkappa;
       p.d_dalpha = t.dangle_dalpha;
       break;
-    case TipObservable::kChordAngle: {
+    case TipObservable::ChordAngle: {
       const double r2 = t.x * t.x + t.y_down * t.y_down;
       p.value = std::atan2(t.y_down, t.x);
       p.d_dkappa = (t.x * t.dy_down_dkappa - t.y_down * t.dx_dkappa) / r2;
@@ -182,7 +182,7 @@ double predict_observable(BendingModel model, TipObservable observable, double s
   if (!p.ok)
     throw InputError("prediction", "the elastica did not converge at kappa = " +
                                        format_double(kappa));
-  return observable == TipObservable::kVerticalDeflection ? p.value * strip_length_m : p.value;
+  return observable == TipObservable::VerticalDeflection ? p.value * strip_length_m : p.value;
 }
 
 namespace {
@@ -211,7 +211,7 @@ class ObservationCost final : public ceres::CostFunction {
         detail::predict_dimensionless(model_, obs_.observable, kappa, obs_.nominal_alpha, alpha,
                                       elastica_);
     if (!p.ok) return false;
-    const double scale = obs_.observable == TipObservable::kVerticalDeflection ? obs_.length : 1.0;
+    const double scale = obs_.observable == TipObservable::VerticalDeflection ? obs_.length : 1.0;
     residuals[0] = (scale * p.value - obs_.measured) / obs_.uncertainty;
     if (jacobians != nullptr && jacobians[0] != nullptr) {
       jacobians[0][0] = scale * p.d_dkappa * (-kappa) / obs_.uncertainty;  // dκ/d ln S = −κ
@@ -238,17 +238,17 @@ std::optional<double> linear_estimate(const Observation& o) {
   const double ca = std::cos(o.nominal_alpha);
   double s = 0.0;
   switch (o.observable) {
-    case TipObservable::kVerticalDeflection:
+    case TipObservable::VerticalDeflection:
       if (!(o.measured > 0.0)) return std::nullopt;
       s = o.weight_per_area * o.length_cubed * o.length * ca * ca / (8.0 * o.measured);
       break;
-    case TipObservable::kTipAngle: {
+    case TipObservable::TipAngle: {
       const double rotation = o.measured + o.nominal_alpha;
       if (!(rotation > 0.0)) return std::nullopt;
       s = o.weight_per_area * o.length_cubed * ca / (6.0 * rotation);
       break;
     }
-    case TipObservable::kChordAngle: {
+    case TipObservable::ChordAngle: {
       const double rotation = o.measured + o.nominal_alpha;
       if (!(rotation > 0.0)) return std::nullopt;
       s = o.weight_per_area * o.length_cubed * ca / (8.0 * std::tan(rotation));
@@ -281,8 +281,8 @@ SeriesFit fit_series(const std::vector<Observation>& observations, BendingModel 
   ceres::Problem problem(problem_options);
   ceres::LossFunction* loss = nullptr;
   const double a = options.effective_loss_scale();
-  if (options.loss == RobustLoss::kHuber) loss = new ceres::HuberLoss(a);
-  if (options.loss == RobustLoss::kCauchy) loss = new ceres::CauchyLoss(a);
+  if (options.loss == RobustLoss::Huber) loss = new ceres::HuberLoss(a);
+  if (options.loss == RobustLoss::Cauchy) loss = new ceres::CauchyLoss(a);
   std::vector<const ObservationCost*> costs;
   for (const auto& o : observations) {
     auto* cost = new ObservationCost(o, model, p, options.elastica);
@@ -322,7 +322,7 @@ SeriesFit fit_series(const std::vector<Observation>& observations, BendingModel 
   fit.termination = std::string(ceres::TerminationTypeToString(summary.termination_type)) + ": " +
                     summary.message;
   if (summary.termination_type != ceres::CONVERGENCE || !summary.IsSolutionUsable()) {
-    fit.status = FitStatus::kNoConvergence;
+    fit.status = FitStatus::NoConvergence;
     fit.reason = "Ceres did not converge: " + fit.termination;
     return fit;
   }
@@ -364,7 +364,7 @@ SeriesFit fit_series(const std::vector<Observation>& observations, BendingModel 
   ceres::Covariance covariance(covariance_options);
   std::vector<std::pair<const double*, const double*>> blocks = {{x.data(), x.data()}};
   if (!covariance.Compute(blocks, &problem)) {
-    fit.status = FitStatus::kCovarianceFailed;
+    fit.status = FitStatus::CovarianceFailed;
     fit.reason = "the covariance could not be computed (the parameters are not identifiable "
                  "from these observations; e.g. a clamp offset needs several strip lengths)";
     return fit;
@@ -379,7 +379,7 @@ SeriesFit fit_series(const std::vector<Observation>& observations, BendingModel 
   if (p == 2)
     fit.clamp_angle_offset_se_rad =
         std::sqrt(std::max(0.0, cov[static_cast<std::size_t>(p + 1)] * fit.residual_variance));
-  fit.status = FitStatus::kConverged;
+  fit.status = FitStatus::Converged;
   fit.reason = "converged";
   return fit;
 }
@@ -428,8 +428,8 @@ std::string lines_text(const std::vector<int>& lines) {
 void add_linear_check(SeriesCalibration& s, const std::vector<Observation>& observations,
                       const CalibrationOptions& options) {
   const SeriesFit& reference =
-      s.elastica.status != FitStatus::kNoConvergence ? s.elastica : s.linear;
-  if (reference.status == FitStatus::kNoConvergence) return;
+      s.elastica.status != FitStatus::NoConvergence ? s.elastica : s.linear;
+  if (reference.status == FitStatus::NoConvergence) return;
   const double s_b = reference.bending_stiffness_n_m;
   ElasticaOptions eo = options.elastica;
   eo.estimate_error = false;
@@ -477,15 +477,15 @@ void add_linear_check(SeriesCalibration& s, const std::vector<Observation>& obse
   text += "; at the longest strip (" + format_fixed(worst_length * 1e3, 1) + " mm, kappa = " +
           format_fixed(worst_kappa, 2) + ") it is off by " +
           format_fixed(100.0 * s.max_linear_overestimate, 1) + " %.";
-  if (s.linear.status != FitStatus::kNoConvergence &&
-      s.elastica.status != FitStatus::kNoConvergence) {
+  if (s.linear.status != FitStatus::NoConvergence &&
+      s.elastica.status != FitStatus::NoConvergence) {
     const double bias = s.linear.young_modulus_pa / s.elastica.young_modulus_pa - 1.0;
     text += " The linear fit's E (" + format_fixed(s.linear.young_modulus_pa * 1e-9, 3) +
             " GPa) is " + format_fixed(100.0 * std::abs(bias), 1) + " % " +
             (bias >= 0 ? "above" : "below") + " the elastica fit's (" +
             format_fixed(s.elastica.young_modulus_pa * 1e-9, 3) + " GPa).";
   }
-  if (options.model == BendingModel::kLinear) {
+  if (options.model == BendingModel::Linear) {
     text += " The linear model is biased here: use --model elastica";
     text += s.linear_limit_length_m > 0.0
                 ? ", or only strips shorter than " +
@@ -498,7 +498,7 @@ void add_linear_check(SeriesCalibration& s, const std::vector<Observation>& obse
 }
 
 void finish_fit(SeriesFit& fit, const SeriesCalibration& s) {
-  if (fit.status == FitStatus::kNoConvergence) return;
+  if (fit.status == FitStatus::NoConvergence) return;
   const double h = s.thickness_m;
   fit.young_modulus_pa = 12.0 * fit.bending_stiffness_n_m / (h * h * h);
   const double r_fit = fit.bending_stiffness_se_fit_n_m / fit.bending_stiffness_n_m;
@@ -511,15 +511,15 @@ void finish_fit(SeriesFit& fit, const SeriesCalibration& s) {
 void add_fit_warnings(SeriesCalibration& s, const SeriesFit& fit,
                       const CalibrationOptions& options) {
   const std::string label = series_label(s) + " (" + to_string(fit.model) + " model)";
-  if (fit.status != FitStatus::kConverged) {
+  if (fit.status != FitStatus::Converged) {
     s.warnings.push_back(label + ": fit " + to_string(fit.status) + ": " + fit.reason);
-    if (fit.status == FitStatus::kNoConvergence) return;
+    if (fit.status == FitStatus::NoConvergence) return;
   }
   // The selected model's residuals are judged; the other model's misfit is expected.
   if (fit.model != options.model) return;
   // With a robust loss the outliers' pull is bounded, so judge the loss-weighted residual
   // variance 2·cost/(n − p); without one it equals the reduced chi-square.
-  const bool robust = options.loss != RobustLoss::kNone;
+  const bool robust = options.loss != RobustLoss::None;
   if (fit.residual_variance > options.reduced_chi_square_warning)
     s.warnings.push_back(label + ": " +
                          (robust ? "robust residual variance " : "reduced chi-square ") +
@@ -544,7 +544,7 @@ void add_fit_warnings(SeriesCalibration& s, const SeriesFit& fit,
       s.warnings.push_back(label + ": possible outliers (residual beyond " +
                            format_fixed(options.outlier_sigma, 1) +
                            " robust standard deviations) on line(s) " + lines_text(flagged) +
-                           (options.loss == RobustLoss::kNone ? "; consider --robust" : ""));
+                           (options.loss == RobustLoss::None ? "; consider --robust" : ""));
   }
 }
 
@@ -561,15 +561,15 @@ CalibrationResult calibrate(const MeasurementSet& data, const CalibrationOptions
   std::map<std::pair<std::string, int>, std::vector<std::size_t>> groups;
   for (std::size_t i = 0; i < data.rows.size(); ++i) {
     const auto& r = data.rows[i];
-    groups[{r.paper_id, r.direction == GrainDirection::kMachine ? 0 : 1}].push_back(i);
+    groups[{r.paper_id, r.direction == GrainDirection::Machine ? 0 : 1}].push_back(i);
     switch (r.provenance) {
-      case Provenance::kMeasured:
+      case Provenance::Measured:
         ++result.measured_rows;
         break;
-      case Provenance::kPublished:
+      case Provenance::Published:
         ++result.published_rows;
         break;
-      case Provenance::kSynthetic:
+      case Provenance::Synthetic:
         ++result.synthetic_rows;
         break;
     }
@@ -584,7 +584,7 @@ CalibrationResult calibrate(const MeasurementSet& data, const CalibrationOptions
   for (const auto& [key, indices] : groups) {
     SeriesCalibration s;
     s.paper_id = key.first;
-    s.direction = key.second == 0 ? GrainDirection::kMachine : GrainDirection::kCross;
+    s.direction = key.second == 0 ? GrainDirection::Machine : GrainDirection::Cross;
     s.rows = indices;
     std::vector<double> h, w;
     std::vector<std::optional<double>> uh, uw;
@@ -599,7 +599,7 @@ CalibrationResult calibrate(const MeasurementSet& data, const CalibrationOptions
       w.push_back(r.grammage_kg_m2);
       uw.push_back(r.grammage_uncertainty_kg_m2);
       if (!r.relative_humidity_pct || !r.temperature_c) ++missing_climate;
-      if (r.provenance == Provenance::kSynthetic) ++s.synthetic_rows;
+      if (r.provenance == Provenance::Synthetic) ++s.synthetic_rows;
       if (r.date > s.latest_date) s.latest_date = r.date;
       s.min_length_m = std::min(s.min_length_m, r.strip_length_m);
       s.max_length_m = std::max(s.max_length_m, r.strip_length_m);
@@ -616,13 +616,13 @@ CalibrationResult calibrate(const MeasurementSet& data, const CalibrationOptions
         observations.push_back(o);
       };
       if (r.tip_deflection_m)
-        add(TipObservable::kVerticalDeflection, *r.tip_deflection_m,
+        add(TipObservable::VerticalDeflection, *r.tip_deflection_m,
             r.deflection_uncertainty_m.value_or(options.default_deflection_uncertainty_m));
       if (r.tip_angle_rad)
-        add(TipObservable::kTipAngle, *r.tip_angle_rad,
+        add(TipObservable::TipAngle, *r.tip_angle_rad,
             r.angle_uncertainty_rad.value_or(options.default_angle_uncertainty_rad));
       if (r.chord_angle_rad)
-        add(TipObservable::kChordAngle, *r.chord_angle_rad,
+        add(TipObservable::ChordAngle, *r.chord_angle_rad,
             r.angle_uncertainty_rad.value_or(options.default_angle_uncertainty_rad));
     }
     const std::string where = data.file + ": " + series_label(s) + " (line" +
@@ -655,15 +655,15 @@ CalibrationResult calibrate(const MeasurementSet& data, const CalibrationOptions
     const double initial_ln_s = std::log(median(estimates));
     const double mean_weight = s.grammage_kg_m2 * options.gravity_m_s2;
 
-    s.linear = fit_series(observations, BendingModel::kLinear, options, initial_ln_s, mean_weight);
+    s.linear = fit_series(observations, BendingModel::Linear, options, initial_ln_s, mean_weight);
     s.elastica =
-        fit_series(observations, BendingModel::kElastica, options, initial_ln_s, mean_weight);
+        fit_series(observations, BendingModel::Elastica, options, initial_ln_s, mean_weight);
     finish_fit(s.linear, s);
     finish_fit(s.elastica, s);
     add_fit_warnings(s, s.fit(options.model), options);
     const BendingModel other =
-        options.model == BendingModel::kLinear ? BendingModel::kElastica : BendingModel::kLinear;
-    if (s.fit(other).status == FitStatus::kNoConvergence)
+        options.model == BendingModel::Linear ? BendingModel::Elastica : BendingModel::Linear;
+    if (s.fit(other).status == FitStatus::NoConvergence)
       add_fit_warnings(s, s.fit(other), options);
     add_linear_check(s, observations, options);
     if (!s.thickness_uncertainty_stated)

@@ -8,7 +8,7 @@ namespace papercraft::sim::detail {
 /// One observable of one row, in SI units, ready for the fit.
 struct Observation {
   int line = 0;
-  TipObservable observable = TipObservable::kVerticalDeflection;
+  TipObservable observable = TipObservable::VerticalDeflection;
   double length = 0.0;
   double length_cubed = 0.0;
   double weight_per_area = 0.0;  ///< grammage · g of the row

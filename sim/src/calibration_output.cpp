@@ -35,12 +35,12 @@ PaperType calibrated_paper_type(const CalibrationResult& result, const std::stri
   const SeriesCalibration* cd = nullptr;
   for (const auto& s : result.series) {
     if (s.paper_id != paper_id) continue;
-    (s.direction == GrainDirection::kMachine ? md : cd) = &s;
+    (s.direction == GrainDirection::Machine ? md : cd) = &s;
   }
   if (!md && !cd)
     throw InputError(result.file, "no series for paper_id '" + paper_id + "'");
   for (const SeriesCalibration* s : {md, cd}) {
-    if (s && s->fit(model).status != FitStatus::kConverged)
+    if (s && s->fit(model).status != FitStatus::Converged)
       throw InputError(result.file + ": series '" + paper_id + "' " + to_string(s->direction),
                        std::string("the ") + to_string(model) +
                            " fit did not succeed (" + to_string(s->fit(model).status) + ": " +
@@ -144,7 +144,7 @@ ordered_json fit_to_json(const SeriesFit& f, const SeriesCalibration& s,
   j["parameters"] = f.parameters;
   j["iterations"] = f.iterations;
   j["termination"] = f.termination;
-  if (f.status == FitStatus::kNoConvergence) return j;
+  if (f.status == FitStatus::NoConvergence) return j;
   j["young_modulus_pa"] = f.young_modulus_pa;
   j["young_modulus_standard_error_pa"] = f.young_modulus_se_pa;
   j["young_modulus_standard_error_fit_only_pa"] = f.young_modulus_se_fit_pa;
@@ -175,7 +175,7 @@ ordered_json fit_to_json(const SeriesFit& f, const SeriesCalibration& s,
     ordered_json e;
     e["line"] = x.line;
     e["observable"] = to_string(x.observable);
-    e["unit"] = x.observable == TipObservable::kVerticalDeflection ? "m" : "rad";
+    e["unit"] = x.observable == TipObservable::VerticalDeflection ? "m" : "rad";
     e["strip_length_m"] = x.strip_length_m;
     e["kappa"] = x.kappa;
     e["measured"] = x.measured;
@@ -208,7 +208,7 @@ std::string calibration_summary_json(const CalibrationResult& result, const Meas
   ordered_json opt;
   opt["model"] = to_string(o.model);
   opt["robust_loss"] = to_string(o.loss);
-  if (o.loss != RobustLoss::kNone) opt["robust_loss_scale"] = o.effective_loss_scale();
+  if (o.loss != RobustLoss::None) opt["robust_loss_scale"] = o.effective_loss_scale();
   opt["fit_clamp_angle_offset"] = o.fit_clamp_angle_offset;
   opt["gravity_m_s2"] = o.gravity_m_s2;
   opt["default_deflection_uncertainty_m"] = o.default_deflection_uncertainty_m;
@@ -235,7 +235,7 @@ std::string calibration_summary_json(const CalibrationResult& result, const Meas
     e["grammage_standard_uncertainty_g_m2"] = s.grammage_uncertainty_kg_m2 * 1e3;
     e["selected"] = fit_to_json(s.fit(o.model), s, reference);
     const BendingModel other =
-        o.model == BendingModel::kLinear ? BendingModel::kElastica : BendingModel::kLinear;
+        o.model == BendingModel::Linear ? BendingModel::Elastica : BendingModel::Linear;
     e["comparison"] = fit_to_json(s.fit(other), s, reference);
     ordered_json check;
     check["overestimate_threshold"] = o.linear_warning_overestimate;

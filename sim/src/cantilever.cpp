@@ -25,7 +25,7 @@ void require_tilt(double tilt_rad) {
 // cos φ, or cos² φ for the vertical measure: the factor on the horizontal sheet's deflection.
 double tilt_factor(double tilt_rad, DeflectionMeasure measure) {
   const double c = std::max(0.0, std::cos(tilt_rad));
-  return measure == DeflectionMeasure::kNormal ? c : c * c;
+  return measure == DeflectionMeasure::Normal ? c : c * c;
 }
 
 }  // namespace

@@ -37,13 +37,13 @@ double first_root_tan_x_equals_x() {
 
 const char* to_string(EndCondition ends) {
   switch (ends) {
-    case EndCondition::kFixedFixed:
+    case EndCondition::FixedFixed:
       return "fixed-fixed";
-    case EndCondition::kFixedPinned:
+    case EndCondition::FixedPinned:
       return "fixed-pinned";
-    case EndCondition::kPinnedPinned:
+    case EndCondition::PinnedPinned:
       return "pinned-pinned";
-    case EndCondition::kFixedFree:
+    case EndCondition::FixedFree:
       return "fixed-free";
   }
   return "unknown";
@@ -51,17 +51,17 @@ const char* to_string(EndCondition ends) {
 
 double effective_length_factor(EndCondition ends) {
   switch (ends) {
-    case EndCondition::kFixedFixed:
+    case EndCondition::FixedFixed:
       return 0.5;
-    case EndCondition::kFixedPinned: {
+    case EndCondition::FixedPinned: {
       // Fixed–pinned column: the critical kL solves tan(kL) = kL (Timoshenko & Gere §2.4), and
       // K = π / (kL).
       static const double k = pi / first_root_tan_x_equals_x();
       return k;
     }
-    case EndCondition::kPinnedPinned:
+    case EndCondition::PinnedPinned:
       return 1.0;
-    case EndCondition::kFixedFree:
+    case EndCondition::FixedFree:
       return 2.0;
   }
   return 1.0;
@@ -142,7 +142,7 @@ TriangularPrismSection triangular_prism_section(double outer_side_m, double wall
   require_positive("prism wall thickness", wall_thickness_m);
   TriangularPrismSection s;
   s.outer_side_m = outer_side_m;
-  s.inner_side_m = rule == InnerSideRule::kExact ? outer_side_m - 2.0 * kSqrt3 * wall_thickness_m
+  s.inner_side_m = rule == InnerSideRule::Exact ? outer_side_m - 2.0 * kSqrt3 * wall_thickness_m
                                                  : outer_side_m - 2.0 * wall_thickness_m;
   s.validate();
   return s;
@@ -171,7 +171,7 @@ void PrismColumnOptions::validate() const {
 }
 
 const char* to_string(ColumnFailureMode mode) {
-  return mode == ColumnFailureMode::kEulerBuckling ? "euler_buckling" : "local_wall_buckling";
+  return mode == ColumnFailureMode::EulerBuckling ? "euler_buckling" : "local_wall_buckling";
 }
 
 PrismColumnCheck check_prism_column(double young_modulus_pa, double outer_side_m,
@@ -183,7 +183,7 @@ PrismColumnCheck check_prism_column(double young_modulus_pa, double outer_side_m
   check.euler_load_n = euler_critical_load_n(young_modulus_pa, check.section.second_moment_m4(),
                                              length_m, options.ends);
   const TriangularPrismSection paper = triangular_prism_section(
-      outer_side_m, wall_thickness_m, InnerSideRule::kPaperApproximation);
+      outer_side_m, wall_thickness_m, InnerSideRule::PaperApproximation);
   check.paper_euler_load_n = 4.0 * pi * pi * young_modulus_pa * paper.paper_second_moment_m4() /
                              (length_m * length_m);
   check.wall_buckling_stress_pa =
@@ -191,10 +191,10 @@ PrismColumnCheck check_prism_column(double young_modulus_pa, double outer_side_m
                                check.section.wall_width_m(), options.wall_buckling_coefficient);
   check.wall_buckling_load_n = check.wall_buckling_stress_pa * check.section.area_m2();
   if (check.wall_buckling_load_n < check.euler_load_n) {
-    check.governing = ColumnFailureMode::kLocalWallBuckling;
+    check.governing = ColumnFailureMode::LocalWallBuckling;
     check.critical_load_n = check.wall_buckling_load_n;
   } else {
-    check.governing = ColumnFailureMode::kEulerBuckling;
+    check.governing = ColumnFailureMode::EulerBuckling;
     check.critical_load_n = check.euler_load_n;
   }
   return check;

@@ -36,11 +36,11 @@ void ElasticaOptions::validate() const {
 
 const char* to_string(ElasticaStatus status) {
   switch (status) {
-    case ElasticaStatus::kConverged:
+    case ElasticaStatus::Converged:
       return "converged";
-    case ElasticaStatus::kAccuracyNotReached:
+    case ElasticaStatus::AccuracyNotReached:
       return "accuracy_not_reached";
-    case ElasticaStatus::kNoConvergence:
+    case ElasticaStatus::NoConvergence:
       return "no_convergence";
   }
   return "unknown";
@@ -471,7 +471,7 @@ void check_arguments(double kappa, double alpha, const ElasticaOptions& options)
 
 RawEnd solve_raw(double kappa, double alpha, const ElasticaOptions& options, bool fine,
                  std::optional<double> m_hint) {
-  if (options.method == ElasticaMethod::kShooting) {
+  if (options.method == ElasticaMethod::Shooting) {
     const double tol = fine ? std::max(1e-15, options.integration_tolerance * 1e-3)
                             : options.integration_tolerance;
     return solve_by_shooting(kappa, alpha, tol, options, m_hint);
@@ -510,7 +510,7 @@ ElasticaSolution solve_heavy_elastica(double kappa, double clamp_elevation_rad,
   sol.continuation_steps = raw.continuation_steps;
   sol.rhs_evaluations = raw.evaluations;
   if (!raw.ok) {
-    sol.status = ElasticaStatus::kNoConvergence;
+    sol.status = ElasticaStatus::NoConvergence;
     sol.reason = "Newton's method did not converge, not even by continuation in kappa from 0 (" +
                  std::to_string(raw.continuation_steps) + " continuation steps)";
     return sol;
@@ -518,13 +518,13 @@ ElasticaSolution solve_heavy_elastica(double kappa, double clamp_elevation_rad,
   sol.tip = raw.tip;
   sol.clamp_curvature = raw.clamp_curvature;
   fill_derived(sol);
-  sol.status = ElasticaStatus::kConverged;
+  sol.status = ElasticaStatus::Converged;
   sol.reason = "converged";
   if (options.estimate_error) {
     const RawEnd fine_raw = solve_raw(kappa, alpha, options, true, raw.m);
     sol.rhs_evaluations += fine_raw.evaluations;
     if (!fine_raw.ok) {
-      sol.status = ElasticaStatus::kAccuracyNotReached;
+      sol.status = ElasticaStatus::AccuracyNotReached;
       sol.reason = "the refined solve for the error estimate did not converge";
       return sol;
     }
@@ -541,7 +541,7 @@ ElasticaSolution solve_heavy_elastica(double kappa, double clamp_elevation_rad,
                                    sol.estimated_error_tip_angle,
                                    sol.estimated_error_chord_angle});
     if (!(worst <= options.required_relative_accuracy)) {
-      sol.status = ElasticaStatus::kAccuracyNotReached;
+      sol.status = ElasticaStatus::AccuracyNotReached;
       sol.reason = "estimated relative error " + format_double(worst) + " exceeds " +
                    format_double(options.required_relative_accuracy);
     } else {
@@ -555,7 +555,7 @@ std::vector<ElasticaPoint> heavy_elastica_shape(double kappa, double clamp_eleva
                                                 int samples, const ElasticaOptions& options) {
   if (samples < 2) throw InputError("heavy elastica shape", "need at least 2 samples");
   ElasticaOptions shooting = options;
-  shooting.method = ElasticaMethod::kShooting;
+  shooting.method = ElasticaMethod::Shooting;
   shooting.estimate_error = false;
   check_arguments(kappa, clamp_elevation_rad, shooting);
   const double alpha = std::clamp(clamp_elevation_rad, -0.5 * pi, 0.5 * pi);
@@ -665,11 +665,11 @@ double elastica_kappa_for(TipObservable observable, double value, double clamp_e
       throw InputError("elastica inverse",
                        "the elastica did not converge at kappa = " + format_double(k));
     switch (observable) {
-      case TipObservable::kVerticalDeflection:
+      case TipObservable::VerticalDeflection:
         return sol.vertical_deflection;
-      case TipObservable::kTipAngle:
+      case TipObservable::TipAngle:
         return sol.tip_angle_rad;
-      case TipObservable::kChordAngle:
+      case TipObservable::ChordAngle:
         return sol.chord_angle_rad;
     }
     return sol.vertical_deflection;

@@ -14,11 +14,11 @@ namespace papercraft::sim {
 
 const char* to_string(Provenance provenance) {
   switch (provenance) {
-    case Provenance::kMeasured:
+    case Provenance::Measured:
       return "measured";
-    case Provenance::kPublished:
+    case Provenance::Published:
       return "published";
-    case Provenance::kSynthetic:
+    case Provenance::Synthetic:
       return "synthetic";
   }
   return "unknown";
@@ -30,7 +30,7 @@ int CantileverMeasurement::observable_count() const {
 
 namespace {
 
-enum class Need { kRequired, kOptional };
+enum class Need { Required, Optional };
 
 struct ColumnSpec {
   const char* name;
@@ -40,28 +40,28 @@ struct ColumnSpec {
 // Schema, in the recommended order. Observable columns are optional one by one; at least one
 // must be present (checked separately).
 const ColumnSpec kColumns[] = {
-    {"paper_id", Need::kRequired},
-    {"direction", Need::kRequired},
-    {"specimen_id", Need::kOptional},
-    {"strip_width_mm", Need::kRequired},
-    {"strip_length_mm", Need::kRequired},
-    {"clamp_angle_deg", Need::kOptional},
-    {"tip_deflection_mm", Need::kOptional},
-    {"tip_angle_deg", Need::kOptional},
-    {"chord_angle_deg", Need::kOptional},
-    {"deflection_uncertainty_mm", Need::kOptional},
-    {"angle_uncertainty_deg", Need::kOptional},
-    {"thickness_um", Need::kRequired},
-    {"thickness_uncertainty_um", Need::kOptional},
-    {"grammage_g_m2", Need::kRequired},
-    {"grammage_uncertainty_g_m2", Need::kOptional},
-    {"relative_humidity_pct", Need::kRequired},
-    {"temperature_c", Need::kRequired},
-    {"measured_by", Need::kRequired},
-    {"date", Need::kRequired},
-    {"source", Need::kRequired},
-    {"provenance", Need::kRequired},
-    {"note", Need::kOptional},
+    {"paper_id", Need::Required},
+    {"direction", Need::Required},
+    {"specimen_id", Need::Optional},
+    {"strip_width_mm", Need::Required},
+    {"strip_length_mm", Need::Required},
+    {"clamp_angle_deg", Need::Optional},
+    {"tip_deflection_mm", Need::Optional},
+    {"tip_angle_deg", Need::Optional},
+    {"chord_angle_deg", Need::Optional},
+    {"deflection_uncertainty_mm", Need::Optional},
+    {"angle_uncertainty_deg", Need::Optional},
+    {"thickness_um", Need::Required},
+    {"thickness_uncertainty_um", Need::Optional},
+    {"grammage_g_m2", Need::Required},
+    {"grammage_uncertainty_g_m2", Need::Optional},
+    {"relative_humidity_pct", Need::Required},
+    {"temperature_c", Need::Required},
+    {"measured_by", Need::Required},
+    {"date", Need::Required},
+    {"source", Need::Required},
+    {"provenance", Need::Required},
+    {"note", Need::Optional},
 };
 
 struct Field {
@@ -152,14 +152,14 @@ class RowReader {
   }
   std::string text(const std::string& name, Need need) const {
     if (!has(name)) {
-      if (need == Need::kRequired) fail(name, "missing value (required)");
+      if (need == Need::Required) fail(name, "missing value (required)");
       return {};
     }
     return fields_[index_.at(name)].text;
   }
   std::optional<double> number(const std::string& name, Need need) const {
     if (!has(name)) {
-      if (need == Need::kRequired) fail(name, "missing value (required)");
+      if (need == Need::Required) fail(name, "missing value (required)");
       return std::nullopt;
     }
     double v = 0.0;
@@ -168,12 +168,12 @@ class RowReader {
     return v;
   }
   double positive(const std::string& name) const {
-    const double v = *number(name, Need::kRequired);
+    const double v = *number(name, Need::Required);
     if (!(v > 0.0)) fail(name, "must be positive, got " + format_double(v));
     return v;
   }
   std::optional<double> optional_positive(const std::string& name) const {
-    auto v = number(name, Need::kOptional);
+    auto v = number(name, Need::Optional);
     if (v && !(*v > 0.0)) fail(name, "must be positive when given, got " + format_double(*v));
     return v;
   }
@@ -195,25 +195,25 @@ CantileverMeasurement parse_row(const RowReader& r, const std::string& file, int
   CantileverMeasurement m;
   m.file = file;
   m.line = line;
-  m.paper_id = r.text("paper_id", Need::kRequired);
+  m.paper_id = r.text("paper_id", Need::Required);
   if (!is_valid_paper_type_name(m.paper_id))
     r.fail("paper_id", "must match [a-z0-9][a-z0-9._-]* (it names the fitted paper type), got '" +
                            m.paper_id + "'");
-  const std::string direction = detail::lower(r.text("direction", Need::kRequired));
+  const std::string direction = detail::lower(r.text("direction", Need::Required));
   if (direction == "md") {
-    m.direction = GrainDirection::kMachine;
+    m.direction = GrainDirection::Machine;
   } else if (direction == "cd") {
-    m.direction = GrainDirection::kCross;
+    m.direction = GrainDirection::Cross;
   } else {
-    r.fail("direction", "must be MD or CD, got '" + r.text("direction", Need::kRequired) + "'");
+    r.fail("direction", "must be MD or CD, got '" + r.text("direction", Need::Required) + "'");
   }
-  m.specimen_id = r.text("specimen_id", Need::kOptional);
+  m.specimen_id = r.text("specimen_id", Need::Optional);
   m.strip_width_m = r.positive("strip_width_mm") * 1e-3;
   m.strip_length_m = r.positive("strip_length_mm") * 1e-3;
-  if (auto a = r.in_range("clamp_angle_deg", Need::kOptional, -89.0, 89.0))
+  if (auto a = r.in_range("clamp_angle_deg", Need::Optional, -89.0, 89.0))
     m.clamp_angle_rad = degrees_to_radians(*a);
 
-  if (auto d = r.number("tip_deflection_mm", Need::kOptional)) {
+  if (auto d = r.number("tip_deflection_mm", Need::Optional)) {
     if (*d < 0.0)
       r.fail("tip_deflection_mm", "must not be negative (a strip does not rise under its own "
                                   "weight), got " + format_double(*d));
@@ -228,7 +228,7 @@ CantileverMeasurement parse_row(const RowReader& r, const std::string& file, int
   }
   const double clamp_deg = radians_to_degrees(m.clamp_angle_rad);
   auto angle = [&](const char* name) -> std::optional<double> {
-    auto a = r.number(name, Need::kOptional);
+    auto a = r.number(name, Need::Optional);
     if (!a) return std::nullopt;
     if (*a < -clamp_deg - 1e-9)
       r.fail(name, format_double(*a) + " degrees is above the clamp direction (" +
@@ -252,36 +252,36 @@ CantileverMeasurement parse_row(const RowReader& r, const std::string& file, int
     m.angle_uncertainty_rad = degrees_to_radians(*u);
 
   m.thickness_m = r.positive("thickness_um") * 1e-6;
-  if (auto u = r.number("thickness_uncertainty_um", Need::kOptional)) {
+  if (auto u = r.number("thickness_uncertainty_um", Need::Optional)) {
     if (*u < 0.0) r.fail("thickness_uncertainty_um", "must not be negative, got " + format_double(*u));
     m.thickness_uncertainty_m = *u * 1e-6;
   }
   m.grammage_kg_m2 = r.positive("grammage_g_m2") * 1e-3;
-  if (auto u = r.number("grammage_uncertainty_g_m2", Need::kOptional)) {
+  if (auto u = r.number("grammage_uncertainty_g_m2", Need::Optional)) {
     if (*u < 0.0)
       r.fail("grammage_uncertainty_g_m2", "must not be negative, got " + format_double(*u));
     m.grammage_uncertainty_kg_m2 = *u * 1e-3;
   }
-  m.relative_humidity_pct = r.in_range("relative_humidity_pct", Need::kOptional, 0.0, 100.0);
-  m.temperature_c = r.in_range("temperature_c", Need::kOptional, -40.0, 80.0);
+  m.relative_humidity_pct = r.in_range("relative_humidity_pct", Need::Optional, 0.0, 100.0);
+  m.temperature_c = r.in_range("temperature_c", Need::Optional, -40.0, 80.0);
 
-  m.measured_by = r.text("measured_by", Need::kRequired);
-  m.date = r.text("date", Need::kRequired);
+  m.measured_by = r.text("measured_by", Need::Required);
+  m.date = r.text("date", Need::Required);
   if (!detail::is_iso_date(m.date))
     r.fail("date", "must be an ISO 8601 date (YYYY-MM-DD, YYYY-MM or YYYY), got '" + m.date + "'");
-  m.source = r.text("source", Need::kRequired);
-  const std::string provenance = detail::lower(r.text("provenance", Need::kRequired));
+  m.source = r.text("source", Need::Required);
+  const std::string provenance = detail::lower(r.text("provenance", Need::Required));
   if (provenance == "measured") {
-    m.provenance = Provenance::kMeasured;
+    m.provenance = Provenance::Measured;
   } else if (provenance == "published") {
-    m.provenance = Provenance::kPublished;
+    m.provenance = Provenance::Published;
   } else if (provenance == "synthetic") {
-    m.provenance = Provenance::kSynthetic;
+    m.provenance = Provenance::Synthetic;
   } else {
     r.fail("provenance", "must be measured, published or synthetic, got '" +
-                             r.text("provenance", Need::kRequired) + "'");
+                             r.text("provenance", Need::Required) + "'");
   }
-  m.note = r.text("note", Need::kOptional);
+  m.note = r.text("note", Need::Optional);
   return m;
 }
 
@@ -354,7 +354,7 @@ MeasurementSet parse_cantilever_csv(const std::string& text, const std::string& 
           fail_at(at, fields[i].column, "header", "duplicate column '" + name + "'");
       }
       for (const auto& c : kColumns) {
-        if (c.need == Need::kRequired && !index.count(c.name))
+        if (c.need == Need::Required && !index.count(c.name))
           fail_at(at, 1, "header", std::string("missing required column '") + c.name + "'");
       }
       if (!index.count("tip_deflection_mm") && !index.count("tip_angle_deg") &&

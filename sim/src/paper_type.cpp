@@ -22,7 +22,7 @@ using nlohmann::json;
 using ordered_json = nlohmann::ordered_json;
 
 const char* to_string(GrainDirection direction) {
-  return direction == GrainDirection::kMachine ? "MD" : "CD";
+  return direction == GrainDirection::Machine ? "MD" : "CD";
 }
 
 namespace {
@@ -132,9 +132,9 @@ double PaperType::density_or_derived_kg_m3() const {
 }
 
 double PaperType::young_modulus_pa(std::optional<GrainDirection> direction) const {
-  if (direction == GrainDirection::kMachine && young_modulus_md_pa)
+  if (direction == GrainDirection::Machine && young_modulus_md_pa)
     return young_modulus_md_pa->value;
-  if (direction == GrainDirection::kCross && young_modulus_cd_pa)
+  if (direction == GrainDirection::Cross && young_modulus_cd_pa)
     return young_modulus_cd_pa->value;
   return young_modulus_bending_pa.value;
 }

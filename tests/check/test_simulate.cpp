@@ -208,7 +208,7 @@ TEST(FabSimulate, NonlinearSagOfTheStripMatchesTheHeavyElastica) {
   o.nonlinear = true;
   auto c = compare_as_is(glued_strip(0.02, 0.02, length, 10.0), o);
   ASSERT_TRUE(c->sim.has_nonlinear);
-  ASSERT_EQ(c->sim.nonlinear.status, sim::fem::AnalysisStatus::kSuccess) << c->sim.nonlinear.reason;
+  ASSERT_EQ(c->sim.nonlinear.status, sim::fem::AnalysisStatus::Success) << c->sim.nonlinear.reason;
   const sim::SheetStiffness sheet = c->paper.sheet();
   const sim::ElasticaSolution elastica = sim::solve_heavy_elastica(sim::load_parameter(length, sheet), tilt);
   ASSERT_TRUE(elastica.usable());

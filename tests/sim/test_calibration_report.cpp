@@ -68,7 +68,7 @@ TEST(SyntheticData, FilesAreLabelledSynthetic) {
     EXPECT_EQ(text.rfind("# SYNTHETIC DATA - NOT MEASUREMENTS.", 0), 0u);
     const sim::MeasurementSet set = sim::read_cantilever_csv(file);
     for (const auto& r : set.rows) {
-      EXPECT_EQ(r.provenance, sim::Provenance::kSynthetic) << file << ":" << r.line;
+      EXPECT_EQ(r.provenance, sim::Provenance::Synthetic) << file << ":" << r.line;
       EXPECT_NE(r.source.find("SYNTHETIC"), std::string::npos) << file << ":" << r.line;
     }
   }
@@ -91,7 +91,7 @@ TEST(SyntheticData, DemoFilesFitBackToTheirAssumedModuli) {
   const auto photo =
       sim::read_cantilever_csv(kData / "measurements" / "synthetic-photo-paper-angles-outlier.csv");
   sim::CalibrationOptions robust;
-  robust.loss = sim::RobustLoss::kHuber;
+  robust.loss = sim::RobustLoss::Huber;
   const sim::SeriesFit plain = sim::calibrate(photo).series[0].elastica;
   const sim::SeriesFit huber = sim::calibrate(photo, robust).series[0].elastica;
   EXPECT_LT(std::abs(huber.young_modulus_pa - 1.5e9), 2.0 * huber.young_modulus_se_fit_pa);
@@ -147,7 +147,7 @@ TEST(CalibrationReport, FailuresLeaveNothingBehind) {
   // Two paper_ids but one --name: refused before anything is written.
   sim::MeasurementSet two = data;
   for (auto& r : two.rows)
-    if (r.direction == sim::GrainDirection::kCross) r.paper_id = "other-paper";
+    if (r.direction == sim::GrainDirection::Cross) r.paper_id = "other-paper";
   CalibrationReportOptions named;
   named.output_dir = scratch("named");
   named.paper_type_name = "my-paper";

@@ -56,7 +56,7 @@ TEST(Cantilever, MaxUnsupportedLengthInvertsEq4) {
   const SheetStiffness s = printer_paper();
   for (double tilt_deg : {0.0, 30.0, 60.0}) {
     const double tilt = degrees_to_radians(tilt_deg);
-    for (auto measure : {DeflectionMeasure::kVertical, DeflectionMeasure::kNormal}) {
+    for (auto measure : {DeflectionMeasure::Vertical, DeflectionMeasure::Normal}) {
       const double lm = linear_max_unsupported_length_m(2e-3, s, tilt, measure);
       EXPECT_NEAR(linear_tip_deflection_m(lm, s, tilt, measure), 2e-3, 1e-15);
     }
@@ -66,7 +66,7 @@ TEST(Cantilever, MaxUnsupportedLengthInvertsEq4) {
   const double l0 = linear_max_unsupported_length_m(1e-3, s);
   const double phi = degrees_to_radians(60.0);
   EXPECT_NEAR(linear_max_unsupported_length_m(1e-3, s, phi) / l0, std::pow(0.5, -0.5), 1e-12);
-  EXPECT_NEAR(linear_max_unsupported_length_m(1e-3, s, phi, DeflectionMeasure::kNormal) / l0,
+  EXPECT_NEAR(linear_max_unsupported_length_m(1e-3, s, phi, DeflectionMeasure::Normal) / l0,
               std::pow(0.5, -0.25), 1e-12);
   EXPECT_EQ(linear_max_unsupported_length_m(1e-3, s, 0.5 * pi),
             std::numeric_limits<double>::infinity());
@@ -98,19 +98,19 @@ TEST(Cantilever, BadInput) {
 // REFERENCES.md: K = 0.5 both ends fixed (the paper's 4π²EI/L²), 0.699 fixed–pinned,
 // 1 pinned–pinned, 2 cantilever.
 TEST(Column, EulerLoadsAndEndConditions) {
-  EXPECT_DOUBLE_EQ(effective_length_factor(EndCondition::kFixedFixed), 0.5);
-  EXPECT_NEAR(effective_length_factor(EndCondition::kFixedPinned), 0.699, 5e-4);
-  EXPECT_DOUBLE_EQ(effective_length_factor(EndCondition::kPinnedPinned), 1.0);
-  EXPECT_DOUBLE_EQ(effective_length_factor(EndCondition::kFixedFree), 2.0);
+  EXPECT_DOUBLE_EQ(effective_length_factor(EndCondition::FixedFixed), 0.5);
+  EXPECT_NEAR(effective_length_factor(EndCondition::FixedPinned), 0.699, 5e-4);
+  EXPECT_DOUBLE_EQ(effective_length_factor(EndCondition::PinnedPinned), 1.0);
+  EXPECT_DOUBLE_EQ(effective_length_factor(EndCondition::FixedFree), 2.0);
   const double e = 2.3e9, i = 2.5e-11, l = 0.1;
-  const double pp = euler_critical_load_n(e, i, l, EndCondition::kPinnedPinned);
+  const double pp = euler_critical_load_n(e, i, l, EndCondition::PinnedPinned);
   EXPECT_NEAR(pp, pi * pi * e * i / (l * l), 1e-12 * pp);
-  EXPECT_NEAR(euler_critical_load_n(e, i, l, EndCondition::kFixedFixed),
+  EXPECT_NEAR(euler_critical_load_n(e, i, l, EndCondition::FixedFixed),
               4.0 * pi * pi * e * i / (l * l), 1e-12 * pp);  // §5.3's formula
-  EXPECT_NEAR(euler_critical_load_n(e, i, l, EndCondition::kFixedFree) / pp, 0.25, 1e-14);
+  EXPECT_NEAR(euler_critical_load_n(e, i, l, EndCondition::FixedFree) / pp, 0.25, 1e-14);
   // Fixed–pinned: (kL)² = 20.19 (Timoshenko & Gere), i.e. 2.046 times pinned–pinned.
-  EXPECT_NEAR(euler_critical_load_n(e, i, l, EndCondition::kFixedPinned) / pp, 2.046, 1e-3);
-  EXPECT_THROW(euler_critical_load_n(e, -i, l, EndCondition::kFixedFixed), InputError);
+  EXPECT_NEAR(euler_critical_load_n(e, i, l, EndCondition::FixedPinned) / pp, 2.046, 1e-3);
+  EXPECT_THROW(euler_critical_load_n(e, -i, l, EndCondition::FixedFixed), InputError);
 }
 
 // Second moment of a polygon about the x axis through its centroid, from the vertices alone
@@ -181,7 +181,7 @@ TEST(Column, InnerSideOfWallsOfThicknessT) {
   EXPECT_NEAR(exact.inner_side_m, inner_side, 1e-15);
   EXPECT_NEAR(exact.wall_thickness_m(), t, 1e-15);
   const TriangularPrismSection paper =
-      triangular_prism_section(mo, t, InnerSideRule::kPaperApproximation);
+      triangular_prism_section(mo, t, InnerSideRule::PaperApproximation);
   EXPECT_NEAR(paper.inner_side_m, mo - 2 * t, 1e-15);
   // Thin walls: I ≈ t s³ / 4 with s the mid-surface side (three walls, parallel-axis theorem).
   const TriangularPrismSection thin = triangular_prism_section(0.01, 1e-5);
@@ -207,7 +207,7 @@ TEST(Column, PlateBucklingStress) {
 // REFERENCES.md: for walls as thin as paper, local wall buckling comes long before Euler.
 TEST(Column, PaperPrismWallsBuckleLongBeforeEuler) {
   const PrismColumnCheck c = check_prism_column(2.3e9, 0.01, 100e-6, 0.10);
-  EXPECT_EQ(c.governing, ColumnFailureMode::kLocalWallBuckling);
+  EXPECT_EQ(c.governing, ColumnFailureMode::LocalWallBuckling);
   EXPECT_LT(c.wall_buckling_load_n, c.euler_load_n / 50);
   EXPECT_DOUBLE_EQ(c.critical_load_n, c.wall_buckling_load_n);
   // The paper's own check: 4π²E I_paper/L² with m_i = m_o − 2δ.
@@ -216,7 +216,7 @@ TEST(Column, PaperPrismWallsBuckleLongBeforeEuler) {
   EXPECT_NEAR(c.paper_euler_load_n, 4 * pi * pi * 2.3e9 * ipaper / 0.01, 1e-9 * c.paper_euler_load_n);
   // A slender thick-walled column fails by Euler buckling.
   const PrismColumnCheck slender = check_prism_column(2.3e9, 0.005, 1e-3, 1.0);
-  EXPECT_EQ(slender.governing, ColumnFailureMode::kEulerBuckling);
+  EXPECT_EQ(slender.governing, ColumnFailureMode::EulerBuckling);
 }
 
 // REFERENCES.md: self-weight buckling of a vertical column at (q L³/EI)_cr = 7.837.

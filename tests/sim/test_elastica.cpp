@@ -18,7 +18,7 @@ double deg(double d) { return degrees_to_radians(d); }
 
 ElasticaOptions collocation(int intervals = 64) {
   ElasticaOptions o;
-  o.method = ElasticaMethod::kCollocation;
+  o.method = ElasticaMethod::Collocation;
   o.collocation_intervals = intervals;
   return o;
 }
@@ -28,8 +28,8 @@ TEST(Elastica, PublishedTipDeflections) {
   for (const auto& o : {ElasticaOptions{}, collocation()}) {
     const ElasticaSolution k1 = solve_heavy_elastica(1.0, 0.0, o);
     const ElasticaSolution k2 = solve_heavy_elastica(2.0, 0.0, o);
-    ASSERT_EQ(k1.status, ElasticaStatus::kConverged) << k1.reason;
-    ASSERT_EQ(k2.status, ElasticaStatus::kConverged) << k2.reason;
+    ASSERT_EQ(k1.status, ElasticaStatus::Converged) << k1.reason;
+    ASSERT_EQ(k2.status, ElasticaStatus::Converged) << k2.reason;
     EXPECT_NEAR(k1.vertical_deflection, 0.123471, 5e-7);
     EXPECT_NEAR(k2.vertical_deflection, 0.238507, 5e-7);
     // Horizontal clamp: vertical and normal deflection are the same thing.
@@ -42,7 +42,7 @@ TEST(Elastica, PublishedTipDeflections) {
 // 41.49° there (Peirce's 41.5° is that value rounded).
 TEST(Elastica, PeirceInclineAngleAtTwiceTheBendingLength) {
   EXPECT_NEAR(radians_to_degrees(solve_heavy_elastica(8.0).chord_angle_rad), 41.5, 0.05);
-  EXPECT_NEAR(std::cbrt(elastica_kappa_for(TipObservable::kChordAngle, deg(41.5))), 2.0, 1e-3);
+  EXPECT_NEAR(std::cbrt(elastica_kappa_for(TipObservable::ChordAngle, deg(41.5))), 2.0, 1e-3);
 }
 
 // 1e-6 relative accuracy (the default required_relative_accuracy) in tip deflection, tip angle
@@ -52,7 +52,7 @@ TEST(Elastica, AccuracyEstimateMetAndHonest) {
   for (double kappa : {0.3, 1.0, 2.0, 5.0, 20.0}) {
     for (double a : {-60.0, 0.0, 30.0, 80.0}) {
       const ElasticaSolution s = solve_heavy_elastica(kappa, deg(a));
-      ASSERT_EQ(s.status, ElasticaStatus::kConverged) << "kappa " << kappa << " alpha " << a;
+      ASSERT_EQ(s.status, ElasticaStatus::Converged) << "kappa " << kappa << " alpha " << a;
       EXPECT_LT(s.estimated_error_deflection, 1e-6);
       EXPECT_LT(s.estimated_error_tip_angle, 1e-6);
       EXPECT_LT(s.estimated_error_chord_angle, 1e-6);
@@ -192,7 +192,7 @@ TEST(Elastica, StatusReportsUnmetAccuracy) {
   loose.integration_tolerance = 1e-4;
   loose.required_relative_accuracy = 1e-10;
   const ElasticaSolution s = solve_heavy_elastica(2.0, 0.0, loose);
-  EXPECT_EQ(s.status, ElasticaStatus::kAccuracyNotReached);
+  EXPECT_EQ(s.status, ElasticaStatus::AccuracyNotReached);
   EXPECT_NE(s.reason.find("exceeds"), std::string::npos);
   const double exact = solve_heavy_elastica(2.0, 0.0, collocation(128)).vertical_deflection;
   ElasticaOptions tight;
@@ -205,16 +205,16 @@ TEST(Elastica, InverseRecoversKappa) {
   for (double kappa : {0.4, 2.0, 9.0}) {
     for (double a : {0.0, 20.0}) {
       const ElasticaSolution s = solve_heavy_elastica(kappa, deg(a));
-      EXPECT_NEAR(elastica_kappa_for(TipObservable::kVerticalDeflection, s.vertical_deflection,
+      EXPECT_NEAR(elastica_kappa_for(TipObservable::VerticalDeflection, s.vertical_deflection,
                                      deg(a)), kappa, 1e-8 * kappa);
-      EXPECT_NEAR(elastica_kappa_for(TipObservable::kTipAngle, s.tip_angle_rad, deg(a)), kappa,
+      EXPECT_NEAR(elastica_kappa_for(TipObservable::TipAngle, s.tip_angle_rad, deg(a)), kappa,
                   1e-8 * kappa);
-      EXPECT_NEAR(elastica_kappa_for(TipObservable::kChordAngle, s.chord_angle_rad, deg(a)),
+      EXPECT_NEAR(elastica_kappa_for(TipObservable::ChordAngle, s.chord_angle_rad, deg(a)),
                   kappa, 1e-8 * kappa);
     }
   }
-  EXPECT_THROW(elastica_kappa_for(TipObservable::kVerticalDeflection, 1.2, 0.0), InputError);
-  EXPECT_THROW(elastica_kappa_for(TipObservable::kTipAngle, -0.1, 0.0), InputError);
+  EXPECT_THROW(elastica_kappa_for(TipObservable::VerticalDeflection, 1.2, 0.0), InputError);
+  EXPECT_THROW(elastica_kappa_for(TipObservable::TipAngle, -0.1, 0.0), InputError);
 }
 
 TEST(Elastica, BadArgumentsAreInputErrors) {

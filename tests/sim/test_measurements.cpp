@@ -56,7 +56,7 @@ TEST(Measurements, ParsesAValidFile) {
   const auto& a = set.rows[0];
   EXPECT_EQ(a.line, 5);
   EXPECT_EQ(a.paper_id, "printer-80gsm");
-  EXPECT_EQ(a.direction, GrainDirection::kMachine);
+  EXPECT_EQ(a.direction, GrainDirection::Machine);
   EXPECT_DOUBLE_EQ(a.strip_length_m, 0.060);
   EXPECT_DOUBLE_EQ(*a.tip_deflection_m, 7.5e-3);
   EXPECT_NEAR(*a.tip_angle_rad, degrees_to_radians(9.2), 1e-15);
@@ -64,14 +64,14 @@ TEST(Measurements, ParsesAValidFile) {
   EXPECT_DOUBLE_EQ(a.thickness_m, 100e-6);
   EXPECT_DOUBLE_EQ(a.grammage_kg_m2, 0.080);
   EXPECT_EQ(a.note, "first strip, from the \"good\" ream");
-  EXPECT_EQ(a.provenance, Provenance::kMeasured);
+  EXPECT_EQ(a.provenance, Provenance::Measured);
   EXPECT_EQ(a.observable_count(), 2);
   const auto& b = set.rows[1];
   EXPECT_EQ(b.line, 6);
-  EXPECT_EQ(b.direction, GrainDirection::kCross);
+  EXPECT_EQ(b.direction, GrainDirection::Cross);
   EXPECT_FALSE(b.relative_humidity_pct);  // empty cells allowed; the calibration warns
   EXPECT_EQ(b.source, "ISO 5628, sec. 4");
-  EXPECT_EQ(b.provenance, Provenance::kSynthetic);
+  EXPECT_EQ(b.provenance, Provenance::Synthetic);
   EXPECT_NEAR(b.clamp_angle_rad, degrees_to_radians(5.0), 1e-15);
 }
 

@@ -80,13 +80,13 @@ TEST(PaperType, LookupByPathAndDirectionFallback) {
   const PaperType p = resolve_paper_type((kPapers / "printer-80gsm.json").string());
   EXPECT_EQ(p.name, "printer-80gsm");
   // No MD/CD values: both directions use the effective bending modulus.
-  EXPECT_DOUBLE_EQ(p.young_modulus_pa(GrainDirection::kMachine), 2.3e9);
-  EXPECT_DOUBLE_EQ(p.young_modulus_pa(GrainDirection::kCross), 2.3e9);
+  EXPECT_DOUBLE_EQ(p.young_modulus_pa(GrainDirection::Machine), 2.3e9);
+  EXPECT_DOUBLE_EQ(p.young_modulus_pa(GrainDirection::Cross), 2.3e9);
   PaperType q = p;
   q.young_modulus_md_pa = SourcedValue{3e9, 0, "test", "2020", ""};
-  EXPECT_DOUBLE_EQ(q.young_modulus_pa(GrainDirection::kMachine), 3e9);
-  EXPECT_DOUBLE_EQ(q.young_modulus_pa(GrainDirection::kCross), 2.3e9);
-  const SheetStiffness s = q.sheet(GrainDirection::kMachine);
+  EXPECT_DOUBLE_EQ(q.young_modulus_pa(GrainDirection::Machine), 3e9);
+  EXPECT_DOUBLE_EQ(q.young_modulus_pa(GrainDirection::Cross), 2.3e9);
+  const SheetStiffness s = q.sheet(GrainDirection::Machine);
   EXPECT_NEAR(s.bending_stiffness_n_m, 3e9 * 1e-12 / 12, 1e-18);
 }
 

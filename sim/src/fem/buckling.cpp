@@ -172,14 +172,14 @@ bool LanczosSearch::set_shift(double value) {
   shifted_matrix_ = combine(s_.k, s_.k_sigma, value);
   shifted_solver_ = std::make_unique<detail::SparseSymmetricSolver>(options_.solver);
   const detail::FactorOutcome o =
-      shifted_solver_->factorize(shifted_matrix_, detail::FactorKind::kIndefinite);
-  if (o == detail::FactorOutcome::kMemoryLimit) {
-    result_.status = AnalysisStatus::kMemoryLimit;
+      shifted_solver_->factorize(shifted_matrix_, detail::FactorKind::Indefinite);
+  if (o == detail::FactorOutcome::MemoryLimit) {
+    result_.status = AnalysisStatus::MemoryLimit;
     result_.reason = shifted_solver_->message();
     return false;
   }
-  if (o != detail::FactorOutcome::kOk) {
-    result_.status = AnalysisStatus::kNotConverged;
+  if (o != detail::FactorOutcome::Ok) {
+    result_.status = AnalysisStatus::NotConverged;
     result_.reason = "K + shift·K_sigma is singular at the shift " + format_double(value) +
                      " (a buckling factor there?): move the shift";
     return false;
@@ -292,7 +292,7 @@ bool LanczosSearch::sturm_count_confirms(const std::vector<double>& positive) {
   const double sigma_c = *std::max_element(wanted.begin(), wanted.end()) * (1.0 + 1e-6);
   detail::SparseUpper probe = combine(s_.k, s_.k_sigma, sigma_c);
   detail::SparseSymmetricSolver counter(options_.solver);
-  if (counter.factorize(probe, detail::FactorKind::kIndefinite) != detail::FactorOutcome::kOk)
+  if (counter.factorize(probe, detail::FactorKind::Indefinite) != detail::FactorOutcome::Ok)
     return true;
   result_.sturm_count = counter.negative_pivots();
   int below = 0;
@@ -382,7 +382,7 @@ void collect_modes(const ShellModel& model, const detail::LinearSolve& pre, cons
 // The status: fewer modes than asked for, or an inertia count above the modes found.
 void judge_modes(const BucklingOptions& options, BucklingResult& result) {
   if (static_cast<int>(result.modes.size()) < options.modes) {
-    result.status = AnalysisStatus::kNotConverged;
+    result.status = AnalysisStatus::NotConverged;
     result.reason =
         "found " + std::to_string(result.modes.size()) + " of " + std::to_string(options.modes) +
         " positive buckling factors (the structure may have fewer, or the basis is too small)";
@@ -391,7 +391,7 @@ void judge_modes(const BucklingOptions& options, BucklingResult& result) {
     const double sigma_c = result.modes.back().load_factor * (1.0 + 1e-6);
     for (const BucklingMode& m : result.modes) below += m.load_factor < sigma_c;
     if (result.sturm_count > below) {
-      result.status = AnalysisStatus::kNotConverged;
+      result.status = AnalysisStatus::NotConverged;
       result.reason = "the inertia count finds " + std::to_string(result.sturm_count) +
                       " factors below " + format_double(sigma_c) + " but only " +
                       std::to_string(below) + " were found";
@@ -410,7 +410,7 @@ BucklingResult solve_linear_buckling(const ShellModel& model, const BucklingOpti
   // 1. Prestress: the linear solution under the model's loads (the reference load).
   std::unique_ptr<detail::LinearSolve> pre =
       detail::linear_solve(model, model.ground_contact_nodes(), options.solver);
-  if (pre->status != AnalysisStatus::kSuccess) {
+  if (pre->status != AnalysisStatus::Success) {
     result.status = pre->status;
     result.reason = pre->reason;
     result.stats = pre->stats;

@@ -46,16 +46,16 @@ std::string coordinates(const Eigen::Vector3d& p) {
 std::string step_header(const CalculixOptions& o) {
   std::ostringstream s;
   switch (o.analysis) {
-    case CalculixAnalysis::kStatic:
+    case CalculixAnalysis::Static:
       s << "*STEP\n*STATIC\n";
       break;
-    case CalculixAnalysis::kNonlinearStatic:
+    case CalculixAnalysis::NonlinearStatic:
       s << "*STEP,NLGEOM,INC=" << o.max_increments << "\n*STATIC\n"
         << format_significant(o.initial_increment, kDigits) << ",1.0,"
         << format_significant(o.min_increment, kDigits) << ","
         << format_significant(o.max_increment, kDigits) << "\n";
       break;
-    case CalculixAnalysis::kBuckle:
+    case CalculixAnalysis::Buckle:
       s << "*STEP\n*BUCKLE\n"
         << o.buckling_modes << "," << format_significant(o.buckling_accuracy, kDigits) << "\n";
       break;
@@ -76,7 +76,7 @@ class ShellDeckWriter {
       : model_(model),
         options_(options),
         n_(model.node_count()),
-        s6_(options.shell_element == CalculixShellElement::kS6) {}
+        s6_(options.shell_element == CalculixShellElement::S6) {}
 
   CalculixDeck write() {
     classify_ties();
@@ -149,12 +149,12 @@ void ShellDeckWriter::classify_ties() {
     const int m = single ? t.masters[0] : -1;
     const bool same_place =
         single && (model_.position(t.slave) - model_.position(m)).norm() <= coincident;
-    if (single && t.kind == TieKind::kRigid && model_.is_reference_node(m) &&
+    if (single && t.kind == TieKind::Rigid && model_.is_reference_node(m) &&
         !model_.is_reference_node(t.slave)) {
       rigid_bodies_[m].push_back(t.slave);
-    } else if (same_place && t.kind == TieKind::kRigid) {
+    } else if (same_place && t.kind == TieKind::Rigid) {
       merged_into_[static_cast<size_t>(t.slave)] = m;
-    } else if (same_place && t.kind == TieKind::kHinge) {
+    } else if (same_place && t.kind == TieKind::Hinge) {
       hinge_pairs_.emplace_back(t.slave, m);
     } else {
       throw InputError("calculix deck", "tie '" + t.label + "' of " +
@@ -512,7 +512,7 @@ CalculixResult run_calculix(const CalculixDeck& deck, const CalculixOptions& opt
     result.reason = "ccx reported an error; log ends:\n" + log_tail;
     return result;
   }
-  if (options.analysis == CalculixAnalysis::kBuckle) {
+  if (options.analysis == CalculixAnalysis::Buckle) {
     // The factors are the result; the .frd holds the mode shapes.
     result.buckling_factors = read_dat_buckling_factors(read_text_file(dat));
     if (result.buckling_factors.empty()) {

@@ -111,7 +111,7 @@ DofSystem build_dof_system(const ShellModel& model, const std::vector<DofMask>& 
   const std::vector<Tie>& ties = model.ties();
   for (size_t t = 0; t < ties.size(); ++t) {
     const Tie& tie = ties[t];
-    const int nk = tie.kind == TieKind::kRigid ? 6 : 3;
+    const int nk = tie.kind == TieKind::Rigid ? 6 : 3;
     for (int k = 0; k < nk; ++k) {
       const int d = 6 * tie.slave + k;
       if (fixed[static_cast<size_t>(tie.slave)] & (1u << k))
@@ -210,7 +210,7 @@ Eigen::VectorXd transmit_tie_forces(const ShellModel& model, Eigen::VectorXd r) 
                    [&](size_t a, size_t b) { return height[a] < height[b]; });
   for (size_t t : order) {
     const Tie& tie = ties[t];
-    const int nk = tie.kind == TieKind::kRigid ? 6 : 3;
+    const int nk = tie.kind == TieKind::Rigid ? 6 : 3;
     for (int k = 0; k < nk; ++k) {
       const int d = 6 * tie.slave + k;
       const double rho = r(d);
@@ -446,12 +446,12 @@ void throw_singular(const ShellModel& model, const DofSystem& dofs,
                     const SparseSymmetricSolver& solver, FactorOutcome outcome, const char* what) {
   const std::string dof = describe_free_dof(model, dofs, solver.failed_column());
   switch (outcome) {
-    case FactorOutcome::kZeroDiagonal:
+    case FactorOutcome::ZeroDiagonal:
       throw InputError("shell model", std::string(what) + ": " + dof +
                                           " has no stiffness (a node that no element or tie "
                                           "holds, e.g. an unused reference node)");
-    case FactorOutcome::kNotPositiveDefinite:
-    case FactorOutcome::kSingular:
+    case FactorOutcome::NotPositiveDefinite:
+    case FactorOutcome::Singular:
     default:
       throw InputError("shell model",
                        std::string(what) + " is singular (" + solver.message() + ") near " + dof +

@@ -14,13 +14,13 @@ namespace papercraft::sim::fem {
 
 const char* to_string(AnalysisStatus status) {
   switch (status) {
-    case AnalysisStatus::kSuccess:
+    case AnalysisStatus::Success:
       return "success";
-    case AnalysisStatus::kMemoryLimit:
+    case AnalysisStatus::MemoryLimit:
       return "memory limit";
-    case AnalysisStatus::kNotConverged:
+    case AnalysisStatus::NotConverged:
       return "not converged";
-    case AnalysisStatus::kNotPositiveDefinite:
+    case AnalysisStatus::NotPositiveDefinite:
       return "not positive definite";
   }
   return "unknown";
@@ -64,14 +64,14 @@ ShellStaticResult solve_linear_static(const ShellModel& model, const LinearStati
       if (iteration == 1) throw;
       // Lift-off left a part without support: the model tips over or falls; an outcome, not
       // bad input (it was supported with all contact nodes active).
-      result.status = AnalysisStatus::kNotConverged;
+      result.status = AnalysisStatus::NotConverged;
       result.reason =
           std::string("after lift-off at the ground the model is no longer held: ") + e.what();
       result.contact_iterations = iteration;
       return result;
     }
     elements = s->elements;  // reused by the next iteration
-    if (s->status != AnalysisStatus::kSuccess) {
+    if (s->status != AnalysisStatus::Success) {
       result.status = s->status;
       result.reason = s->reason;
       result.stats = s->stats;
@@ -108,7 +108,7 @@ ShellStaticResult solve_linear_static(const ShellModel& model, const LinearStati
     }
     if (!changed) break;
     if (iteration >= options.max_contact_iterations) {
-      result.status = AnalysisStatus::kNotConverged;
+      result.status = AnalysisStatus::NotConverged;
       result.reason = "the contact active set did not settle in " +
                       std::to_string(options.max_contact_iterations) + " iterations";
       break;

@@ -62,7 +62,7 @@ TriangleMesh unit_square_grid(int nx, int ny, GridDiagonal diagonal) {
     for (int i = 0; i < nx; ++i) {
       const int a = grid_vertex(nx, i, j), b = grid_vertex(nx, i + 1, j);
       const int c = grid_vertex(nx, i + 1, j + 1), d = grid_vertex(nx, i, j + 1);
-      const bool flip = diagonal == GridDiagonal::kAlternating && ((i + j) % 2 == 1);
+      const bool flip = diagonal == GridDiagonal::Alternating && ((i + j) % 2 == 1);
       if (!flip) {
         m.triangles.push_back({a, b, c});
         m.triangles.push_back({a, c, d});

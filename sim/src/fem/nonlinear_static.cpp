@@ -109,7 +109,7 @@ NonlinearStaticResult solve_nonlinear_static(const ShellModel& model,
   int steps_taken = 0;
   while (lambda < 1.0) {
     if (steps_taken++ >= options.max_load_steps) {
-      result.status = AnalysisStatus::kNotConverged;
+      result.status = AnalysisStatus::NotConverged;
       result.reason =
           "more than max_load_steps = " + std::to_string(options.max_load_steps) + " load steps";
       break;
@@ -141,14 +141,14 @@ NonlinearStaticResult solve_nonlinear_static(const ShellModel& model,
         break;
       }
       const detail::FactorOutcome outcome = solver.factorize(
-          assembler.matrix(), detail::FactorKind::kPositiveDefinite, /*reuse_analysis=*/true);
-      if (outcome == detail::FactorOutcome::kMemoryLimit) {
-        result.status = AnalysisStatus::kMemoryLimit;
+          assembler.matrix(), detail::FactorKind::PositiveDefinite, /*reuse_analysis=*/true);
+      if (outcome == detail::FactorOutcome::MemoryLimit) {
+        result.status = AnalysisStatus::MemoryLimit;
         result.reason = solver.message();
         solver.add_to(result.stats);
         return result;
       }
-      if (outcome != detail::FactorOutcome::kOk) {
+      if (outcome != detail::FactorOutcome::Ok) {
         if (lambda == 0.0 && it == 0)
           detail::throw_singular(model, dofs, solver, outcome, "the stiffness matrix");
         lost_definiteness = true;
@@ -177,7 +177,7 @@ NonlinearStaticResult solve_nonlinear_static(const ShellModel& model,
     step *= 0.5;
     if (step < options.min_load_step) {
       result.status =
-          lost_definiteness ? AnalysisStatus::kNotPositiveDefinite : AnalysisStatus::kNotConverged;
+          lost_definiteness ? AnalysisStatus::NotPositiveDefinite : AnalysisStatus::NotConverged;
       result.reason =
           std::string(lost_definiteness ? "the tangent stiffness lost definiteness (a limit or "
                                           "bifurcation point: buckling)"

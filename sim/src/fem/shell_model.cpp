@@ -86,11 +86,11 @@ const char* dof_name(int k) {
 
 const char* to_string(GroundContactKind kind) {
   switch (kind) {
-    case GroundContactKind::kGlued:
+    case GroundContactKind::Glued:
       return "glued";
-    case GroundContactKind::kSticking:
+    case GroundContactKind::Sticking:
       return "sticking";
-    case GroundContactKind::kFrictionless:
+    case GroundContactKind::Frictionless:
       return "frictionless";
   }
   return "unknown";
@@ -98,11 +98,11 @@ const char* to_string(GroundContactKind kind) {
 
 DofMask held_dofs(GroundContactKind kind) {
   switch (kind) {
-    case GroundContactKind::kGlued:
+    case GroundContactKind::Glued:
       return kAllDofs;
-    case GroundContactKind::kSticking:
+    case GroundContactKind::Sticking:
       return kTranslations;
-    case GroundContactKind::kFrictionless:
+    case GroundContactKind::Frictionless:
       return kUz;
   }
   return 0;
@@ -119,14 +119,14 @@ GroundContactKind parse_ground_contact(const std::string& text,
   throw InputError("ground hold '" + text + "'", "must be " + names);
 }
 
-const char* to_string(TieKind kind) { return kind == TieKind::kRigid ? "rigid" : "hinge"; }
+const char* to_string(TieKind kind) { return kind == TieKind::Rigid ? "rigid" : "hinge"; }
 
 void GroundContact::validate() const {
   if (!std::isfinite(height_m)) throw InputError("ground contact", "height_m must be finite");
   if (!(tolerance_m >= 0.0) || !std::isfinite(tolerance_m))
     throw InputError("ground contact", "tolerance_m must be non-negative and finite, got " +
                                            format_double(tolerance_m));
-  if (unilateral && kind == GroundContactKind::kGlued)
+  if (unilateral && kind == GroundContactKind::Glued)
     throw InputError("ground contact", "a glued contact cannot be unilateral");
 }
 
@@ -299,7 +299,7 @@ void ShellModel::tie_to_part(const std::vector<int>& slaves, int master_part, do
 
 void ShellModel::tie_rigid_body(int reference_node, const std::vector<int>& nodes,
                                 const std::string& label) {
-  for (int n : nodes) tie(n, reference_node, TieKind::kRigid, label);
+  for (int n : nodes) tie(n, reference_node, TieKind::Rigid, label);
 }
 
 int ShellModel::tie_coincident_nodes(double tolerance_m, TieKind kind, const std::string& label) {

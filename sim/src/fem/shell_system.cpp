@@ -56,16 +56,16 @@ std::unique_ptr<LinearSolve> linear_solve(const ShellModel& model,
   s->stats.assembly_s = seconds_since(t_asm);
   progress.update(1);
   s->solver = std::make_unique<SparseSymmetricSolver>(options);
-  const FactorOutcome outcome = s->solver->factorize(s->stiffness, FactorKind::kPositiveDefinite);
+  const FactorOutcome outcome = s->solver->factorize(s->stiffness, FactorKind::PositiveDefinite);
   progress.update(2);
-  if (outcome == FactorOutcome::kMemoryLimit) {
-    s->status = AnalysisStatus::kMemoryLimit;
+  if (outcome == FactorOutcome::MemoryLimit) {
+    s->status = AnalysisStatus::MemoryLimit;
     s->reason = s->solver->message();
     s->solver->add_to(s->stats);
     s->stats.total_s = seconds_since(t0);
     return s;
   }
-  if (outcome != FactorOutcome::kOk)
+  if (outcome != FactorOutcome::Ok)
     throw_singular(model, s->dofs, *s->solver, outcome, "the stiffness matrix");
   double residual = 0.0;
   s->u_free = s->solver->solve(f, &residual);

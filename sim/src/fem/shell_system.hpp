@@ -20,7 +20,7 @@ struct LinearSolve {
   Eigen::VectorXd load_full;  ///< 6 per node
   Eigen::VectorXd u_free;
   Eigen::VectorXd u_full;
-  AnalysisStatus status = AnalysisStatus::kSuccess;
+  AnalysisStatus status = AnalysisStatus::Success;
   std::string reason;
   SolveStats stats;
 };

@@ -375,13 +375,13 @@ void TetMeshingOptions::validate() const {
 
 const char* to_string(TetMeshingStatus status) {
   switch (status) {
-    case TetMeshingStatus::kSuccess:
+    case TetMeshingStatus::Success:
       return "success";
-    case TetMeshingStatus::kRejectedInput:
+    case TetMeshingStatus::RejectedInput:
       return "rejected input";
-    case TetMeshingStatus::kTetgenFailed:
+    case TetMeshingStatus::TetgenFailed:
       return "TetGen failed";
-    case TetMeshingStatus::kTimeout:
+    case TetMeshingStatus::Timeout:
       return "timeout";
   }
   return "unknown";
@@ -392,7 +392,7 @@ TetMeshingResult tetrahedralize(const ClosedSurface& surface, const TetMeshingOp
   TetMeshingResult result;
   const std::string problem = validate_surface(surface);
   if (!problem.empty()) {
-    result.status = TetMeshingStatus::kRejectedInput;
+    result.status = TetMeshingStatus::RejectedInput;
     result.reason = problem;
     return result;
   }
@@ -446,19 +446,19 @@ TetMeshingResult tetrahedralize(const ClosedSurface& surface, const TetMeshingOp
   if (timed_out) ::kill(pid, SIGKILL);
   ::waitpid(pid, &status, 0);
   if (timed_out) {
-    result.status = TetMeshingStatus::kTimeout;
+    result.status = TetMeshingStatus::Timeout;
     result.reason = "TetGen did not finish within " + format_double(options.timeout_s) + " s";
     return result;
   }
   if (WIFSIGNALED(status)) {
-    result.status = TetMeshingStatus::kTetgenFailed;
+    result.status = TetMeshingStatus::TetgenFailed;
     result.reason = "TetGen was killed by signal " + std::to_string(WTERMSIG(status)) + " (" +
                     strsignal(WTERMSIG(status)) +
                     "): it aborted on this input; the program continues";
     return result;
   }
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    result.status = TetMeshingStatus::kTetgenFailed;
+    result.status = TetMeshingStatus::TetgenFailed;
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     result.reason = code >= 10 && code < 110
                         ? "TetGen reported error " + std::to_string(code - 10) +
@@ -509,7 +509,7 @@ TetMeshingResult tetrahedralize(const ClosedSurface& surface, const TetMeshingOp
                          mid(c[0], c[3]), mid(c[1], c[3]), mid(c[2], c[3])});
   }
   mesh.validate("TetGen mesh");
-  result.status = TetMeshingStatus::kSuccess;
+  result.status = TetMeshingStatus::Success;
   return result;
 }
 
@@ -707,14 +707,14 @@ SolidStaticResult solve_solid_static(const SolidModel& model, const SolverOption
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   detail::SparseSymmetricSolver solver(options);
   const detail::FactorOutcome outcome =
-      solver.factorize(kmat, detail::FactorKind::kPositiveDefinite);
-  if (outcome == detail::FactorOutcome::kMemoryLimit) {
-    result.status = AnalysisStatus::kMemoryLimit;
+      solver.factorize(kmat, detail::FactorKind::PositiveDefinite);
+  if (outcome == detail::FactorOutcome::MemoryLimit) {
+    result.status = AnalysisStatus::MemoryLimit;
     result.reason = solver.message();
     solver.add_to(result.stats);
     return result;
   }
-  if (outcome != detail::FactorOutcome::kOk) {
+  if (outcome != detail::FactorOutcome::Ok) {
     const int col = solver.failed_column();
     int node = -1;
     for (int i = 0; i < 3 * n && col >= 0; ++i)

@@ -90,7 +90,7 @@ struct SparseSymmetricSolver::Impl {
   cholmod_common common{};
   cholmod_factor* factor = nullptr;
   const SparseUpper* analyzed_for = nullptr;
-  FactorKind analyzed_kind = FactorKind::kPositiveDefinite;
+  FactorKind analyzed_kind = FactorKind::PositiveDefinite;
   Impl() {
     cholmod_start(&common);
     common.print = 0;  // errors are reported through our outcome, not on stdout
@@ -127,11 +127,11 @@ FactorOutcome SparseSymmetricSolver::factorize(SparseUpper& upper, FactorKind ki
     double diag = 0.0;
     for (SparseUpper::InnerIterator it(upper, j); it; ++it)
       if (it.row() == j) diag = it.value();
-    const bool bad = kind == FactorKind::kPositiveDefinite ? !(diag > 0.0) : !(diag != 0.0);
+    const bool bad = kind == FactorKind::PositiveDefinite ? !(diag > 0.0) : !(diag != 0.0);
     if (bad || !std::isfinite(diag)) {
       failed_column_ = j;
       message_ = "no stiffness (diagonal " + format_fixed(diag, 6) + ")";
-      return FactorOutcome::kZeroDiagonal;
+      return FactorOutcome::ZeroDiagonal;
     }
     if (options_.equilibrate) scale_(j) = 1.0 / std::sqrt(std::abs(diag));
   }
@@ -145,33 +145,33 @@ FactorOutcome SparseSymmetricSolver::factorize(SparseUpper& upper, FactorKind ki
                             impl_->analyzed_kind == kind;
   if (!same_pattern) {
     if (impl_->factor) cholmod_free_factor(&impl_->factor, &c);
-    c.supernodal = kind == FactorKind::kPositiveDefinite ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
+    c.supernodal = kind == FactorKind::PositiveDefinite ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
     switch (options_.ordering) {
-      case SolverOrdering::kAutomatic:
+      case SolverOrdering::Automatic:
         c.nmethods = 0;
         break;
-      case SolverOrdering::kAmd:
+      case SolverOrdering::Amd:
         c.nmethods = 1;
         c.method[0].ordering = CHOLMOD_AMD;
         break;
-      case SolverOrdering::kMetis:
+      case SolverOrdering::Metis:
         c.nmethods = 1;
         c.method[0].ordering = CHOLMOD_METIS;
         break;
-      case SolverOrdering::kNestedDissection:
+      case SolverOrdering::NestedDissection:
         c.nmethods = 1;
         c.method[0].ordering = CHOLMOD_NESDIS;
         break;
     }
     c.postorder = 1;
-    c.final_ll = kind == FactorKind::kPositiveDefinite ? 1 : 0;
+    c.final_ll = kind == FactorKind::PositiveDefinite ? 1 : 0;
     const auto t0 = std::chrono::steady_clock::now();
     impl_->factor = cholmod_analyze(&a, &c);
     analyze_s_ += seconds_since(t0);
     if (!impl_->factor || c.status < CHOLMOD_OK) {
       message_ = "CHOLMOD analysis failed (status " + std::to_string(c.status) + ")";
-      return c.status == CHOLMOD_OUT_OF_MEMORY ? FactorOutcome::kMemoryLimit
-                                               : FactorOutcome::kSingular;
+      return c.status == CHOLMOD_OUT_OF_MEMORY ? FactorOutcome::MemoryLimit
+                                               : FactorOutcome::Singular;
     }
     impl_->analyzed_for = &upper;
     impl_->analyzed_kind = kind;
@@ -188,7 +188,7 @@ FactorOutcome SparseSymmetricSolver::factorize(SparseUpper& upper, FactorKind ki
                " MiB, above the bound of " +
                format_fixed(options_.max_factor_bytes / 1048576.0, 6) +
                " MiB (SolverOptions::max_factor_bytes)";
-    return FactorOutcome::kMemoryLimit;
+    return FactorOutcome::MemoryLimit;
   }
   const auto t1 = std::chrono::steady_clock::now();
   cholmod_factorize(&a, l, &c);
@@ -196,22 +196,22 @@ FactorOutcome SparseSymmetricSolver::factorize(SparseUpper& upper, FactorKind ki
   factor_bytes_ = predicted_bytes_;
   if (c.status == CHOLMOD_OUT_OF_MEMORY) {
     message_ = "CHOLMOD ran out of memory";
-    return FactorOutcome::kMemoryLimit;
+    return FactorOutcome::MemoryLimit;
   }
   if (c.status == CHOLMOD_NOT_POSDEF || l->minor < static_cast<size_t>(n)) {
     const size_t minor = std::min(static_cast<size_t>(l->minor), static_cast<size_t>(n - 1));
     const int* perm = static_cast<const int*>(l->Perm);
     failed_column_ = perm ? perm[minor] : static_cast<int>(minor);
     message_ = "non-positive pivot";
-    return kind == FactorKind::kPositiveDefinite ? FactorOutcome::kNotPositiveDefinite
-                                                 : FactorOutcome::kSingular;
+    return kind == FactorKind::PositiveDefinite ? FactorOutcome::NotPositiveDefinite
+                                                 : FactorOutcome::Singular;
   }
   if (c.status < CHOLMOD_OK) {
     message_ = "CHOLMOD factorization failed (status " + std::to_string(c.status) + ")";
-    return FactorOutcome::kSingular;
+    return FactorOutcome::Singular;
   }
   rcond_ = cholmod_rcond(l, &c);
-  if (kind == FactorKind::kIndefinite && !l->is_super) {
+  if (kind == FactorKind::Indefinite && !l->is_super) {
     const int* p = static_cast<const int*>(l->p);
     const double* x = static_cast<const double*>(l->x);
     for (int j = 0; j < n; ++j)
@@ -230,9 +230,9 @@ FactorOutcome SparseSymmetricSolver::factorize(SparseUpper& upper, FactorKind ki
         if (std::abs(x[p[j]]) < std::abs(x[p[worst]])) worst = j;
       failed_column_ = perm ? perm[worst] : worst;
     }
-    return FactorOutcome::kSingular;
+    return FactorOutcome::Singular;
   }
-  return FactorOutcome::kOk;
+  return FactorOutcome::Ok;
 }
 
 Eigen::VectorXd SparseSymmetricSolver::multiply(const Eigen::VectorXd& x) const {

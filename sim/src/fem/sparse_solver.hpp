@@ -23,16 +23,16 @@ void advise_huge_pages(const void* p, std::size_t bytes);
 using SparseUpper = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
 
 enum class FactorKind {
-  kPositiveDefinite,  ///< supernodal LLᵀ; a non-positive pivot is a failure
-  kIndefinite,        ///< simplicial LDLᵀ (no pivoting)
+  PositiveDefinite,  ///< supernodal LLᵀ; a non-positive pivot is a failure
+  Indefinite,        ///< simplicial LDLᵀ (no pivoting)
 };
 
 enum class FactorOutcome {
-  kOk,
-  kMemoryLimit,          ///< predicted factor larger than the bound; nothing factorized
-  kNotPositiveDefinite,  ///< pivot ≤ 0 at `failed_column()` (LLᵀ)
-  kSingular,             ///< zero pivot (LDLᵀ) or rcond below the bound
-  kZeroDiagonal,         ///< a row without stiffness at `failed_column()`
+  Ok,
+  MemoryLimit,          ///< predicted factor larger than the bound; nothing factorized
+  NotPositiveDefinite,  ///< pivot ≤ 0 at `failed_column()` (LLᵀ)
+  Singular,             ///< zero pivot (LDLᵀ) or rcond below the bound
+  ZeroDiagonal,         ///< a row without stiffness at `failed_column()`
 };
 
 class SparseSymmetricSolver {

@@ -27,7 +27,7 @@ inline ShellMaterial printer_paper(double poisson = 0.3) {
 /// A grid mesh of [0,1]² mapped through `map`.
 inline TriangleMesh mapped_grid(int nx, int ny,
                                 const std::function<Eigen::Vector3d(double, double)>& map,
-                                GridDiagonal diagonal = GridDiagonal::kAlternating) {
+                                GridDiagonal diagonal = GridDiagonal::Alternating) {
   TriangleMesh m = unit_square_grid(nx, ny, diagonal);
   for (Eigen::Vector3d& v : m.vertices) v = map(v.x(), v.y());
   return m;

@@ -52,7 +52,7 @@ BucklingResult buckle(const ShellModel& model, int modes, double shift = 0.0) {
   o.modes = modes;
   o.shift = shift;
   BucklingResult r = solve_linear_buckling(model, o);
-  EXPECT_EQ(r.status, AnalysisStatus::kSuccess) << r.reason;
+  EXPECT_EQ(r.status, AnalysisStatus::Success) << r.reason;
   return r;
 }
 
@@ -62,7 +62,7 @@ TEST(FemBuckling, CantileverColumnIsEuler) {
   const Column c = column(40);
   const BucklingResult r = buckle(c.model, 3);
   ASSERT_EQ(r.modes.size(), 3u);
-  const double euler = euler_critical_load_n(c.e, c.euler_i, 0.1, EndCondition::kFixedFree);
+  const double euler = euler_critical_load_n(c.e, c.euler_i, 0.1, EndCondition::FixedFree);
   EXPECT_NEAR(r.modes[0].load_factor / euler, 1.0, 1e-3);
   EXPECT_NEAR(r.modes[1].load_factor / euler, 9.0, 0.05);
   EXPECT_NEAR(r.modes[2].load_factor / euler, 25.0, 0.3);
@@ -87,7 +87,7 @@ TEST(FemBuckling, RigidEndPlateAndPinnedEnds) {
     c.model.add_nodal_load(plate, Eigen::Vector3d(0, 0, -1.0));
     const BucklingResult r = buckle(c.model, 2);
     EXPECT_NEAR(r.modes[0].load_factor /
-                    euler_critical_load_n(c.e, c.euler_i, 0.1, EndCondition::kFixedFixed),
+                    euler_critical_load_n(c.e, c.euler_i, 0.1, EndCondition::FixedFixed),
                 1.0, 5e-3);
   }
   {
@@ -112,7 +112,7 @@ TEST(FemBuckling, RigidEndPlateAndPinnedEnds) {
     const BucklingResult r = buckle(model, 1);
     EXPECT_NEAR(
         r.modes[0].load_factor / euler_critical_load_n(m.young_modulus_pa, width * 1e-9 / 12, len,
-                                                       EndCondition::kPinnedPinned),
+                                                       EndCondition::PinnedPinned),
         1.0, 5e-3);
   }
 }
@@ -201,7 +201,7 @@ TEST(FemBuckling, NoLoadNoFactors) {
   BucklingOptions o;
   o.modes = 2;
   const BucklingResult r = solve_linear_buckling(c.model, o);
-  EXPECT_EQ(r.status, AnalysisStatus::kNotConverged);
+  EXPECT_EQ(r.status, AnalysisStatus::NotConverged);
   EXPECT_TRUE(r.modes.empty());
   EXPECT_NE(r.reason.find("found 0 of 2"), std::string::npos) << r.reason;
 }

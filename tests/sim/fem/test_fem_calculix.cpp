@@ -97,7 +97,7 @@ TEST(FemCalculix, PaperStripUnderGravityLinear) {
 TEST(FemCalculix, CalculixS3LocksOnThePaperStrip) {
   const Strip s = paper_strip(0.06, 0.02, 0.002);
   CalculixOptions o;
-  o.shell_element = CalculixShellElement::kS3;
+  o.shell_element = CalculixShellElement::S3;
   const CalculixResult s3 = run(s.model, o, "strip-s3");
   ASSERT_TRUE(s3.ok);
   const double tip_ours = mean_z(solve_linear_static(s.model).displacements_m, s.tip);
@@ -113,9 +113,9 @@ TEST(FemCalculix, CalculixS3LocksOnThePaperStrip) {
 TEST(FemCalculix, PaperStripUnderGravityNonlinear) {
   const Strip s = paper_strip(0.1, 0.02, 0.004);
   const NonlinearStaticResult ours = solve_nonlinear_static(s.model);
-  ASSERT_EQ(ours.status, AnalysisStatus::kSuccess) << ours.reason;
+  ASSERT_EQ(ours.status, AnalysisStatus::Success) << ours.reason;
   CalculixOptions o;
-  o.analysis = CalculixAnalysis::kNonlinearStatic;
+  o.analysis = CalculixAnalysis::NonlinearStatic;
   const CalculixResult ccx = run(s.model, o, "strip-nlgeom");
   ASSERT_TRUE(ccx.ok);
   const double tip_ours = mean_z(ours.displacements_m, s.tip),
@@ -187,9 +187,9 @@ TEST(FemCalculix, PaperPrismSupportBuckling) {
   BucklingOptions bo;
   bo.modes = 6;
   const BucklingResult ours = solve_linear_buckling(p.model, bo);
-  ASSERT_EQ(ours.status, AnalysisStatus::kSuccess) << ours.reason;
+  ASSERT_EQ(ours.status, AnalysisStatus::Success) << ours.reason;
   CalculixOptions o;
-  o.analysis = CalculixAnalysis::kBuckle;
+  o.analysis = CalculixAnalysis::Buckle;
   o.buckling_modes = 10;
   const CalculixResult ccx = run(p.model, o, "prism-buckle");
   ASSERT_TRUE(ccx.ok);
@@ -211,7 +211,7 @@ TEST(FemCalculix, PaperPrismSupportBuckling) {
   EXPECT_GT(p_ours / a.wall_buckling_load_n, 1.0);
   EXPECT_LT(p_ours / a.wall_buckling_load_n, 1.4);
   EXPECT_LT(p_ours, a.euler_load_n / 100);
-  EXPECT_EQ(a.governing, ColumnFailureMode::kLocalWallBuckling);
+  EXPECT_EQ(a.governing, ColumnFailureMode::LocalWallBuckling);
   // Local: the first mode ripples along the walls (several half-waves), unlike Euler's single
   // bow. Sample wall 0 (between corners 0 and 1) near its vertical centre line.
   const BucklingMode& m = ours.modes[0];
@@ -288,17 +288,17 @@ FoldedRun folded_sheet_on_support(double h) {
   ShellModel model;
   model.add_part("folded sheet", 1, submesh(mesh, {0, 1}), printer_paper());
   const int support = model.add_part("support", 2, submesh(mesh, {2, 3, 4}), printer_paper());
-  const int glued = model.tie_coincident_nodes(1e-9, TieKind::kRigid, "support glued to the sheet");
+  const int glued = model.tie_coincident_nodes(1e-9, TieKind::Rigid, "support glued to the sheet");
   EXPECT_GE(glued, 3 * static_cast<int>(side / h));
   model.fix(select_nodes(model, support, [](const Eigen::Vector3d& x) { return x.z() < 1e-12; }),
             kAllDofs);
   GroundContact ground;
   ground.enabled = true;
-  ground.kind = GroundContactKind::kSticking;
+  ground.kind = GroundContactKind::Sticking;
   model.set_ground_contact(ground);
   model.set_gravity(Eigen::Vector3d(0, 0, -standard_gravity_m_s2));
   const ShellStaticResult ours = solve_linear_static(model);
-  EXPECT_EQ(ours.status, AnalysisStatus::kSuccess) << ours.reason;
+  EXPECT_EQ(ours.status, AnalysisStatus::Success) << ours.reason;
   // The support carries part of the weight, the flap's foot the rest: together all of it.
   EXPECT_LT((ours.total_load_n + ours.total_reaction_n).norm(), 1e-9 * ours.total_load_n.norm());
   const CalculixResult ccx =
@@ -353,7 +353,7 @@ TEST(FemCalculix, SolidCardOnTheSameTetMesh) {
   MeshingOptions mo;
   mo.max_edge_length_m = 0.003;
   const TetMeshingResult tets = tetrahedralize(thicken_sheet(mesh_polygons(ps, mo).mesh, 5e-4));
-  ASSERT_EQ(tets.status, TetMeshingStatus::kSuccess) << tets.reason;
+  ASSERT_EQ(tets.status, TetMeshingStatus::Success) << tets.reason;
   SolidMaterial m;
   m.young_modulus_pa = 3e9;
   m.poisson_ratio = 0.3;

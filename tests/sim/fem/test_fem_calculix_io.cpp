@@ -114,7 +114,7 @@ TEST(FemCalculixIo, ShellDeckTranslatesSupportsTiesAndLoads) {
 TEST(FemCalculixIo, DeckRefusesWhatCalculixCannotExpress) {
   ShellModel model = deck_model();
   model.tie(model.node(1, grid_vertex(1, 0, 2)), model.node(0, grid_vertex(4, 2, 2)),
-            TieKind::kRigid, "offset link");
+            TieKind::Rigid, "offset link");
   try {
     calculix_shell_deck(model, {});
     FAIL() << "offset rigid link accepted";
@@ -134,16 +134,16 @@ TEST(FemCalculixIo, DeckRefusesWhatCalculixCannotExpress) {
 
 TEST(FemCalculixIo, BuckleAndNlgeomSteps) {
   CalculixOptions o;
-  o.analysis = CalculixAnalysis::kBuckle;
+  o.analysis = CalculixAnalysis::Buckle;
   o.buckling_modes = 8;
   EXPECT_NE(calculix_shell_deck(deck_model(), o).input.find("*STEP\n*BUCKLE\n8,1e-06\n"),
             std::string::npos);
-  o.analysis = CalculixAnalysis::kNonlinearStatic;
+  o.analysis = CalculixAnalysis::NonlinearStatic;
   EXPECT_NE(calculix_shell_deck(deck_model(), o)
                 .input.find("*STEP,NLGEOM,INC=500\n*STATIC\n0.05,1.0,1e-06,0.2\n"),
             std::string::npos);
-  o.analysis = CalculixAnalysis::kStatic;
-  o.shell_element = CalculixShellElement::kS3;
+  o.analysis = CalculixAnalysis::Static;
+  o.shell_element = CalculixShellElement::S3;
   EXPECT_NE(calculix_shell_deck(deck_model(), o).input.find("*ELEMENT,TYPE=S3,ELSET=P0"),
             std::string::npos);
 }

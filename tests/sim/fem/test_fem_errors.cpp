@@ -57,7 +57,7 @@ TEST(FemErrors, OnlyTheFreeGroupIsNamed) {
              kAllDofs);
   EXPECT_EQ(joined.tie_coincident_nodes(1e-9), 5);
   joined.set_gravity(Eigen::Vector3d(0, 0, -9.8));
-  EXPECT_EQ(solve_linear_static(joined).status, AnalysisStatus::kSuccess);
+  EXPECT_EQ(solve_linear_static(joined).status, AnalysisStatus::Success);
 }
 
 TEST(FemErrors, PartialSupportNamesTheRemainingMotions) {
@@ -82,7 +82,7 @@ TEST(FemErrors, MechanismIsNamedAtTheFailingDof) {
   model.fix(select_nodes(model, base, [](const Eigen::Vector3d& x) { return x.x() < 1e-12; }),
             kAllDofs);
   model.tie(model.node(flap, grid_vertex(4, 0, 2)), model.node(base, grid_vertex(4, 4, 2)),
-            TieKind::kHinge, "hinge");
+            TieKind::Hinge, "hinge");
   model.set_gravity(Eigen::Vector3d(0, 0, -9.8));
   const std::string e = error_of([&] { solve_linear_static(model); });
   EXPECT_TRUE(contains(e, "singular")) << e;
@@ -138,7 +138,7 @@ TEST(FemErrors, BadTiesAndNodes) {
   EXPECT_TRUE(
       contains(error_of([&] { model.tie_to_part({model.node(b, grid_vertex(4, 4, 4))}, a, 1e-3); }),
                "more than max_gap_m"));
-  model.tie(nb, na, TieKind::kRigid, "seam");
+  model.tie(nb, na, TieKind::Rigid, "seam");
   ShellModel fixed_slave = model;
   fixed_slave.fix(nb, kUz);
   fixed_slave.fix(
@@ -147,7 +147,7 @@ TEST(FemErrors, BadTiesAndNodes) {
   EXPECT_TRUE(contains(error_of([&] { solve_linear_static(fixed_slave); }),
                        "is tied and also has DOF uz fixed"));
   ShellModel twice = model;
-  twice.tie(nb, na, TieKind::kRigid, "second");
+  twice.tie(nb, na, TieKind::Rigid, "second");
   twice.fix(select_nodes(twice, a, [](const Eigen::Vector3d& x) { return x.x() < 1e-12; }),
             kAllDofs);
   EXPECT_TRUE(contains(error_of([&] { solve_linear_static(twice); }), "is already tied by"));
@@ -156,8 +156,8 @@ TEST(FemErrors, BadTiesAndNodes) {
   const int c2 = cycle.add_part("c2", 2, square(0.1, 4, 0.0, 0.1), test::printer_paper());
   cycle.fix(select_nodes(cycle, c1, [](const Eigen::Vector3d& x) { return x.x() < 1e-12; }),
             kAllDofs);
-  cycle.tie(cycle.node(c2, 0), cycle.node(c1, 4), TieKind::kRigid, "one");
-  cycle.tie(cycle.node(c1, 4), cycle.node(c2, 0), TieKind::kRigid, "two");
+  cycle.tie(cycle.node(c2, 0), cycle.node(c1, 4), TieKind::Rigid, "one");
+  cycle.tie(cycle.node(c1, 4), cycle.node(c2, 0), TieKind::Rigid, "two");
   EXPECT_TRUE(contains(error_of([&] { solve_linear_static(cycle); }), "cycle"));
   ShellModel unused = ShellModel();
   const int u = unused.add_part("u", 1, square(0.1), test::printer_paper());
@@ -194,7 +194,7 @@ TEST(FemErrors, MemoryBoundIsAStatus) {
   LinearStaticOptions o;
   o.solver.max_factor_bytes = 1000.0;
   const ShellStaticResult r = solve_linear_static(model, o);
-  EXPECT_EQ(r.status, AnalysisStatus::kMemoryLimit);
+  EXPECT_EQ(r.status, AnalysisStatus::MemoryLimit);
   EXPECT_TRUE(contains(r.reason, "above the bound")) << r.reason;
 }
 
@@ -207,7 +207,7 @@ TEST(FemErrors, UnilateralGroundContactLetsACornerLiftOff) {
     const int p = model.add_part("sheet", 1, square(0.1, 10), test::printer_paper());
     GroundContact g;
     g.enabled = true;
-    g.kind = GroundContactKind::kSticking;
+    g.kind = GroundContactKind::Sticking;
     g.unilateral = unilateral;
     model.set_ground_contact(g);
     model.set_gravity(Eigen::Vector3d(0, 0, -9.80665));
@@ -216,7 +216,7 @@ TEST(FemErrors, UnilateralGroundContactLetsACornerLiftOff) {
   };
   const ShellModel uni = sheet(true);
   const ShellStaticResult r = solve_linear_static(uni);
-  ASSERT_EQ(r.status, AnalysisStatus::kSuccess) << r.reason;
+  ASSERT_EQ(r.status, AnalysisStatus::Success) << r.reason;
   EXPECT_GT(r.contact_iterations, 1);
   // Measured: 46 of the 121 nodes stay down (the 2 mN pull is a quarter of the sheet's weight).
   EXPECT_LT(r.contact_nodes.size(), 121u);
@@ -236,16 +236,16 @@ TEST(FemErrors, UnilateralGroundContactLetsACornerLiftOff) {
 // an unknown name (or one not accepted) is an InputError naming it and the accepted names.
 TEST(FemErrors, GroundContactKindsByName) {
   for (GroundContactKind kind :
-       {GroundContactKind::kGlued, GroundContactKind::kSticking, GroundContactKind::kFrictionless})
+       {GroundContactKind::Glued, GroundContactKind::Sticking, GroundContactKind::Frictionless})
     EXPECT_EQ(parse_ground_contact(to_string(kind)), kind);
-  EXPECT_EQ(held_dofs(GroundContactKind::kGlued), kAllDofs);
-  EXPECT_EQ(held_dofs(GroundContactKind::kSticking), kTranslations);
-  EXPECT_EQ(held_dofs(GroundContactKind::kFrictionless), kUz);
+  EXPECT_EQ(held_dofs(GroundContactKind::Glued), kAllDofs);
+  EXPECT_EQ(held_dofs(GroundContactKind::Sticking), kTranslations);
+  EXPECT_EQ(held_dofs(GroundContactKind::Frictionless), kUz);
   EXPECT_EQ(error_of([] { parse_ground_contact("tacky"); }),
             "ground hold 'tacky': must be glued, sticking or frictionless");
-  const std::vector<GroundContactKind> glued_or_sticking = {GroundContactKind::kGlued,
-                                                            GroundContactKind::kSticking};
-  EXPECT_EQ(parse_ground_contact("sticking", glued_or_sticking), GroundContactKind::kSticking);
+  const std::vector<GroundContactKind> glued_or_sticking = {GroundContactKind::Glued,
+                                                            GroundContactKind::Sticking};
+  EXPECT_EQ(parse_ground_contact("sticking", glued_or_sticking), GroundContactKind::Sticking);
   EXPECT_EQ(error_of([&] { parse_ground_contact("frictionless", glued_or_sticking); }),
             "ground hold 'frictionless': must be glued or sticking");
 }

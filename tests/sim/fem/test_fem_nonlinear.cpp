@@ -62,7 +62,7 @@ StripRun strip(double kappa, double alpha_deg, int nl, bool nonlinear, double lo
   std::vector<Eigen::Vector3d> rotations;
   if (nonlinear) {
     r.nonlinear = solve_nonlinear_static(model);
-    EXPECT_EQ(r.nonlinear.status, AnalysisStatus::kSuccess) << r.nonlinear.reason;
+    EXPECT_EQ(r.nonlinear.status, AnalysisStatus::Success) << r.nonlinear.reason;
     u = &r.nonlinear.displacements_m;
     rotations = r.nonlinear.rotations_rad;
   } else {
@@ -96,7 +96,7 @@ TEST(FemNonlinear, LinearStripIsEq4) {
 TEST(FemNonlinear, SaggingStripMatchesTheHeavyElastica) {
   for (double kappa : {1.0, 2.0, 5.0}) {
     const ElasticaSolution e = solve_heavy_elastica(kappa, 0.0);
-    ASSERT_EQ(e.status, ElasticaStatus::kConverged);
+    ASSERT_EQ(e.status, ElasticaStatus::Converged);
     const StripRun r = strip(kappa, 0.0, 40, true);
     EXPECT_NEAR(r.vertical_over_length / e.vertical_deflection, 1.0, 1e-3) << "kappa " << kappa;
     EXPECT_NEAR(r.tip_angle_rad / e.tip_angle_rad, 1.0, 1e-3) << "kappa " << kappa;

@@ -14,8 +14,8 @@ namespace {
 using test::mapped_grid;
 using test::printer_paper;
 
-enum class Edges { kSimplySupported, kClamped };
-enum class Load { kUniform, kPoint };
+enum class Edges { SimplySupported, Clamped };
+enum class Load { Uniform, Point };
 
 struct PlateRun {
   double ratio = 0.0;  ///< FEM centre deflection / reference value
@@ -24,14 +24,14 @@ struct PlateRun {
 
 // Reference coefficients (ν = 0.3), REFERENCES.md: w = c q a⁴/D or c P a²/D.
 double reference(Edges e, Load l) {
-  if (e == Edges::kSimplySupported) return l == Load::kUniform ? 0.004062 : 0.011601;
-  return l == Load::kUniform ? 0.00126 : 0.00560;
+  if (e == Edges::SimplySupported) return l == Load::Uniform ? 0.004062 : 0.011601;
+  return l == Load::Uniform ? 0.00126 : 0.00560;
 }
 
 // A square printer-paper plate of side a = 0.2 m (in metres, SI), n × n cells, under q = 1 Pa or
 // P = 1 mN. `length_unit` rescales the whole problem (1e3: millimetres, newtons, MPa).
 PlateRun plate(int n, Edges edges, Load load, double length_unit = 1.0, SolverOptions solver = {},
-               GridDiagonal diagonal = GridDiagonal::kAlternating) {
+               GridDiagonal diagonal = GridDiagonal::Alternating) {
   const double a = 0.2 * length_unit;
   ShellMaterial m = printer_paper();
   m.thickness_m *= length_unit;
@@ -49,10 +49,10 @@ PlateRun plate(int n, Edges edges, Load load, double length_unit = 1.0, SolverOp
   });
   // Simply supported: w = 0 and no in-plane motion on the edges (the membrane problem is
   // uncoupled and unloaded; its rigid modes must still be held). Clamped: all six DOFs.
-  model.fix(edge, edges == Edges::kClamped ? kAllDofs : kTranslations);
+  model.fix(edge, edges == Edges::Clamped ? kAllDofs : kTranslations);
   const int centre = model.node(p, grid_vertex(n, n / 2, n / 2));
   const double q = 1.0 / (length_unit * length_unit), force = 1e-3;
-  if (load == Load::kPoint)
+  if (load == Load::Point)
     model.add_nodal_load(centre, Eigen::Vector3d(0, 0, -force));
   else
     model.add_surface_load(p, Eigen::Vector3d(0, 0, -q));
@@ -62,7 +62,7 @@ PlateRun plate(int n, Edges edges, Load load, double length_unit = 1.0, SolverOp
   run.result = solve_linear_static(model, o);
   const double d = m.bending_stiffness_n_m();
   const double w = -run.result.displacements_m[static_cast<size_t>(centre)].z();
-  const double scale = load == Load::kPoint ? force * a * a / d : q * a * a * a * a / d;
+  const double scale = load == Load::Point ? force * a * a / d : q * a * a * a * a / d;
   run.ratio = w / (reference(edges, load) * scale);
   return run;
 }
@@ -71,31 +71,31 @@ PlateRun plate(int n, Edges edges, Load load, double length_unit = 1.0, SolverOp
 // 0.0116008), so 0.2 % at n = 32 is the discretisation error. The clamped ones are rounded to
 // three figures (0.00126 for 0.0012653, 0.00560 for 0.005612: +0.4 % and +0.2 %), so 1 %.
 TEST(FemPlates, SimplySupportedUniformLoad) {
-  const PlateRun r = plate(32, Edges::kSimplySupported, Load::kUniform);
+  const PlateRun r = plate(32, Edges::SimplySupported, Load::Uniform);
   EXPECT_NEAR(r.ratio, 1.0, 0.002);
-  EXPECT_EQ(r.result.status, AnalysisStatus::kSuccess);
+  EXPECT_EQ(r.result.status, AnalysisStatus::Success);
 }
 
 TEST(FemPlates, SimplySupportedPointLoad) {
-  EXPECT_NEAR(plate(32, Edges::kSimplySupported, Load::kPoint).ratio, 1.0, 0.002);
+  EXPECT_NEAR(plate(32, Edges::SimplySupported, Load::Point).ratio, 1.0, 0.002);
 }
 
 TEST(FemPlates, ClampedUniformLoad) {
-  EXPECT_NEAR(plate(32, Edges::kClamped, Load::kUniform).ratio, 1.0, 0.01);
+  EXPECT_NEAR(plate(32, Edges::Clamped, Load::Uniform).ratio, 1.0, 0.01);
 }
 
 TEST(FemPlates, ClampedPointLoad) {
-  EXPECT_NEAR(plate(32, Edges::kClamped, Load::kPoint).ratio, 1.0, 0.01);
+  EXPECT_NEAR(plate(32, Edges::Clamped, Load::Point).ratio, 1.0, 0.01);
 }
 
 // Convergence with refinement (no locking on this 0.1 mm × 200 mm plate, a/t = 2000): the error
 // against the exact simply supported value 0.00406235 falls by about 4 per halving of the mesh
 // (second order) and is below 0.1 % at n = 32; the same on the other diagonal pattern.
 TEST(FemPlates, ConvergesQuadraticallyWithoutLocking) {
-  for (GridDiagonal diag : {GridDiagonal::kAlternating, GridDiagonal::kRight}) {
+  for (GridDiagonal diag : {GridDiagonal::Alternating, GridDiagonal::Right}) {
     double previous = 0.0;
     for (int n : {4, 8, 16, 32}) {
-      const double ratio = plate(n, Edges::kSimplySupported, Load::kUniform, 1.0, {}, diag).ratio *
+      const double ratio = plate(n, Edges::SimplySupported, Load::Uniform, 1.0, {}, diag).ratio *
                            0.004062 / 0.00406235;
       const double error = std::abs(ratio - 1.0);
       if (n > 4) {
@@ -111,7 +111,7 @@ TEST(FemPlates, ConvergesQuadraticallyWithoutLocking) {
 // Equilibrium: the support reactions balance the applied load exactly, and the residual of the
 // linear system is at round-off level.
 TEST(FemPlates, ReactionsBalanceTheLoad) {
-  const PlateRun r = plate(16, Edges::kClamped, Load::kUniform);
+  const PlateRun r = plate(16, Edges::Clamped, Load::Uniform);
   const Eigen::Vector3d sum = r.result.total_load_n + r.result.total_reaction_n;
   EXPECT_LT(sum.norm(), 1e-10 * r.result.total_load_n.norm());
   EXPECT_NEAR(r.result.total_load_n.z(), -0.04, 1e-15);  // 1 Pa on 0.04 m²
@@ -123,22 +123,22 @@ TEST(FemPlates, ReactionsBalanceTheLoad) {
 // accuracy independent of the units: the same plate in metres and in millimetres agrees to 1e-9,
 // and without equilibration the metre problem's condition estimate collapses.
 TEST(FemPlates, UnitsDoNotMatterWithEquilibration) {
-  const PlateRun metres = plate(16, Edges::kClamped, Load::kUniform, 1.0);
-  const PlateRun millimetres = plate(16, Edges::kClamped, Load::kUniform, 1e3);
+  const PlateRun metres = plate(16, Edges::Clamped, Load::Uniform, 1.0);
+  const PlateRun millimetres = plate(16, Edges::Clamped, Load::Uniform, 1e3);
   EXPECT_NEAR(metres.ratio, millimetres.ratio, 1e-9);
   EXPECT_GT(metres.result.stats.rcond, 1e-3);
   SolverOptions raw;
   raw.equilibrate = false;
   raw.min_rcond = 0.0;
-  const PlateRun unscaled = plate(16, Edges::kClamped, Load::kUniform, 1.0, raw);
+  const PlateRun unscaled = plate(16, Edges::Clamped, Load::Uniform, 1.0, raw);
   EXPECT_LT(unscaled.result.stats.rcond, 1e-8);
   EXPECT_GT(metres.result.stats.rcond, 1e5 * unscaled.result.stats.rcond);
 }
 
 // Deterministic: the same model solves to the same bits (CHOLMOD's OpenMP sections included).
 TEST(FemPlates, Deterministic) {
-  const PlateRun a = plate(24, Edges::kClamped, Load::kUniform);
-  const PlateRun b = plate(24, Edges::kClamped, Load::kUniform);
+  const PlateRun a = plate(24, Edges::Clamped, Load::Uniform);
+  const PlateRun b = plate(24, Edges::Clamped, Load::Uniform);
   ASSERT_EQ(a.result.displacements_m.size(), b.result.displacements_m.size());
   for (size_t i = 0; i < a.result.displacements_m.size(); ++i) {
     ASSERT_EQ(a.result.displacements_m[i], b.result.displacements_m[i]);

@@ -59,7 +59,7 @@ TEST(FemSolid, ThickenedSheetsAreClosedWithTheirVolume) {
   const ClosedSurface folded = thicken_sheet(mesh_polygons(fold, o).mesh, 4e-4);
   EXPECT_NEAR(std::abs(enclosed_volume(folded)), (0.03 * 0.02 + 0.03 * 0.01) * 4e-4, 1e-15);
   const TetMeshingResult r = tetrahedralize(folded);
-  ASSERT_EQ(r.status, TetMeshingStatus::kSuccess) << r.reason;
+  ASSERT_EQ(r.status, TetMeshingStatus::Success) << r.reason;
   EXPECT_NEAR(tet_volume(r.mesh), std::abs(enclosed_volume(folded)),
               1e-12 * std::abs(enclosed_volume(folded)) + 1e-18);
 }
@@ -67,7 +67,7 @@ TEST(FemSolid, ThickenedSheetsAreClosedWithTheirVolume) {
 TEST(FemSolid, TetgenMeshIsQuadraticAndFillsTheSolid) {
   const ClosedSurface s = thicken_sheet(rectangle(0.04, 0.01, 0.002).mesh, 5e-4);
   const TetMeshingResult r = tetrahedralize(s);
-  ASSERT_EQ(r.status, TetMeshingStatus::kSuccess) << r.reason;
+  ASSERT_EQ(r.status, TetMeshingStatus::Success) << r.reason;
   EXPECT_NEAR(tet_volume(r.mesh), enclosed_volume(s), 1e-9 * enclosed_volume(s));
   EXPECT_GT(r.mesh.nodes.size(), static_cast<size_t>(r.linear_nodes));
   const int edges[6][2] = {{0, 1}, {1, 2}, {2, 0}, {0, 3}, {1, 3}, {2, 3}};
@@ -86,7 +86,7 @@ TEST(FemSolid, BadSurfacesAreRejectedBeforeTetgen) {
   ClosedSurface open = s;
   open.triangles.pop_back();
   TetMeshingResult r = tetrahedralize(open);
-  EXPECT_EQ(r.status, TetMeshingStatus::kRejectedInput);
+  EXPECT_EQ(r.status, TetMeshingStatus::RejectedInput);
   EXPECT_NE(r.reason.find("must be closed and manifold"), std::string::npos) << r.reason;
   ClosedSurface inverted = s;
   for (auto& t : inverted.triangles) std::swap(t[1], t[2]);
@@ -99,7 +99,7 @@ TEST(FemSolid, BadSurfacesAreRejectedBeforeTetgen) {
   for (const auto& t : s.triangles)
     overlapping.triangles.push_back({t[0] + nv, t[1] + nv, t[2] + nv});
   r = tetrahedralize(overlapping);
-  EXPECT_EQ(r.status, TetMeshingStatus::kRejectedInput);
+  EXPECT_EQ(r.status, TetMeshingStatus::RejectedInput);
   EXPECT_NE(r.reason.find("intersect"), std::string::npos) << r.reason;
   EXPECT_THROW(thicken_sheet(rectangle(0.04, 0.01, 0.004).mesh, -1.0), InputError);
 }
@@ -115,9 +115,9 @@ TEST(FemSolid, TetgenCrashDoesNotKillTheProgram) {
     near.vertices.push_back(v + Eigen::Vector3d(0.0013, 0.0007, 5e-4 + 2e-10));
   for (const auto& t : s.triangles) near.triangles.push_back({t[0] + nv, t[1] + nv, t[2] + nv});
   const TetMeshingResult crashed = tetrahedralize(near);
-  EXPECT_EQ(crashed.status, TetMeshingStatus::kTetgenFailed);
+  EXPECT_EQ(crashed.status, TetMeshingStatus::TetgenFailed);
   EXPECT_NE(crashed.reason.find("signal"), std::string::npos) << crashed.reason;
-  EXPECT_EQ(tetrahedralize(s).status, TetMeshingStatus::kSuccess);
+  EXPECT_EQ(tetrahedralize(s).status, TetMeshingStatus::Success);
 }
 
 // A 30 × 5 × 1 mm card cantilever (E = 3 GPa, ν = 0) under a tip load: Timoshenko beam theory,
@@ -125,7 +125,7 @@ TEST(FemSolid, TetgenCrashDoesNotKillTheProgram) {
 TEST(FemSolid, CantileverMatchesBeamTheory) {
   const double len = 0.03, w = 0.005, t = 0.001, e = 3e9, load = 0.01;
   const TetMeshingResult r = tetrahedralize(thicken_sheet(rectangle(len, w, 0.001).mesh, t));
-  ASSERT_EQ(r.status, TetMeshingStatus::kSuccess) << r.reason;
+  ASSERT_EQ(r.status, TetMeshingStatus::Success) << r.reason;
   SolidMaterial m;
   m.young_modulus_pa = e;
   m.poisson_ratio = 0.0;
@@ -153,7 +153,7 @@ TEST(FemSolid, ShellMatchesSolidOnThickCard) {
   const double t = 5e-4;
   const SurfaceMesh sheet = rectangle(0.04, 0.01, 0.002);
   const TetMeshingResult r = tetrahedralize(thicken_sheet(sheet.mesh, t));
-  ASSERT_EQ(r.status, TetMeshingStatus::kSuccess) << r.reason;
+  ASSERT_EQ(r.status, TetMeshingStatus::Success) << r.reason;
   SolidMaterial sm;
   sm.young_modulus_pa = 3e9;
   sm.poisson_ratio = 0.3;
@@ -190,7 +190,7 @@ TEST(FemSolid, ShellMatchesSolidOnThickCard) {
 
 TEST(FemSolid, SolidErrors) {
   const TetMeshingResult r = tetrahedralize(thicken_sheet(rectangle(0.02, 0.01, 0.004).mesh, 1e-3));
-  ASSERT_EQ(r.status, TetMeshingStatus::kSuccess);
+  ASSERT_EQ(r.status, TetMeshingStatus::Success);
   SolidMaterial m;
   m.young_modulus_pa = 3e9;
   SolidModel free_body(r.mesh, m);

@@ -50,7 +50,7 @@ TEST(FemTies, TapeBetweenNonMatchingMeshes) {
             kAllDofs);
   const auto seam = select_nodes(
       taped, b, [&](const Eigen::Vector3d& x) { return std::abs(x.x() - len / 2) < 1e-12; });
-  taped.tie_to_part(seam, a, 1e-9, TieKind::kRigid, "tape");
+  taped.tie_to_part(seam, a, 1e-9, TieKind::Rigid, "tape");
   taped.set_gravity(Eigen::Vector3d(0, 0, -standard_gravity_m_s2));
   const ShellStaticResult r = solve_linear_static(taped);
   const double tip = mean_tip_z(taped, r, b, len);
@@ -104,7 +104,7 @@ TEST(FemTies, GluedOverlapWithOffsetLinks) {
             kAllDofs);
   const auto overlap =
       select_nodes(glued, b, [](const Eigen::Vector3d& x) { return x.x() <= 0.035 + 1e-12; });
-  glued.tie_to_part(overlap, a, 1.5 * t, TieKind::kRigid, "pin");
+  glued.tie_to_part(overlap, a, 1.5 * t, TieKind::Rigid, "pin");
   glued.add_line_load(
       select_nodes(glued, b,
                    [&](const Eigen::Vector3d& x) { return std::abs(x.x() - len) < 1e-12; }),
@@ -126,7 +126,7 @@ TEST(FemTies, HingeLine) {
       hinged.add_part("tip half", 2, strip_piece(len / 2, len, w, 12, 4), test::printer_paper());
   hinged.fix(select_nodes(hinged, a, [](const Eigen::Vector3d& x) { return x.x() < 1e-12; }),
              kAllDofs);
-  EXPECT_EQ(hinged.tie_coincident_nodes(1e-9, TieKind::kHinge, "hinge"), 5);
+  EXPECT_EQ(hinged.tie_coincident_nodes(1e-9, TieKind::Hinge, "hinge"), 5);
   hinged.set_gravity(Eigen::Vector3d(0, 0, -standard_gravity_m_s2));
   try {
     solve_linear_static(hinged);

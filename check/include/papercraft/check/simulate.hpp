@@ -57,7 +57,7 @@ struct SimulateOptions {
   bool buckling = true;
   double buckling_mesh_factor = 0.25;
   int buckling_modes = 1;
-  GroundHold ground = GroundHold::kGlued;
+  GroundHold ground = GroundHold::Glued;
   /// A face is on the ground as fab_scene.hpp's GroundOptions says.
   GroundOptions ground_options;
   /// Nodes of a pinned face within the pin's gap plus this of the other face are glued to it;

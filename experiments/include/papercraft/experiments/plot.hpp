@@ -13,15 +13,15 @@ namespace papercraft::experiments {
 using Rgb = std::array<double, 3>;  ///< components in [0, 1]
 
 enum class SeriesStyle {
-  kLine,
-  kDashedLine,
-  kDottedLine,
-  kMarkers,  ///< circles, with vertical error bars when y_error is given
+  Line,
+  DashedLine,
+  DottedLine,
+  Markers,  ///< circles, with vertical error bars when y_error is given
 };
 
 struct PlotSeries {
   std::string label;  ///< legend text; empty = not in the legend
-  SeriesStyle style = SeriesStyle::kLine;
+  SeriesStyle style = SeriesStyle::Line;
   Rgb color{0.0, 0.0, 0.0};
   double line_width_pt = 1.5;
   std::vector<double> x;

@@ -23,7 +23,7 @@ namespace papercraft::experiments {
 
 struct SyntheticSeries {
   std::string paper_id;
-  sim::GrainDirection direction = sim::GrainDirection::kMachine;
+  sim::GrainDirection direction = sim::GrainDirection::Machine;
   double young_modulus_pa = 0.0;  ///< the ASSUMED truth
   double thickness_m = 0.0;
   double thickness_uncertainty_m = 0.0;

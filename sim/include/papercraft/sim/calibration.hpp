@@ -23,19 +23,19 @@
 namespace papercraft::sim {
 
 enum class BendingModel {
-  kLinear,    ///< Eq. 4: normal deflection κ cos α L / 8, tip rotation κ cos α / 6
-  kElastica,  ///< heavy elastica (large deflection)
+  Linear,    ///< Eq. 4: normal deflection κ cos α L / 8, tip rotation κ cos α / 6
+  Elastica,  ///< heavy elastica (large deflection)
 };
 const char* to_string(BendingModel model);  // "linear" / "elastica"
 
-enum class RobustLoss { kNone, kHuber, kCauchy };
+enum class RobustLoss { None, Huber, Cauchy };
 const char* to_string(RobustLoss loss);  // "none" / "huber" / "cauchy"
 
 struct CalibrationOptions {
   /// The model whose fit goes into the fitted paper type (both are always fitted and reported).
-  BendingModel model = BendingModel::kElastica;
+  BendingModel model = BendingModel::Elastica;
   /// Robust loss on the normalised residuals, against outliers.
-  RobustLoss loss = RobustLoss::kNone;
+  RobustLoss loss = RobustLoss::None;
   /// Loss scale in units of the normalised residual; 0 picks the classical 95 %-efficiency
   /// constants 1.345 (Huber) and 2.385 (Cauchy) (Holland & Welsch 1977).
   double loss_scale = 0.0;
@@ -63,16 +63,16 @@ struct CalibrationOptions {
 };
 
 enum class FitStatus {
-  kConverged,
-  kNoConvergence,     ///< Ceres did not reach a minimum (reason says why)
-  kCovarianceFailed,  ///< minimum found, but the covariance is rank deficient
+  Converged,
+  NoConvergence,     ///< Ceres did not reach a minimum (reason says why)
+  CovarianceFailed,  ///< minimum found, but the covariance is rank deficient
 };
 const char* to_string(FitStatus status);
 
 /// One observable of one row, after the fit.
 struct ObservationResidual {
   int line = 0;
-  TipObservable observable = TipObservable::kVerticalDeflection;
+  TipObservable observable = TipObservable::VerticalDeflection;
   double strip_length_m = 0.0;
   double measured = 0.0;   ///< m for deflections, rad for angles
   double predicted = 0.0;  ///< same unit
@@ -82,8 +82,8 @@ struct ObservationResidual {
 };
 
 struct SeriesFit {
-  BendingModel model = BendingModel::kElastica;
-  FitStatus status = FitStatus::kNoConvergence;
+  BendingModel model = BendingModel::Elastica;
+  FitStatus status = FitStatus::NoConvergence;
   std::string reason;
   int observations = 0;
   int parameters = 1;
@@ -108,7 +108,7 @@ struct SeriesFit {
 
 struct SeriesCalibration {
   std::string paper_id;
-  GrainDirection direction = GrainDirection::kMachine;
+  GrainDirection direction = GrainDirection::Machine;
   std::vector<std::size_t> rows;  ///< indices into MeasurementSet::rows, file order
   std::vector<int> lines;
   double thickness_m = 0.0;  ///< mean of the rows
@@ -124,7 +124,7 @@ struct SeriesCalibration {
   SeriesFit linear;
   SeriesFit elastica;
   const SeriesFit& fit(BendingModel model) const {
-    return model == BendingModel::kLinear ? linear : elastica;
+    return model == BendingModel::Linear ? linear : elastica;
   }
 
   /// Linear-model check, from the elastica fit's bending length (or the linear one's if the

@@ -41,21 +41,21 @@ double eq4_tip_deflection_m(double density_kg_m3, double thickness_m, double you
 
 /// Which component of the tip displacement a deflection refers to.
 enum class DeflectionMeasure {
-  kNormal,    ///< normal to the sheet (the bending itself)
-  kVertical,  ///< along gravity (what §5.3 bounds by d_m)
+  Normal,    ///< normal to the sheet (the bending itself)
+  Vertical,  ///< along gravity (what §5.3 bounds by d_m)
 };
 
 /// Linear (Eq. 4) tip deflection of a strip of length L on a sheet tilted by `tilt_rad` from the
 /// horizontal: w cos φ L⁴ / (8 S_b) normal to the sheet, times cos φ when vertical.
 double linear_tip_deflection_m(double length_m, const SheetStiffness& sheet, double tilt_rad = 0.0,
-                               DeflectionMeasure measure = DeflectionMeasure::kVertical);
+                               DeflectionMeasure measure = DeflectionMeasure::Vertical);
 
 /// l_m(d_m): the longest unsupported length whose linear tip deflection stays within
 /// `allowed_deflection_m` (Eq. 4 solved for L): L = (8 S_b d_m / (w cos φ))^(1/4), or with cos² φ
 /// for the vertical measure. +infinity for a vertical sheet (no normal load in linear theory).
 double linear_max_unsupported_length_m(double allowed_deflection_m, const SheetStiffness& sheet,
                                        double tilt_rad = 0.0,
-                                       DeflectionMeasure measure = DeflectionMeasure::kVertical);
+                                       DeflectionMeasure measure = DeflectionMeasure::Vertical);
 
 /// The same limit from the heavy elastica: the longest strip, clamped at elevation α (the
 /// strip's direction above the horizontal), whose tip drops at most `allowed_deflection_m`

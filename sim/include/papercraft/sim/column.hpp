@@ -23,14 +23,14 @@ namespace papercraft::sim {
 /// End conditions of a column and their effective-length factors K in F = π² E I / (K L)²
 /// (Timoshenko & Gere, *Theory of Elastic Stability*, 2nd ed., §2.1–2.4; REFERENCES.md).
 enum class EndCondition {
-  kFixedFixed,    ///< K = 0.5: §5.3's F = 4π² E I / L²
-  kFixedPinned,   ///< K = π / 4.4934 ≈ 0.699, from the root of tan(kL) = kL
-  kPinnedPinned,  ///< K = 1
-  kFixedFree,     ///< K = 2 (flagpole)
+  FixedFixed,    ///< K = 0.5: §5.3's F = 4π² E I / L²
+  FixedPinned,   ///< K = π / 4.4934 ≈ 0.699, from the root of tan(kL) = kL
+  PinnedPinned,  ///< K = 1
+  FixedFree,     ///< K = 2 (flagpole)
 };
 
 const char* to_string(EndCondition ends);
-/// K for the end condition. kFixedPinned is computed from the first positive root of tan x = x.
+/// K for the end condition. FixedPinned is computed from the first positive root of tan x = x.
 double effective_length_factor(EndCondition ends);
 
 /// F = π² E I / (K L)².
@@ -45,8 +45,8 @@ double equilateral_triangle_area_m2(double side_m);
 double equilateral_triangle_second_moment_m4(double side_m);
 
 enum class InnerSideRule {
-  kExact,               ///< m_i = m_o − 2√3 t (walls of thickness t, measured normal to them)
-  kPaperApproximation,  ///< m_i = m_o − 2t (§5.3)
+  Exact,               ///< m_i = m_o − 2√3 t (walls of thickness t, measured normal to them)
+  PaperApproximation,  ///< m_i = m_o − 2t (§5.3)
 };
 
 /// Hollow equilateral triangular prism section: outer side m_o, inner side m_i.
@@ -69,7 +69,7 @@ struct TriangularPrismSection {
 };
 
 TriangularPrismSection triangular_prism_section(double outer_side_m, double wall_thickness_m,
-                                                InnerSideRule rule = InnerSideRule::kExact);
+                                                InnerSideRule rule = InnerSideRule::Exact);
 
 /// Plate buckling coefficients k for a long flat plate under uniform compression along its
 /// length (Timoshenko & Gere §9.2–9.3; Bulson, *The Stability of Flat Plates*; REFERENCES.md).
@@ -84,8 +84,8 @@ double plate_buckling_stress_pa(double young_modulus_pa, double poisson_ratio, d
                                 double width_m, double coefficient_k);
 
 struct PrismColumnOptions {
-  EndCondition ends = EndCondition::kFixedFixed;  ///< §5.3 uses fixed–fixed
-  InnerSideRule inner_side = InnerSideRule::kExact;
+  EndCondition ends = EndCondition::FixedFixed;  ///< §5.3 uses fixed–fixed
+  InnerSideRule inner_side = InnerSideRule::Exact;
   /// k for one wall. Adjacent walls of a closed prism rotate together at the corner lines, which
   /// then act roughly as simple supports; 4.0 is the classical value for that (REFERENCES.md).
   double wall_buckling_coefficient = plate_buckling_coefficient::kAllEdgesSimplySupported;
@@ -93,7 +93,7 @@ struct PrismColumnOptions {
   void validate() const;
 };
 
-enum class ColumnFailureMode { kEulerBuckling, kLocalWallBuckling };
+enum class ColumnFailureMode { EulerBuckling, LocalWallBuckling };
 const char* to_string(ColumnFailureMode mode);
 
 struct PrismColumnCheck {
@@ -103,7 +103,7 @@ struct PrismColumnCheck {
   double wall_buckling_stress_pa = 0.0;
   double wall_buckling_load_n = 0.0;  ///< σ_cr × section area
   double critical_load_n = 0.0;       ///< min of the two
-  ColumnFailureMode governing = ColumnFailureMode::kEulerBuckling;
+  ColumnFailureMode governing = ColumnFailureMode::EulerBuckling;
 };
 
 /// Euler and local wall buckling of a paper prism support of outer side m_o, wall thickness t

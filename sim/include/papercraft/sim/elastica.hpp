@@ -25,12 +25,12 @@
 namespace papercraft::sim {
 
 enum class ElasticaMethod {
-  kShooting,     ///< Newton on θ'(0), adaptive Dormand–Prince 5(4) with variational equations.
-  kCollocation,  ///< Chebyshev collocation on [0, 1], Newton on the nodal angles.
+  Shooting,     ///< Newton on θ'(0), adaptive Dormand–Prince 5(4) with variational equations.
+  Collocation,  ///< Chebyshev collocation on [0, 1], Newton on the nodal angles.
 };
 
 struct ElasticaOptions {
-  ElasticaMethod method = ElasticaMethod::kShooting;
+  ElasticaMethod method = ElasticaMethod::Shooting;
   /// Local error tolerance of the integrator (relative and absolute; all states are O(1)).
   double integration_tolerance = 1e-12;
   /// Number of Chebyshev intervals for the collocation method (nodes = this + 1).
@@ -46,7 +46,7 @@ struct ElasticaOptions {
   /// Solve a second time with a 1000× tighter integrator (or twice the collocation nodes) and
   /// report the difference as the error estimate (convergence check).
   bool estimate_error = true;
-  /// The solution is `kConverged` only when the estimated relative error of the tip deflection,
+  /// The solution is `Converged` only when the estimated relative error of the tip deflection,
   /// tip angle and chord angle is below this.
   double required_relative_accuracy = 1e-6;
 
@@ -55,9 +55,9 @@ struct ElasticaOptions {
 };
 
 enum class ElasticaStatus {
-  kConverged,           ///< Solved, and (if estimated) the error estimate meets the requirement.
-  kAccuracyNotReached,  ///< Solved, but the error estimate exceeds required_relative_accuracy.
-  kNoConvergence,       ///< Newton and continuation failed; the numbers are not valid.
+  Converged,           ///< Solved, and (if estimated) the error estimate meets the requirement.
+  AccuracyNotReached,  ///< Solved, but the error estimate exceeds required_relative_accuracy.
+  NoConvergence,       ///< Newton and continuation failed; the numbers are not valid.
 };
 
 const char* to_string(ElasticaStatus status);
@@ -73,7 +73,7 @@ struct ElasticaTip {
 };
 
 struct ElasticaSolution {
-  ElasticaStatus status = ElasticaStatus::kNoConvergence;
+  ElasticaStatus status = ElasticaStatus::NoConvergence;
   std::string reason;
 
   double kappa = 0.0;
@@ -101,7 +101,7 @@ struct ElasticaSolution {
   int continuation_steps = 0;
   long rhs_evaluations = 0;
 
-  bool usable() const { return status != ElasticaStatus::kNoConvergence; }
+  bool usable() const { return status != ElasticaStatus::NoConvergence; }
 };
 
 /// Solves the heavy elastica for κ ≥ 0 and clamp elevation α ∈ [−π/2, π/2]. Throws InputError for
@@ -134,9 +134,9 @@ double linear_overestimate(double kappa, double clamp_elevation_rad = 0.0,
 
 /// Which measured quantity an inverse refers to.
 enum class TipObservable {
-  kVerticalDeflection,  ///< vertical drop below the straight strip's tip, over L
-  kTipAngle,            ///< tip tangent angle below the horizontal, radians
-  kChordAngle,          ///< chord angle below the horizontal, radians
+  VerticalDeflection,  ///< vertical drop below the straight strip's tip, over L
+  TipAngle,            ///< tip tangent angle below the horizontal, radians
+  ChordAngle,          ///< chord angle below the horizontal, radians
 };
 
 /// κ for which the elastica shows `value` of `observable` (bisection safeguarded Newton along the

@@ -31,8 +31,8 @@ namespace papercraft::sim {
 
 /// Paper grain direction of a strip's long axis.
 enum class GrainDirection {
-  kMachine,  ///< MD: strip cut along the machine direction
-  kCross,    ///< CD: across it
+  Machine,  ///< MD: strip cut along the machine direction
+  Cross,    ///< CD: across it
 };
 const char* to_string(GrainDirection direction);  // "MD" / "CD"
 

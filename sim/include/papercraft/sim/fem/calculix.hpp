@@ -23,19 +23,19 @@
 namespace papercraft::sim::fem {
 
 enum class CalculixShellElement {
-  kS6,  ///< 6-node triangle (expanded by CalculiX to a 15-node wedge): converges
-  kS3,  ///< 3-node triangle (expanded to a 6-node wedge): locks on thin plates
+  S6,  ///< 6-node triangle (expanded by CalculiX to a 15-node wedge): converges
+  S3,  ///< 3-node triangle (expanded to a 6-node wedge): locks on thin plates
 };
 
 enum class CalculixAnalysis {
-  kStatic,           ///< *STATIC
-  kNonlinearStatic,  ///< *STEP, NLGEOM + *STATIC with automatic increments
-  kBuckle,           ///< *BUCKLE (the model's loads are the reference load)
+  Static,           ///< *STATIC
+  NonlinearStatic,  ///< *STEP, NLGEOM + *STATIC with automatic increments
+  Buckle,           ///< *BUCKLE (the model's loads are the reference load)
 };
 
 struct CalculixOptions {
-  CalculixAnalysis analysis = CalculixAnalysis::kStatic;
-  CalculixShellElement shell_element = CalculixShellElement::kS6;
+  CalculixAnalysis analysis = CalculixAnalysis::Static;
+  CalculixShellElement shell_element = CalculixShellElement::S6;
   /// Gravity as *DLOAD GRAV (CalculiX's consistent self-weight); false: the model's lumped nodal
   /// forces for it, as for every other load (*CLOAD).
   bool gravity_as_dload = true;

@@ -29,14 +29,14 @@ double triangle_shape_ratio(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
 
 /// How the cells of a structured grid are split into two triangles.
 enum class GridDiagonal {
-  kRight,        ///< every cell along the same diagonal (0,0)-(1,1)
-  kAlternating,  ///< diagonals alternate from cell to cell (a "union-jack"-free criss-cross)
+  Right,        ///< every cell along the same diagonal (0,0)-(1,1)
+  Alternating,  ///< diagonals alternate from cell to cell (a "union-jack"-free criss-cross)
 };
 
 /// Structured triangulation of [0, 1]² with nx × ny cells (vertex (i, j) at (i/nx, j/ny, 0),
 /// index j·(nx+1) + i). Callers map the coordinates onto their geometry (plates, cylinders,
 /// twisted strips). Throws InputError for nx or ny < 1.
-TriangleMesh unit_square_grid(int nx, int ny, GridDiagonal diagonal = GridDiagonal::kAlternating);
+TriangleMesh unit_square_grid(int nx, int ny, GridDiagonal diagonal = GridDiagonal::Alternating);
 
 /// Vertex index of grid point (i, j) in unit_square_grid(nx, ny).
 inline int grid_vertex(int nx, int i, int j) { return j * (nx + 1) + i; }

@@ -20,19 +20,19 @@ namespace papercraft::sim::fem {
 
 /// Fill-reducing ordering of the sparse factorization.
 enum class SolverOrdering {
-  kAutomatic,  ///< CHOLMOD's default: AMD, and METIS too when AMD's fill is high; the better one
-  kAmd,        ///< approximate minimum degree
-  kMetis,      ///< METIS nested dissection (best for large 2D/3D meshes)
-  kNestedDissection,  ///< CHOLMOD's own nested dissection (METIS bisection + constrained AMD)
+  Automatic,  ///< CHOLMOD's default: AMD, and METIS too when AMD's fill is high; the better one
+  Amd,        ///< approximate minimum degree
+  Metis,      ///< METIS nested dissection (best for large 2D/3D meshes)
+  NestedDissection,  ///< CHOLMOD's own nested dissection (METIS bisection + constrained AMD)
 };
 
 /// The sparse direct solver (CHOLMOD, SuiteSparse).
 struct SolverOptions {
   /// Nested dissection: on the 100k-DOF plate benchmark 4.1 GFlop against 4.8 (METIS) and 5.0
   /// (AMD) for the factorization (bench_fem).
-  SolverOrdering ordering = SolverOrdering::kNestedDissection;
+  SolverOrdering ordering = SolverOrdering::NestedDissection;
   /// Largest numerical factor allowed, bytes. The symbolic analysis predicts the factor's size
-  /// before any numerical work; a larger one is refused with status kMemoryLimit. Default 4 GiB.
+  /// before any numerical work; a larger one is refused with status MemoryLimit. Default 4 GiB.
   double max_factor_bytes = 4.0 * 1024.0 * 1024.0 * 1024.0;
   /// Symmetric diagonal scaling to a unit diagonal before factorizing (docs/fem.md, "Units and
   /// conditioning"). Off only to measure what it buys.
@@ -74,10 +74,10 @@ struct SolveStats {
 };
 
 enum class AnalysisStatus {
-  kSuccess,
-  kMemoryLimit,          ///< the factor would exceed SolverOptions::max_factor_bytes
-  kNotConverged,         ///< Newton, the contact iteration or the eigen-solver did not converge
-  kNotPositiveDefinite,  ///< a tangent lost definiteness (nonlinear: past a limit point)
+  Success,
+  MemoryLimit,          ///< the factor would exceed SolverOptions::max_factor_bytes
+  NotConverged,         ///< Newton, the contact iteration or the eigen-solver did not converge
+  NotPositiveDefinite,  ///< a tangent lost definiteness (nonlinear: past a limit point)
 };
 const char* to_string(AnalysisStatus status);
 
@@ -100,7 +100,7 @@ struct LinearStaticOptions {
 };
 
 struct ShellStaticResult {
-  AnalysisStatus status = AnalysisStatus::kSuccess;
+  AnalysisStatus status = AnalysisStatus::Success;
   std::string reason;
   /// Per node, global axes.
   std::vector<Eigen::Vector3d> displacements_m;
@@ -147,7 +147,7 @@ struct LoadStep {
 };
 
 struct NonlinearStaticResult {
-  AnalysisStatus status = AnalysisStatus::kSuccess;
+  AnalysisStatus status = AnalysisStatus::Success;
   std::string reason;
   double load_factor = 0.0;  ///< reached (1 on success)
   std::vector<Eigen::Vector3d> displacements_m;
@@ -196,7 +196,7 @@ struct BucklingMode {
 };
 
 struct BucklingResult {
-  AnalysisStatus status = AnalysisStatus::kSuccess;
+  AnalysisStatus status = AnalysisStatus::Success;
   std::string reason;
   std::vector<BucklingMode> modes;       ///< ascending positive load factors
   std::vector<double> negative_factors;  ///< converged factors < 0 (load reversed), if any

@@ -62,44 +62,44 @@ const char* dof_name(int k);
 
 /// How nodes resting on the ground are supported.
 enum class GroundContactKind {
-  kGlued,         ///< all six DOFs fixed (a glued tab, §5.1 "pinned to the ground")
-  kSticking,      ///< translations fixed, rotations free (paper resting on a table, with friction)
-  kFrictionless,  ///< only uz fixed; the model must be held horizontally in some other way
+  Glued,         ///< all six DOFs fixed (a glued tab, §5.1 "pinned to the ground")
+  Sticking,      ///< translations fixed, rotations free (paper resting on a table, with friction)
+  Frictionless,  ///< only uz fixed; the model must be held horizontally in some other way
 };
 /// "glued", "sticking" or "frictionless".
 const char* to_string(GroundContactKind kind);
 /// The degrees of freedom that ground contact of this kind fixes at a node on the ground: all six
-/// (kGlued), the translations (kSticking) or uz alone (kFrictionless).
+/// (Glued), the translations (Sticking) or uz alone (Frictionless).
 DofMask held_dofs(GroundContactKind kind);
 /// The kind that to_string names `text`, among `accepted` (all three by default). Otherwise
 /// InputError("ground hold '<text>'", "must be glued, sticking or frictionless"), naming only the
-/// accepted kinds: {kGlued, kSticking} gives "must be glued or sticking".
+/// accepted kinds: {Glued, Sticking} gives "must be glued or sticking".
 GroundContactKind parse_ground_contact(const std::string& text,
                                        const std::vector<GroundContactKind>& accepted = {
-                                           GroundContactKind::kGlued, GroundContactKind::kSticking,
-                                           GroundContactKind::kFrictionless});
+                                           GroundContactKind::Glued, GroundContactKind::Sticking,
+                                           GroundContactKind::Frictionless});
 
 struct GroundContact {
   bool enabled = false;
   double height_m = 0.0;
   /// Nodes with z ≤ height_m + tolerance_m rest on the ground.
   double tolerance_m = 1e-9;
-  GroundContactKind kind = GroundContactKind::kSticking;
+  GroundContactKind kind = GroundContactKind::Sticking;
   /// Unilateral contact (linear statics only): nodes whose ground reaction would pull them down
   /// are released and may lift off; released nodes that would sink below the ground are pressed
-  /// back on (active-set iteration). Not allowed with kGlued.
+  /// back on (active-set iteration). Not allowed with Glued.
   bool unilateral = false;
   void validate() const;
 };
 
 enum class TieKind {
-  kRigid,  ///< translations and rotations (a glued seam or overlap: transmits forces and moments)
-  kHinge,  ///< translations only (a joint that transmits no moment)
+  Rigid,  ///< translations and rotations (a glued seam or overlap: transmits forces and moments)
+  Hinge,  ///< translations only (a joint that transmits no moment)
 };
 const char* to_string(TieKind kind);
 
 /// A linear tie: the slave node follows a weighted combination of master nodes, each carrying the
-/// slave rigidly: u_s = Σ w_k (u_k + θ_k × (x_s − x_k)) and (kRigid) θ_s = Σ w_k θ_k. One master
+/// slave rigidly: u_s = Σ w_k (u_k + θ_k × (x_s − x_k)) and (Rigid) θ_s = Σ w_k θ_k. One master
 /// with weight 1 is a rigid link (or a merged node when the two coincide); three masters with
 /// barycentric weights tie a node to a point of a triangle. In geometrically nonlinear analyses
 /// the link offsets x_s − x_k are not rotated (exact for coincident nodes).
@@ -107,7 +107,7 @@ struct Tie {
   int slave = -1;
   std::vector<int> masters;
   std::vector<double> weights;
-  TieKind kind = TieKind::kRigid;
+  TieKind kind = TieKind::Rigid;
   std::string label;  ///< for messages ("tape 3", "pin support 2 -> roof")
 };
 
@@ -158,23 +158,23 @@ class ShellModel {
   void set_ground_contact(const GroundContact& contact);
 
   // --- Ties ---
-  void tie(int slave, int master, TieKind kind = TieKind::kRigid, const std::string& label = {});
+  void tie(int slave, int master, TieKind kind = TieKind::Rigid, const std::string& label = {});
   void tie_interpolated(int slave, const std::vector<int>& masters,
-                        const std::vector<double>& weights, TieKind kind = TieKind::kRigid,
+                        const std::vector<double>& weights, TieKind kind = TieKind::Rigid,
                         const std::string& label = {});
   /// Ties every node of `slaves` to the closest point of the surface of part `master_part`
   /// (barycentric weights of the closest triangle): glue between overlapping faces (a pin) or a
   /// tape along an edge, with non-matching meshes. Throws InputError naming the node if a slave is
   /// farther than max_gap_m from that surface.
   void tie_to_part(const std::vector<int>& slaves, int master_part, double max_gap_m,
-                   TieKind kind = TieKind::kRigid, const std::string& label = {});
+                   TieKind kind = TieKind::Rigid, const std::string& label = {});
   /// Every node of `nodes` tied rigidly to `reference_node` (a rigid end plate, *RIGID BODY).
   void tie_rigid_body(int reference_node, const std::vector<int>& nodes,
                       const std::string& label = {});
   /// Ties every node of a later part that coincides (within tolerance_m) with a node of an earlier
   /// part to the earliest such node: glued seams between matching meshes. Returns the number of
   /// ties added.
-  int tie_coincident_nodes(double tolerance_m, TieKind kind = TieKind::kRigid,
+  int tie_coincident_nodes(double tolerance_m, TieKind kind = TieKind::Rigid,
                            const std::string& label = "coincident");
 
   // --- Loads ---

@@ -55,15 +55,15 @@ struct TetMeshingOptions {
 };
 
 enum class TetMeshingStatus {
-  kSuccess,
-  kRejectedInput,  ///< validation found the surface unusable (reason names what)
-  kTetgenFailed,   ///< TetGen aborted, crashed or reported an error (reason names the signal)
-  kTimeout,
+  Success,
+  RejectedInput,  ///< validation found the surface unusable (reason names what)
+  TetgenFailed,   ///< TetGen aborted, crashed or reported an error (reason names the signal)
+  Timeout,
 };
 const char* to_string(TetMeshingStatus status);
 
 struct TetMeshingResult {
-  TetMeshingStatus status = TetMeshingStatus::kTetgenFailed;
+  TetMeshingStatus status = TetMeshingStatus::TetgenFailed;
   std::string reason;
   TetMesh mesh;          ///< quadratic tetrahedra (mid-edge nodes added here)
   int linear_nodes = 0;  ///< TetGen's (corner) nodes; they come first in mesh.nodes
@@ -105,7 +105,7 @@ class SolidModel {
 };
 
 struct SolidStaticResult {
-  AnalysisStatus status = AnalysisStatus::kSuccess;
+  AnalysisStatus status = AnalysisStatus::Success;
   std::string reason;
   std::vector<Eigen::Vector3d> displacements_m;
   std::vector<Eigen::Vector3d> reaction_forces_n;
