@@ -10,7 +10,7 @@ What is measured (bench/blender/README.md):
   paper use   (area of the islands' faces + area of their glue tabs) / (sheets * printable area),
               printable area = page minus the margin on every side
   tabs over faces  tabs whose area overlaps a face of any island on the same page by more than
-              0.01 mm^2 (the users' top complaint, REFERENCES.md)
+              0.01 mm^2 (the users' top complaint, docs/references.md)
   time        wall time of the add-on's operator (unfolding, tabs, page fit, writing its PDF)
 
 Two things the add-on needs:

@@ -117,7 +117,7 @@ fem::ShellMaterial paper_material(const sim::PaperType& paper, const SimulateOpt
     why << "nu " << format_double(m.poisson_ratio) << ": " << v.source << "; ";
   } else {
     m.poisson_ratio = 0.3;
-    why << "nu 0.3: paper MD-CD, REFERENCES.md (Niskanen, Paper Physics), the paper type gives none; ";
+    why << "nu 0.3: paper MD-CD, docs/references.md (Niskanen, Paper Physics), the paper type gives none; ";
   }
   m.thickness_m = options.thickness_m ? *options.thickness_m : paper.thickness_m.value;
   why << "t " << format_double(m.thickness_m) << " m: " << (options.thickness_m ? std::string("--thickness") : paper.thickness_m.source)

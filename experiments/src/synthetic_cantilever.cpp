@@ -179,7 +179,7 @@ SyntheticCantileverOptions synthetic_preset(const std::string& name) {
     o.seed = 20261213;
     o.purpose = "MD and CD series of 80 g/m2 printer paper with strips up to 130 mm, long enough "
                 "that the linear model (Eq. 4) is biased; demonstrates papercraft calibrate.";
-    // ASSUMED moduli: MD twice CD (REFERENCES.md: MD about 2-2.5x CD), geometric mean 2.26 GPa,
+    // ASSUMED moduli: MD twice CD (docs/references.md: MD about 2-2.5x CD), geometric mean 2.26 GPa,
     // close to PaperCraft3D's 2.3 GPa (section 5.3). Nominal 100 um, 80 g/m2
     // (data/papers/printer-80gsm.json).
     SyntheticSeries md;

@@ -244,7 +244,7 @@ std::string calibration_summary_json(const CalibrationResult& result, const Meas
     check["strips_beyond_limit"] = s.strips_beyond_linear_limit;
     check["max_overestimate"] = s.max_linear_overestimate;
     check["source"] = "linear normal deflection kappa cos(alpha)/8 against the heavy elastica "
-                      "(REFERENCES.md: 1 % at kappa ~ 0.90, 5 % at 2.04, 10 % at 2.94)";
+                      "(docs/references.md: 1 % at kappa ~ 0.90, 5 % at 2.04, 10 % at 2.94)";
     e["linear_model_check"] = check;
     e["warnings"] = s.warnings;
     series.push_back(e);

@@ -1,4 +1,4 @@
-# tests/sim/: tests of sim/. The analytic models against REFERENCES.md values, the paper-type and
+# tests/sim/: tests of sim/. The analytic models against docs/references.md values, the paper-type and
 # CSV loaders' error paths, the calibration (synthetic data with known E) and its report, the
 # `papercraft calibrate` command end to end, and the shell/solid FEM in fem/ (white-box tests that
 # include sim/src/fem, internal; the CalculiX cross-checks are labelled slow).

@@ -1,6 +1,6 @@
 // Calibration: SYNTHETIC data generated here from the heavy elastica with a known E and seeded
 // noise is fitted back within its standard error; the linear model's bias on long strips is the
-// one REFERENCES.md predicts and the summary warns about it; robust loss, clamp offset, several
+// one docs/references.md predicts and the summary warns about it; robust loss, clamp offset, several
 // series, uncertainty propagation, errors and determinism.
 
 #include <gtest/gtest.h>
@@ -167,7 +167,7 @@ TEST(Calibration, StandardErrorsAreCalibratedOverSeeds) {
   EXPECT_LE(within, 22);
 }
 
-// REFERENCES.md: the linear formula overestimates by 5 % at κ ≈ 2.04. On noise-free elastica
+// docs/references.md: the linear formula overestimates by 5 % at κ ≈ 2.04. On noise-free elastica
 // data at that single κ, the linear fit must make the strip 5 % stiffer: E biased high by 5 %.
 TEST(Calibration, LinearFitBiasEqualsTheLinearOverestimate) {
   const double kappa = kappa_at_linear_overestimate(0.05);
@@ -199,7 +199,7 @@ TEST(Calibration, LongStripsBiasTheLinearModelAndWarn) {
   EXPECT_GT(s.linear.young_modulus_pa, 1.2 * t.young_modulus_pa);
   EXPECT_LT(std::abs(s.elastica.young_modulus_pa - t.young_modulus_pa),
             2.0 * s.elastica.young_modulus_se_fit_pa);
-  // Threshold length: κ = 0.898 for 1 %, about 60 mm for this paper (REFERENCES.md).
+  // Threshold length: κ = 0.898 for 1 %, about 60 mm for this paper (docs/references.md).
   EXPECT_NEAR(s.linear_limit_length_m, 0.060, 0.002);
   EXPECT_GT(s.strips_beyond_linear_limit, 5);
   EXPECT_GT(s.max_linear_overestimate, 0.5);

@@ -85,7 +85,7 @@ TEST(SyntheticData, DemoFilesFitBackToTheirAssumedModuli) {
   for (int i = 0; i < 2; ++i) {
     const sim::SeriesFit& f = r.series[static_cast<std::size_t>(i)].elastica;
     EXPECT_LT(std::abs(f.young_modulus_pa - truth[i]), 3.0 * f.young_modulus_se_fit_pa) << i;
-    // The linear model on these 30–130 mm strips is far off (REFERENCES.md).
+    // The linear model on these 30–130 mm strips is far off (docs/references.md).
     EXPECT_GT(r.series[static_cast<std::size_t>(i)].linear.young_modulus_pa, 1.2 * truth[i]);
   }
   const auto photo =

@@ -1,5 +1,5 @@
 // Eq. 4 and l_m(d_m), Euler columns, the triangular prism section, plate buckling and Greenhill,
-// against REFERENCES.md and independent geometry.
+// against docs/references.md and independent geometry.
 
 #include <gtest/gtest.h>
 
@@ -15,7 +15,7 @@
 namespace papercraft::sim {
 namespace {
 
-// printer-80gsm as REFERENCES.md uses it: 80 g/m², 100 µm, E = 2.3 GPa (PaperCraft3D §5.3).
+// printer-80gsm as docs/references.md uses it: 80 g/m², 100 µm, E = 2.3 GPa (PaperCraft3D §5.3).
 SheetStiffness printer_paper() { return sheet_stiffness(2.3e9, 100e-6, 0.080); }
 
 TEST(Cantilever, BothFormsOfEq4Agree) {
@@ -37,13 +37,13 @@ TEST(Cantilever, BendingLengthAndKappa) {
   const double c = s.bending_length_m();
   EXPECT_NEAR(load_parameter(c, s), 1.0, 1e-12);
   EXPECT_NEAR(load_parameter(2.0 * c, s), 8.0, 1e-11);
-  // κ = 12 ρ g L³ / (E h²) (REFERENCES.md).
+  // κ = 12 ρ g L³ / (E h²) (docs/references.md).
   const double length = 0.07;
   EXPECT_NEAR(load_parameter(length, s),
               12.0 * 800.0 * standard_gravity_m_s2 * std::pow(length, 3) / (2.3e9 * 1e-8), 1e-12);
 }
 
-// REFERENCES.md: for 80 g/m² printer paper the linear formula's 1/5/10 % overestimates are
+// docs/references.md: for 80 g/m² printer paper the linear formula's 1/5/10 % overestimates are
 // "around L = 60, 79 and 90 mm".
 TEST(Cantilever, LinearValidityLengthsForPrinterPaper) {
   const double c = printer_paper().bending_length_m();
@@ -95,7 +95,7 @@ TEST(Cantilever, BadInput) {
   EXPECT_THROW(eq4_tip_deflection_m(800, 1e-4, 2.3e9, std::nan("")), InputError);
 }
 
-// REFERENCES.md: K = 0.5 both ends fixed (the paper's 4π²EI/L²), 0.699 fixed–pinned,
+// docs/references.md: K = 0.5 both ends fixed (the paper's 4π²EI/L²), 0.699 fixed–pinned,
 // 1 pinned–pinned, 2 cantilever.
 TEST(Column, EulerLoadsAndEndConditions) {
   EXPECT_DOUBLE_EQ(effective_length_factor(EndCondition::FixedFixed), 0.5);
@@ -191,7 +191,7 @@ TEST(Column, InnerSideOfWallsOfThicknessT) {
 }
 
 TEST(Column, PlateBucklingStress) {
-  // REFERENCES.md coefficients.
+  // docs/references.md coefficients.
   EXPECT_DOUBLE_EQ(plate_buckling_coefficient::kAllEdgesSimplySupported, 4.0);
   EXPECT_DOUBLE_EQ(plate_buckling_coefficient::kUnloadedEdgesClamped, 6.97);
   EXPECT_DOUBLE_EQ(plate_buckling_coefficient::kOneUnloadedEdgeFree, 0.425);
@@ -204,7 +204,7 @@ TEST(Column, PlateBucklingStress) {
   EXPECT_THROW(plate_buckling_stress_pa(e, 0.6, t, b, 4.0), InputError);
 }
 
-// REFERENCES.md: for walls as thin as paper, local wall buckling comes long before Euler.
+// docs/references.md: for walls as thin as paper, local wall buckling comes long before Euler.
 TEST(Column, PaperPrismWallsBuckleLongBeforeEuler) {
   const PrismColumnCheck c = check_prism_column(2.3e9, 0.01, 100e-6, 0.10);
   EXPECT_EQ(c.governing, ColumnFailureMode::LocalWallBuckling);
@@ -219,7 +219,7 @@ TEST(Column, PaperPrismWallsBuckleLongBeforeEuler) {
   EXPECT_EQ(slender.governing, ColumnFailureMode::EulerBuckling);
 }
 
-// REFERENCES.md: self-weight buckling of a vertical column at (q L³/EI)_cr = 7.837.
+// docs/references.md: self-weight buckling of a vertical column at (q L³/EI)_cr = 7.837.
 TEST(Column, GreenhillConstant) {
   EXPECT_NEAR(greenhill_self_weight_constant(), 7.837, 5e-4);
   const SheetStiffness s = printer_paper();

@@ -1,4 +1,4 @@
-// Heavy elastica against REFERENCES.md ("Beams and columns") and against itself: two independent
+// Heavy elastica against docs/references.md ("Beams and columns") and against itself: two independent
 // solvers (shooting, collocation), the linear limit, moment balance, derivatives, convergence.
 
 #include <gtest/gtest.h>
@@ -23,7 +23,7 @@ ElasticaOptions collocation(int intervals = 64) {
   return o;
 }
 
-// REFERENCES.md: y_tip/L = 0.123471 at κ = 1 and 0.238507 at κ = 2 (six decimals, so ±5e-7).
+// docs/references.md: y_tip/L = 0.123471 at κ = 1 and 0.238507 at κ = 2 (six decimals, so ±5e-7).
 TEST(Elastica, PublishedTipDeflections) {
   for (const auto& o : {ElasticaOptions{}, collocation()}) {
     const ElasticaSolution k1 = solve_heavy_elastica(1.0, 0.0, o);
@@ -106,7 +106,7 @@ TEST(Elastica, LinearLimit) {
   EXPECT_NEAR(solve_heavy_elastica(1e-3, 0.0).tip_angle_rad / (1e-3 / 6.0), 1.0, 1e-7);
 }
 
-// REFERENCES.md: the linear formula overestimates the tip deflection by about 1 % at κ ≈ 0.90,
+// docs/references.md: the linear formula overestimates the tip deflection by about 1 % at κ ≈ 0.90,
 // 5 % at κ ≈ 2.04 and 10 % at κ ≈ 2.94 (given to the last digit shown, so ±0.005).
 TEST(Elastica, LinearOverestimateCrossings) {
   EXPECT_NEAR(kappa_at_linear_overestimate(0.01), 0.90, 0.005);

@@ -398,7 +398,7 @@ TEST(ExampleScenes, UnfoldOntoLetterSheetsAndFoldBackExactly) {
   unfold_example_scene("media_centre.json", "plaza");
 }
 
-// --- real meshes from Debian packages (REFERENCES.md)
+// --- real meshes from Debian packages (docs/references.md)
 // --------------------------------------------------
 
 namespace fs = std::filesystem;

@@ -14,7 +14,7 @@
 namespace papercraft::sim::fem::test {
 
 /// Printer paper as in the paper (§5.3: E = 2.3 GPa) with the nominal 100 µm, 80 g/m²
-/// (docs/physics.md), ν = 0.3 (REFERENCES.md).
+/// (docs/physics.md), ν = 0.3 (docs/references.md).
 inline ShellMaterial printer_paper(double poisson = 0.3) {
   ShellMaterial m;
   m.young_modulus_pa = 2.3e9;

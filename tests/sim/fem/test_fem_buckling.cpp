@@ -1,4 +1,4 @@
-// Linear buckling against closed forms (REFERENCES.md, Timoshenko & Gere): Euler columns with
+// Linear buckling against closed forms (docs/references.md, Timoshenko & Gere): Euler columns with
 // three end conditions (one of them through a rigid end plate), Greenhill's self-weight
 // buckling, plates in uniaxial and biaxial compression (a repeated factor), factors far below 1,
 // the shifted mode, and the inertia count that certifies nothing was missed.
@@ -118,7 +118,7 @@ TEST(FemBuckling, RigidEndPlateAndPinnedEnds) {
 }
 
 // Greenhill: an upright strip clamped at its foot buckles under its own weight at
-// q L³ / (E I) = 7.837 (REFERENCES.md; docs/physics.md §4 computes 7.837347). Measured 7.8375 at
+// q L³ / (E I) = 7.837 (docs/references.md; docs/physics.md §4 computes 7.837347). Measured 7.8375 at
 // 40 cells.
 TEST(FemBuckling, GreenhillSelfWeight) {
   Column c = column(40, 0.0);
@@ -181,7 +181,7 @@ TEST(FemBuckling, RepeatedFactorsAreAllFound) {
   EXPECT_EQ(r.sturm_count, 4);
 }
 
-// CalculiX can miss factors below about 1 (REFERENCES.md). Here a reference load 10⁴ times the
+// CalculiX can miss factors below about 1 (docs/references.md). Here a reference load 10⁴ times the
 // critical one gives a factor of 1e-4 times, found as readily; the shifted mode (σ = 1) and the
 // plain mode agree, and the shift's inertia counts the factors below it.
 TEST(FemBuckling, SmallFactorsAndShiftedMode) {

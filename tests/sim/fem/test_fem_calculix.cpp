@@ -1,4 +1,4 @@
-// Cross-checks against CalculiX (ccx, the independent solver; REFERENCES.md) on identical meshes
+// Cross-checks against CalculiX (ccx, the independent solver; docs/references.md) on identical meshes
 // and loads: a paper strip under gravity (linear and NLGEOM), the buckling of a paper
 // triangular-prism support with the proportions of the paper's scenes, and a folded sheet standing
 // on a prism support. Label `slow`: each test runs ccx (OMP_NUM_THREADS=1) in a scratch directory.
@@ -92,7 +92,7 @@ TEST(FemCalculix, PaperStripUnderGravityLinear) {
   EXPECT_GT(-tip_ours, beam * (1 - 0.3 * 0.3));
 }
 
-// CalculiX's S3 on the same mesh locks (REFERENCES.md): far too stiff. This is why the
+// CalculiX's S3 on the same mesh locks (docs/references.md): far too stiff. This is why the
 // cross-checks use S6.
 TEST(FemCalculix, CalculixS3LocksOnThePaperStrip) {
   const Strip s = paper_strip(0.06, 0.02, 0.002);
@@ -176,7 +176,7 @@ Prism paper_prism(double h) {
 }
 
 // Local wall buckling of the prism: ours and CalculiX's *BUCKLE (S6, *RIGID BODY top, reference
-// load near the expected critical load as REFERENCES.md advises, ten modes asked for) on the same
+// load near the expected critical load as docs/references.md advises, ten modes asked for) on the same
 // 2 mm mesh agree within 5 %. Both put the critical load two orders of magnitude below the Euler
 // load the paper uses (4π²EI/L²), and near sim/'s plate estimate (k = 4, simply supported walls):
 // the walls of a closed triangle restrain each other a little (measured k_eff ≈ 4.8 converged).

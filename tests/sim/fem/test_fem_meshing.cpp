@@ -252,7 +252,7 @@ TEST(FemMeshing, ClampedPlateConvergesOnDelaunayMeshes) {
     const ShellStaticResult r = solve_linear_static(model);
     const double w =
         -r.displacements_m[static_cast<size_t>(model.node(p, mesh.vertex_node[4]))].z();
-    // Exact value 0.0012653 (REFERENCES.md's 0.00126 is its three-figure rounding).
+    // Exact value 0.0012653 (docs/references.md's 0.00126 is its three-figure rounding).
     const double error = std::abs(w / (0.0012653 * std::pow(a, 4) / m.bending_stiffness_n_m()) - 1);
     EXPECT_LT(error, previous_error) << "h = a/" << a / h;
     previous_error = error;

@@ -82,14 +82,14 @@ StripRun strip(double kappa, double alpha_deg, int nl, bool nonlinear, double lo
   return r;
 }
 
-// Linear FEM against Eq. 4 (κ/8 for the horizontal strip, REFERENCES.md): the same linear beam
+// Linear FEM against Eq. 4 (κ/8 for the horizontal strip, docs/references.md): the same linear beam
 // theory, so they agree to the discretisation error (0.2 % at 40 cells along).
 TEST(FemNonlinear, LinearStripIsEq4) {
   for (double kappa : {0.5, 2.0})
     EXPECT_NEAR(strip(kappa, 0.0, 40, false).vertical_over_length / (kappa / 8), 1.0, 2e-3);
 }
 
-// The heavy elastica (REFERENCES.md: y_tip/L = 0.123471 at κ = 1, 0.238507 at κ = 2; sim/'s
+// The heavy elastica (docs/references.md: y_tip/L = 0.123471 at κ = 1, 0.238507 at κ = 2; sim/'s
 // solver beyond): tip deflection and tip angle within 0.1 % at 40 cells along (measured: +0.030,
 // +0.027, +0.022 % deflection and +0.031, +0.030, +0.028 % angle at κ = 1, 2, 5; second-order
 // convergence, e.g. +0.23, +0.070, +0.022 % at κ = 5 with 10, 20, 40 cells).

@@ -1,5 +1,5 @@
 // Square plates against Timoshenko & Woinowsky-Krieger, *Theory of Plates and Shells*, 2nd ed.
-// (REFERENCES.md "Shell and plate benchmarks"): centre deflections of simply supported and clamped
+// (docs/references.md "Shell and plate benchmarks"): centre deflections of simply supported and clamped
 // plates under uniform and central point loads; mesh convergence; equilibrium; units.
 
 #include <gtest/gtest.h>
@@ -22,7 +22,7 @@ struct PlateRun {
   ShellStaticResult result;
 };
 
-// Reference coefficients (ν = 0.3), REFERENCES.md: w = c q a⁴/D or c P a²/D.
+// Reference coefficients (ν = 0.3), docs/references.md: w = c q a⁴/D or c P a²/D.
 double reference(Edges e, Load l) {
   if (e == Edges::SimplySupported) return l == Load::Uniform ? 0.004062 : 0.011601;
   return l == Load::Uniform ? 0.00126 : 0.00560;
@@ -118,7 +118,7 @@ TEST(FemPlates, ReactionsBalanceTheLoad) {
   EXPECT_LT(r.result.stats.relative_residual, 1e-10);
 }
 
-// Units and conditioning (REFERENCES.md: CalculiX took 200× longer in metres than in
+// Units and conditioning (docs/references.md: CalculiX took 200× longer in metres than in
 // millimetres on a paper plate). Here the diagonal equilibration makes the answer and the
 // accuracy independent of the units: the same plate in metres and in millimetres agrees to 1e-9,
 // and without equilibration the metre problem's condition estimate collapses.

@@ -1,4 +1,4 @@
-// Curved and twisted shells: the MacNeal–Harder (1985) obstacle course problems in REFERENCES.md
+// Curved and twisted shells: the MacNeal–Harder (1985) obstacle course problems in docs/references.md
 // (Scordelis–Lo roof, pinched cylinder with end diaphragms, twisted beam), with flat triangles on
 // structured meshes; each within a stated tolerance at a stated mesh, and converging.
 

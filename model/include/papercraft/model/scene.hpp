@@ -117,7 +117,7 @@ struct Pin {
   bool front_down = false;
   double rotate_deg = 0.0;
   Eigen::Vector2d offset_m = Eigen::Vector2d::Zero();
-  double gap_m = 1e-4;  // 80 g/m² printer paper is about 0.1 mm thick (REFERENCES.md)
+  double gap_m = 1e-4;  // 80 g/m² printer paper is about 0.1 mm thick (docs/references.md)
   bool operator==(const Pin& o) const;
 };
 

@@ -47,7 +47,7 @@ struct CalibrationOptions {
   double default_deflection_uncertainty_m = 0.5e-3;
   double default_angle_uncertainty_rad = degrees_to_radians(0.5);
   /// Warn when the linear model overestimates the tip deflection by more than this fraction on
-  /// some strip (REFERENCES.md: 1 % at κ ≈ 0.90).
+  /// some strip (docs/references.md: 1 % at κ ≈ 0.90).
   double linear_warning_overestimate = 0.01;
   /// Warn when the reduced chi-square exceeds this (residuals larger than stated).
   double reduced_chi_square_warning = 4.0;

@@ -32,7 +32,7 @@ struct SheetStiffness {
 SheetStiffness sheet_stiffness(double young_modulus_pa, double thickness_m,
                                double grammage_kg_m2, double gravity_m_s2 = standard_gravity_m_s2);
 
-/// κ = w L³ / S_b = (L / c)³, the elastica's load parameter (REFERENCES.md).
+/// κ = w L³ / S_b = (L / c)³, the elastica's load parameter (docs/references.md).
 double load_parameter(double length_m, const SheetStiffness& sheet);
 
 /// Eq. 4 exactly as printed in §5.3: d = 3 ρ G L⁴ / (2 E h²), horizontal sheet.

@@ -3,7 +3,7 @@
 // equilateral triangular prism, §5.1/§5.3), local buckling of its thin flat walls, and Greenhill's
 // self-weight buckling of an upright strip.
 //
-// Which formula is used where (REFERENCES.md, "Beams and columns"):
+// Which formula is used where (docs/references.md, "Beams and columns"):
 //  * §5.3 writes I = √3/32 (m_o⁴ − m_i⁴) for the hollow triangle. The second moment of a solid
 //    equilateral triangle of side s about any centroidal axis is √3 s⁴/96 (e.g. Gere & Goodno,
 //    *Mechanics of Materials*, App. E), so the paper's value is three times too large.
@@ -13,7 +13,7 @@
 //    wall thickness t shrinks the inradius by t, and the side by 2√3 t (inradius = s/(2√3)), so
 //    the exact inner side is m_o − 2√3 t. Both are available (InnerSideRule).
 //  * For walls as thin as paper, local (plate) buckling of the flat walls between the prism's
-//    corner lines governs long before the Euler load (REFERENCES.md); check_prism_column() reports
+//    corner lines governs long before the Euler load (docs/references.md); check_prism_column() reports
 //    both and which one governs.
 
 #include "papercraft/sim/cantilever.hpp"
@@ -21,7 +21,7 @@
 namespace papercraft::sim {
 
 /// End conditions of a column and their effective-length factors K in F = π² E I / (K L)²
-/// (Timoshenko & Gere, *Theory of Elastic Stability*, 2nd ed., §2.1–2.4; REFERENCES.md).
+/// (Timoshenko & Gere, *Theory of Elastic Stability*, 2nd ed., §2.1–2.4; docs/references.md).
 enum class EndCondition {
   FixedFixed,    ///< K = 0.5: §5.3's F = 4π² E I / L²
   FixedPinned,   ///< K = π / 4.4934 ≈ 0.699, from the root of tan(kL) = kL
@@ -72,7 +72,7 @@ TriangularPrismSection triangular_prism_section(double outer_side_m, double wall
                                                 InnerSideRule rule = InnerSideRule::Exact);
 
 /// Plate buckling coefficients k for a long flat plate under uniform compression along its
-/// length (Timoshenko & Gere §9.2–9.3; Bulson, *The Stability of Flat Plates*; REFERENCES.md).
+/// length (Timoshenko & Gere §9.2–9.3; Bulson, *The Stability of Flat Plates*; docs/references.md).
 namespace plate_buckling_coefficient {
 inline constexpr double kAllEdgesSimplySupported = 4.0;
 inline constexpr double kUnloadedEdgesClamped = 6.97;
@@ -87,9 +87,9 @@ struct PrismColumnOptions {
   EndCondition ends = EndCondition::FixedFixed;  ///< §5.3 uses fixed–fixed
   InnerSideRule inner_side = InnerSideRule::Exact;
   /// k for one wall. Adjacent walls of a closed prism rotate together at the corner lines, which
-  /// then act roughly as simple supports; 4.0 is the classical value for that (REFERENCES.md).
+  /// then act roughly as simple supports; 4.0 is the classical value for that (docs/references.md).
   double wall_buckling_coefficient = plate_buckling_coefficient::kAllEdgesSimplySupported;
-  double poisson_ratio = 0.3;  ///< paper MD→CD, REFERENCES.md (Niskanen, *Paper Physics*)
+  double poisson_ratio = 0.3;  ///< paper MD→CD, docs/references.md (Niskanen, *Paper Physics*)
   void validate() const;
 };
 
@@ -115,7 +115,7 @@ PrismColumnCheck check_prism_column(double young_modulus_pa, double outer_side_m
 
 /// Greenhill's self-weight buckling constant for an upright column clamped at its foot and free at
 /// its top: the smallest κ = q L³ / (E I) for which φ'' + κ (1 − s) φ = 0, φ(0) = 0, φ'(1) = 0
-/// has a non-trivial solution. Computed here by shooting (≈ 7.837, REFERENCES.md; Greenhill 1881;
+/// has a non-trivial solution. Computed here by shooting (≈ 7.837, docs/references.md; Greenhill 1881;
 /// Timoshenko & Gere §2.10), not tabulated.
 double greenhill_self_weight_constant();
 

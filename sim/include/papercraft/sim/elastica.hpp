@@ -1,7 +1,7 @@
 #pragma once
 // The heavy elastica: large deflection of a cantilever strip under its own weight.
 //
-// Dimensionless form (REFERENCES.md, "Beams and columns"; Frisch-Fay, *Flexible Bars*, 1962, ch. 3):
+// Dimensionless form (docs/references.md, "Beams and columns"; Frisch-Fay, *Flexible Bars*, 1962, ch. 3):
 //
 //     θ''(s) = −κ (1 − s) cos θ(s),   s ∈ [0, 1],   θ(0) = θ₀,   θ'(1) = 0,
 //     κ = q L³ / (E I) = w L³ / S_b = (L / c)³,
@@ -123,7 +123,7 @@ std::vector<ElasticaPoint> heavy_elastica_shape(double kappa, double clamp_eleva
 
 /// The load parameter κ at which the linear model (Eq. 4 with the normal gravity component,
 /// normal deflection κ cos α / 8) overestimates the elastica's normal tip deflection by the
-/// fraction `overestimate` (e.g. 0.01). REFERENCES.md: κ ≈ 0.90, 2.04, 2.94 for 1 %, 5 %, 10 %
+/// fraction `overestimate` (e.g. 0.01). docs/references.md: κ ≈ 0.90, 2.04, 2.94 for 1 %, 5 %, 10 %
 /// with a horizontal clamp. Throws InputError if not reachable for κ ≤ options.max_kappa.
 double kappa_at_linear_overestimate(double overestimate, double clamp_elevation_rad = 0.0,
                                     const ElasticaOptions& options = {});

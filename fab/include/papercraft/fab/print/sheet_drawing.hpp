@@ -93,7 +93,7 @@ enum class SheetSide { Front, Back };
 /// One physical sheet.
 struct SheetDrawing {
   std::string name;          // e.g. "sheet-01"; output file names start with it
-  double width_mm = 215.9;   // US Letter by default (REFERENCES.md)
+  double width_mm = 215.9;   // US Letter by default (docs/references.md)
   double height_mm = 279.4;
   SheetSideDrawing front;
   SheetSideDrawing back;

@@ -2,10 +2,10 @@
 // CalculiX (ccx) as an independent solver for cross-checks: an input-deck (.inp) writer for shell
 // and solid models, a runner, and readers for its .dat and .frd results. docs/fem.md §7.
 //
-// Decks use millimetres, newtons, MPa and tonnes (REFERENCES.md: the same paper plate solved about
+// Decks use millimetres, newtons, MPa and tonnes (docs/references.md: the same paper plate solved about
 // 200× faster in millimetres than in metres); results come back in SI. Shell triangles are written
 // as S6 (the same triangles with mid-side nodes added: CalculiX's S3 locks on thin plates, −97 %
-// centre deflection, REFERENCES.md) or, for comparison only, as S3. Supports become *BOUNDARY
+// centre deflection, docs/references.md) or, for comparison only, as S3. Supports become *BOUNDARY
 // (mid-side nodes of an S6 edge inherit the DOFs fixed at both its ends), coincident rigid ties
 // become shared nodes, rigid bodies (nodes tied to one reference node) become *RIGID BODY, and the
 // loads are the model's: gravity as *DLOAD GRAV (so CalculiX integrates the self-weight with its
