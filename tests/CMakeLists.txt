@@ -17,12 +17,13 @@ function(papercraft_add_gtest name)
       papercraft_missing("xvfb-run" "xvfb")
     endif()
     # The emulator wraps both test discovery and every test run (listing the tests draws
-    # nothing). One X test at a time: two `xvfb-run -a` starting together can both pick the first
-    # free display, and the one whose Xvfb then loses runs its test against the other's server
-    # with the wrong cookie ("bad X server connection. DISPLAY=:99", seen in CI on
-    # test_viz.Render.TexturedFrontAndPlainBack). The X tests take about 50 s in all.
+    # nothing). One X test at a time within a ctest run (a resource lock), and each xvfb-run
+    # starts its search for a free display at a number of its own (scripts/xvfb-run-isolated):
+    # two `xvfb-run -a` starting together can both pick the first free display, and the one whose
+    # Xvfb then loses runs its test against the other's server with the wrong cookie ("bad X
+    # server connection. DISPLAY=:99"), seen when two test runs share a machine.
     set_target_properties(${name} PROPERTIES CROSSCOMPILING_EMULATOR
-      "${PAPERCRAFT_XVFB_RUN};-a;-s;-screen 0 1280x1024x24")
+      "${PROJECT_SOURCE_DIR}/scripts/xvfb-run-isolated")
     gtest_discover_tests(${name} TEST_PREFIX "${name}." PROPERTIES LABELS "${ARG_LABELS}"
       RESOURCE_LOCK papercraft_xvfb DISCOVERY_TIMEOUT 60)
   else()
