@@ -1,5 +1,8 @@
 // common/: atomic output and lossless number text.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -125,6 +128,84 @@ TEST(Files, OutputSetRemovesOnlyTheClaimedFilesAnEarlierRunLeft) {
   EXPECT_TRUE(fs::exists(dir / "render_.png"));
   EXPECT_TRUE(fs::exists(dir / "render_top.png.txt"));
   EXPECT_EQ(entries(dir), 6u);  // sheet-1, sheet-2, notes.md, views, render_.png, render_top.png.txt
+}
+
+ino_t inode(const fs::path& path) {
+  struct stat st {};
+  EXPECT_EQ(::stat(path.c_str(), &st), 0) << path;
+  return st.st_ino;
+}
+
+TEST(Files, OutputSetExchangesTheWholeDirectoryKeepingTheUsersEntries) {
+  const fs::path dir = scratch("exchange") / "out";
+  {
+    OutputSet out(dir);
+    out.add_text("sheet-1.txt", "old");
+    out.add_text("sheet-2.txt", "old");
+    out.commit();
+  }
+  // The user's entries: a file, a nested folder, a symbolic link, an empty folder.
+  write_file_atomically(dir / "notes.md", "mine");
+  fs::create_directories(dir / "photos" / "2026");
+  write_file_atomically(dir / "photos" / "2026" / "a.jpg", "jpeg");
+  fs::create_directory(dir / "empty");
+  fs::create_symlink("notes.md", dir / "link-to-notes");
+  fs::permissions(dir, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec);
+  const ino_t before = inode(dir);
+  OutputSet out(dir);
+  out.replaces("", [](const std::string& f) { return f.compare(0, 6, "sheet-") == 0; });
+  out.add_text("sheet-1.txt", "new");
+  out.add_text("photos/2026/b.jpg", "new");
+  out.commit();
+  EXPECT_NE(inode(dir), before) << "the directory was exchanged as a whole, not updated file by file";
+  EXPECT_EQ(out.removed_message(), "removed 1 files of an earlier run: sheet-2.txt\n");
+  EXPECT_EQ(read_text_file(dir / "sheet-1.txt"), "new");
+  EXPECT_FALSE(fs::exists(dir / "sheet-2.txt"));
+  EXPECT_EQ(read_text_file(dir / "notes.md"), "mine");
+  EXPECT_EQ(read_text_file(dir / "photos" / "2026" / "a.jpg"), "jpeg");
+  EXPECT_EQ(read_text_file(dir / "photos" / "2026" / "b.jpg"), "new");
+  EXPECT_TRUE(fs::is_directory(dir / "empty"));
+  ASSERT_TRUE(fs::is_symlink(dir / "link-to-notes"));
+  EXPECT_EQ(fs::read_symlink(dir / "link-to-notes"), "notes.md");
+  EXPECT_EQ(fs::status(dir).permissions() & fs::perms::all,
+            fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec);
+  EXPECT_EQ(entries(dir.parent_path()), 1u) << "the earlier directory or a staging directory was left beside it";
+}
+
+TEST(Files, OutputSetRemovesTheStagingDirectoriesOfKilledRuns) {
+  const fs::path dir = scratch("abandoned");
+  // A process that has ended: its pid names no running process.
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ASSERT_GT(child, 0);
+  ASSERT_EQ(::waitpid(child, nullptr, 0), child);
+  const fs::path dead = dir / (".out.staging-" + std::to_string(child) + "-0");
+  const fs::path alive = dir / (".out.staging-" + std::to_string(::getppid()) + "-0");
+  const fs::path other = dir / ".other.staging-1-0";
+  for (const fs::path& p : {dead, alive, other}) {
+    fs::create_directories(p / "sub");
+    write_file_atomically(p / "sub" / "half.txt", "half");
+  }
+  OutputSet out(dir / "out");
+  EXPECT_FALSE(fs::exists(dead)) << "left by a killed run: removed";
+  EXPECT_TRUE(fs::exists(alive)) << "a running process's staging directory is left alone";
+  EXPECT_TRUE(fs::exists(other)) << "another directory's staging directory is left alone";
+  out.add_text("a.txt", "a");
+  out.commit();
+  EXPECT_EQ(read_text_file(dir / "out" / "a.txt"), "a");
+  EXPECT_FALSE(fs::exists(dir / "out" / "sub"));
+}
+
+TEST(Files, OutputSetNamesTheDirectoryWhenAFileCannotBeWritten) {
+  const fs::path dir = scratch("names") / "out";
+  OutputSet out(dir);
+  try {
+    out.add_file("x.bin", [](const fs::path& tmp) { throw InputError(tmp.string(), "no luck"); });
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), (dir / "x.bin").string()) << "the user's path, not the staging directory's";
+    EXPECT_EQ(e.reason(), "no luck");
+  }
 }
 
 TEST(Files, FormatDoubleIsShortestAndLossless) {

@@ -28,12 +28,24 @@ void write_via_temporary(const std::filesystem::path& path,
 /// Reads a whole text file; throws InputError naming the path when it cannot be read.
 std::string read_text_file(const std::filesystem::path& path);
 
-/// A set of output files committed together: every file is first written to a temporary, and
-/// only commit() renames them all into place. If the set is destroyed without commit(), the
-/// temporaries are removed, so a failed job leaves no partial output (docs/architecture.md,
-/// "Errors").
+/// A set of output files committed together: every file is first written to a staging directory
+/// beside the output directory, and only commit() makes them visible. If the set is destroyed
+/// without commit(), the staging directory is removed, so a failed job leaves no partial output
+/// (docs/architecture.md, "Errors").
+///
+/// commit() replaces the whole directory at once: the staging directory receives everything of
+/// the current directory that this run keeps (the user's files, the earlier run's files that this
+/// run neither rewrites nor claims as stale; hard links, or copies across file systems), then the
+/// two are exchanged with one renameat2(RENAME_EXCHANGE). A process killed at any point leaves
+/// either the complete earlier directory or the complete new one (docs/reliability-faults.md).
+/// Where the exchange is impossible (a file system without it, a directory that is a mount point,
+/// an entry that can be neither linked nor copied) the files are renamed into place one by one.
+/// Staging directories left by killed runs (".NAME.staging-PID-N", PID no longer running) are
+/// removed by the next OutputSet for the same directory.
 class OutputSet {
  public:
+  /// Throws InputError naming `directory` when its parent does not exist, it is not a directory,
+  /// or it (or its parent) cannot be written (read-only file system, no permission).
   explicit OutputSet(std::filesystem::path directory);
   OutputSet(const OutputSet&) = delete;
   OutputSet& operator=(const OutputSet&) = delete;
@@ -53,8 +65,9 @@ class OutputSet {
   /// The same for the names `prefix` + at least one character + `suffix` ("shelf_supported_",
   /// ".png": the renders of every view).
   void replaces(std::string subfolder, const std::string& prefix, const std::string& suffix);
-  /// Renames every staged file into place, then removes the claimed files of an earlier run
-  /// (replaces()). The directory is created if needed.
+  /// Makes every staged file visible and removes the claimed files of an earlier run (replaces()),
+  /// in one atomic step where the file system allows it (see above). The directory is created if
+  /// needed. Throws InputError naming the directory when it cannot be replaced.
   void commit();
   /// Names (relative to the directory) that commit() removed as left from an earlier run, sorted.
   const std::vector<std::string>& removed() const { return removed_; }
@@ -65,8 +78,13 @@ class OutputSet {
   const std::filesystem::path& directory() const { return directory_; }
 
  private:
+  std::vector<std::string> stale_names() const;
+  bool exchange_directories(const std::vector<std::string>& stale);
+  void commit_file_by_file(const std::vector<std::string>& stale);
+
   std::filesystem::path directory_;
-  std::filesystem::path staging_;
+  std::filesystem::path target_;   // directory_, absolute
+  std::filesystem::path staging_;  // beside target_, on the same file system
   std::vector<std::string> names_;
   std::vector<std::pair<std::string, std::function<bool(const std::string&)>>> claims_;
   std::vector<std::string> removed_;
