@@ -122,9 +122,15 @@ TEST(Render, DefaultSceneViewsDifferAndRepeatExactly) {
   options.height_px = 240;
   const Image front = render(scene, scene.view("front"), options);
   const Image top = render(scene, scene.view("top"), options);
-  const Image again = render(scene, scene.view("front"), options);
-  EXPECT_EQ(front.rgb, again.rgb);
   EXPECT_NE(front.rgb, top.rgb);
+  // Renders one after another (each its own window, all on the process's one X connection, so
+  // none meets Xvfb resetting itself) repeat byte for byte: no multisampling, and llvmpipe's
+  // result does not depend on how its threads are scheduled (docs/reliability-faults.md).
+  for (int i = 0; i < 6; ++i) {
+    const bool again_front = i % 2 == 0;
+    const Image again = render(scene, scene.view(again_front ? "front" : "top"), options);
+    EXPECT_EQ(again.rgb, again_front ? front.rgb : top.rgb) << "render " << i;
+  }
   // The backdrop (sky blue, [0.55, 0.72, 0.9]) fills the upper middle of the front view.
   const int x = 160, y = 90;
   EXPECT_GT(front.at(x, y, 2), front.at(x, y, 0) + 30) << "expected the blue backdrop";

@@ -238,7 +238,18 @@ Image snapshot(vtkRenderer* renderer, const model::Camera& view, int width, int 
   window->SetMultiSamples(0);
   window->SetSize(width, height);
   window->AddRenderer(renderer);
+  // One X connection for every render of the process. Xvfb, as xvfb-run starts it, resets
+  // itself whenever its last client disconnects and fails the connections made meanwhile; with a
+  // connection per window, the next render's could arrive during that reset, and VTK aborts
+  // ("bad X server connection"). The first window is kept, and later ones use its connection,
+  // so the server always has a client (docs/reliability-faults.md).
+  static vtkRenderWindow* connection_owner = nullptr;
+  if (connection_owner != nullptr) window->SetDisplayId(connection_owner->GetGenericDisplayId());
   window->Render();
+  if (connection_owner == nullptr) {
+    connection_owner = window;
+    connection_owner->Register(nullptr);  // kept for the life of the process
+  }
 
   vtkNew<vtkWindowToImageFilter> grab;
   grab->SetInput(window);
