@@ -263,7 +263,12 @@ TEST(Faults, SigkillAtAnyMomentLeavesTheEarlierOrTheNewRunComplete) {
   const fs::path dir = scratch("sigkill");
   const fs::path earlier = dir / "earlier";
   const fs::path out = dir / "out";
-  const Tree earlier_tree = make_earlier_run(earlier);
+  make_earlier_run(earlier);
+  // A folder of the user's with many files: the commit links each into the new directory, which
+  // makes it last long enough (tens of milliseconds) to be killed in the middle of.
+  fs::create_directory(earlier / "my-photos");
+  for (int i = 0; i < 1000; ++i) write_text(earlier / "my-photos" / ("p" + std::to_string(i) + ".txt"), std::to_string(i));
+  const Tree earlier_tree = snapshot(earlier);
   // The reference of the new run, made twice: identical files show the comparison is meaningful.
   copy_tree(earlier, out);
   const auto started = std::chrono::steady_clock::now();
@@ -277,6 +282,7 @@ TEST(Faults, SigkillAtAnyMomentLeavesTheEarlierOrTheNewRunComplete) {
   ASSERT_NE(earlier_tree, new_tree);
   ASSERT_EQ(new_tree.count("sheet-02-front.png"), 0u) << names(new_tree);
   ASSERT_EQ(new_tree.count("my-notes.txt"), 1u) << "the user's file was lost";
+  ASSERT_EQ(new_tree.count("my-photos/p999.txt"), 1u) << "the user's folder was lost";
 
   std::mt19937 rng(21);
   std::uniform_real_distribution<double> whole(0.0, 1.1), end(0.8, 1.05);
@@ -300,6 +306,34 @@ TEST(Faults, SigkillAtAnyMomentLeavesTheEarlierOrTheNewRunComplete) {
   }
   std::printf("run %.2f s; %d kills left the earlier run, %d the new one; beside it: %zu left staging directories\n",
               seconds, as_earlier, as_new, siblings(out).size() - 1);
+  // Kills inside the commit itself: the run is watched until the user's file appears in its
+  // staging directory (the commit has begun to fill it), then killed 0 to 100 ms later.
+  std::uniform_real_distribution<double> inside(0.0, 0.1);
+  int seen = 0, inside_earlier = 0, inside_new = 0;
+  constexpr int kCommitKills = 10;
+  for (int i = 0; i < kCommitKills; ++i) {
+    copy_tree(earlier, out);
+    const pid_t pid = spawn(fabricate(out, kNewArgs));
+    ASSERT_GT(pid, 0);
+    const fs::path kept = dir / (".out.staging-" + std::to_string(pid) + "-0") / "my-notes.txt";
+    bool committing = false;
+    while (!committing && ::waitpid(pid, nullptr, WNOHANG) == 0) committing = fs::exists(kept);
+    if (committing) {
+      std::this_thread::sleep_for(std::chrono::duration<double>(inside(rng)));
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, nullptr, 0);
+      ++seen;
+    }
+    const Tree after = snapshot(out);
+    const bool is_earlier = after == earlier_tree, is_new = after == new_tree;
+    EXPECT_TRUE(is_earlier || is_new) << "kill in the commit " << i << " left a mix: against the earlier "
+                                      << differences(earlier_tree, after) << "; against the new "
+                                      << differences(new_tree, after);
+    inside_earlier += committing && is_earlier;
+    inside_new += committing && is_new;
+  }
+  std::printf("%d of %d runs killed inside the commit: %d left the earlier run, %d the new one\n", seen,
+              kCommitKills, inside_earlier, inside_new);
   // The next run removes what killed runs left beside the directory, and completes.
   copy_tree(earlier, out);
   ASSERT_EQ(shell(fabricate(out, kNewArgs)).status, 0);
