@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -251,6 +252,12 @@ pid_t spawn(const std::string& command) {
   return error == 0 ? pid : -1;
 }
 
+// The inode of `path` (0 when it does not exist).
+ino_t inode_of(const fs::path& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 ? st.st_ino : 0;
+}
+
 void copy_tree(const fs::path& from, const fs::path& to) {
   fs::remove_all(to);
   fs::copy(from, to, fs::copy_options::recursive | fs::copy_options::copy_symlinks);
@@ -334,6 +341,25 @@ TEST(Faults, SigkillAtAnyMomentLeavesTheEarlierOrTheNewRunComplete) {
   }
   std::printf("%d of %d runs killed inside the commit: %d left the earlier run, %d the new one\n", seen,
               kCommitKills, inside_earlier, inside_new);
+  // Kills at the first change anyone watching the directory can see (its inode, or that of a file
+  // this run rewrites): where files were renamed into place one by one, about a quarter of such
+  // kills left a mix (docs/reliability-faults.md).
+  constexpr int kFirstChangeKills = 10;
+  for (int i = 0; i < kFirstChangeKills; ++i) {
+    copy_tree(earlier, out);
+    const ino_t directory = inode_of(out), file = inode_of(out / "support_steps.csv");
+    const pid_t pid = spawn(fabricate(out, kNewArgs));
+    ASSERT_GT(pid, 0);
+    while (::waitpid(pid, nullptr, WNOHANG) == 0) {
+      if (inode_of(out) != directory || inode_of(out / "support_steps.csv") != file) break;
+    }
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, nullptr, 0);
+    const Tree after = snapshot(out);
+    EXPECT_TRUE(after == earlier_tree || after == new_tree)
+        << "kill at the first change " << i << " left a mix: against the earlier " << differences(earlier_tree, after)
+        << "; against the new " << differences(new_tree, after);
+  }
   // The next run removes what killed runs left beside the directory, and completes.
   copy_tree(earlier, out);
   ASSERT_EQ(shell(fabricate(out, kNewArgs)).status, 0);
