@@ -137,6 +137,9 @@ fs::path write_cube(const fs::path& dir) {
   return obj;
 }
 
+// Whether this process may make a private mount namespace (root with CAP_SYS_ADMIN).
+bool can_unshare_mounts() { return ::geteuid() == 0 && shell("unshare -m true").status == 0; }
+
 // Runs `command` with `out` read-only and returns its result; status 97 when this machine cannot
 // make a directory read-only for the user running the tests. As root, permission bits do not stop
 // writes, so `out` becomes a read-only bind mount in a private mount namespace (unshare -m: the
@@ -149,6 +152,7 @@ CommandResult run_read_only(const fs::path& out, const std::string& command) {
     fs::permissions(out, fs::perms::owner_write, fs::perm_options::add);
     return result;
   }
+  if (!can_unshare_mounts()) return {97, "unshare -m is refused"};
   const fs::path script = out.parent_path().parent_path() / (out.filename().string() + "-read-only.sh");
   write_text(script, "mount --bind " + out.string() + " " + out.string() + " && mount -o remount,bind,ro " +
                          out.string() + " || exit 97\n" + command + "\n");
@@ -193,7 +197,9 @@ TEST(Faults, ReadOnlyOutputDirectoryIsRefusedByUnfoldAndLeftAsItWas) {
 // filler takes the rest of it, then the new run must fail naming the file it could not write.
 TEST(Faults, FullDiskFailsNamingTheFileAndKeepsTheEarlierRun) {
   const fs::path dir = scratch("disk_full");
-  if (::geteuid() != 0) GTEST_SKIP() << "mounting a small tmpfs needs root; FileSizeLimit covers EFBIG";
+  if (!can_unshare_mounts()) {
+    GTEST_SKIP() << "mounting a small tmpfs needs root with CAP_SYS_ADMIN (unshare -m); FileSizeLimit covers EFBIG";
+  }
   const fs::path mnt = dir / "tmpfs";
   const fs::path out = mnt / "out";
   fs::create_directories(mnt);
