@@ -53,6 +53,35 @@ std::string short_parse_message(const std::string& message) {
   return after_head(message, ": ");
 }
 
+// Thrown by parse_json's callback when a value opens a level past kMaxJsonDepth.
+struct TooDeep {};
+
+// The byte offset of the bracket that opens level `limit` + 1 in `text`, which nlohmann has read
+// up to there without a syntax error (so strings are well formed and brackets balance so far).
+std::size_t offset_past_depth(std::string_view text, std::size_t limit) {
+  std::size_t depth = 0;
+  bool in_string = false, escaped = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (escaped) {
+        escaped = false;
+      } else if (c == '\\') {
+        escaped = true;
+      } else if (c == '"') {
+        in_string = false;
+      }
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > limit) return i;
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return text.size();
+}
+
 std::string joined(const std::set<std::string>& keys) {
   std::string list;
   for (const auto& k : keys) list += (list.empty() ? "" : ", ") + k;
@@ -84,8 +113,22 @@ std::string quote_json(const Json& value, std::size_t limit, std::size_t keep) {
 
 template <class Json>
 Json parse_json(std::string_view text, const std::string& source, const JsonParseWording& wording) {
+  // nlohmann's parser keeps its own stack, but copying, dumping or comparing a value recurses once
+  // per level, and so does the parser when an ordered object's storage grows past a deep member:
+  // deeper text is refused before such a value exists.
+  const typename Json::parser_callback_t bound_depth =
+      [](int depth, typename Json::parse_event_t event, Json&) {
+        const bool opens = event == Json::parse_event_t::object_start ||
+                           event == Json::parse_event_t::array_start;
+        if (opens && static_cast<std::size_t>(depth) >= kMaxJsonDepth) throw TooDeep{};
+        return true;
+      };
   try {
-    return Json::parse(text.begin(), text.end());
+    return Json::parse(text.begin(), text.end(), bound_depth);
+  } catch (const TooDeep&) {
+    throw InputError(source + ":" + json_line_column(text, offset_past_depth(text, kMaxJsonDepth) + 1),
+                     "arrays and objects nested more than " + std::to_string(kMaxJsonDepth) +
+                         " deep (the limit of every JSON file this program reads)");
   } catch (const typename Json::parse_error& e) {
     const std::string message = wording.short_message ? short_parse_message(e.what()) : e.what();
     throw InputError(source + ":" + json_line_column(text, e.byte),

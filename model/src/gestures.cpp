@@ -1910,11 +1910,14 @@ SessionReplay replay(const json& root, const std::string& source,
 }  // namespace
 
 bool is_gesture_session(std::string_view text) {
+  // Text that is not JSON, or nests too deep, is no session: the scene reader names the error.
   try {
-    const json root = json::parse(text.begin(), text.end());
+    const json root = parse_json<json>(text, "session");
     if (!root.is_object()) return false;
     const auto it = root.find("format");
     return it != root.end() && it->is_string() && it->get<std::string>() == kGestureSessionFormat;
+  } catch (const InputError&) {
+    return false;
   } catch (const json::exception&) {
     return false;
   }

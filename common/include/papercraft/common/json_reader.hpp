@@ -39,7 +39,12 @@ struct JsonParseWording {
   bool number_overflow_is_input_error = true;
 };
 
-/// Parses `text`; a syntax error is an InputError placed at "source:line:column".
+/// The deepest nesting of arrays and objects parse_json accepts; scenes, sessions, FOLD files and
+/// paper types need fewer than 10 levels.
+inline constexpr std::size_t kMaxJsonDepth = 1000;
+
+/// Parses `text`; a syntax error, or arrays and objects nested more than kMaxJsonDepth deep, is an
+/// InputError placed at "source:line:column".
 template <class Json>
 Json parse_json(std::string_view text, const std::string& source,
                 const JsonParseWording& wording = {});
