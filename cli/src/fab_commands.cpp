@@ -158,9 +158,23 @@ void write_fabrication(const FabricateOptions& options, const fab::LoadedScene& 
 
 }  // namespace
 
+void check_support_flags(const SupportFlags& flags) {
+  const std::pair<const char*, const std::optional<double>&> weights[] = {
+      {"--kI", flags.k_visibility}, {"--kD", flags.k_deformation}};
+  for (const auto& [flag, value] : weights) {
+    if (value && !(*value >= 0.0 && *value <= 1.0)) {
+      throw InputError(std::string(flag) + " " + format_double(*value), "must be in [0, 1] (Eq. 9: kI + kD = 1)");
+    }
+  }
+  if (flags.ring_views < 0 || flags.ring_views > 360) {
+    throw InputError("--ring-views " + std::to_string(flags.ring_views), "must be 0..360 (0: no ring views)");
+  }
+}
+
 int run_fabricate(const FabricateOptions& options) {
   const auto started = std::chrono::steady_clock::now();
   const fab::FabricationSettings settings = sheet_settings(options);
+  check_support_flags(options.flags);
   const fab::LoadedScene loaded = fab::load_for_fabrication(options.scene, options.flags, options.scale);
   const fab::SupportOptions support_options = fab::resolve_support_options(loaded.scene, options.flags);
   require_display(options.render);
@@ -202,6 +216,7 @@ int run_sweep(const SweepOptions& options) {
     }
     params.push_back(std::move(p));
   }
+  check_support_flags(options.flags);
   const fab::LoadedScene loaded = fab::load_for_fabrication(options.scene, options.flags);
   const fab::SupportOptions base = fab::resolve_support_options(loaded.scene, options.flags);
   const experiments::SweepSettings settings = experiments::expand_sweep(base, std::move(params));

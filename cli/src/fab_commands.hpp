@@ -16,6 +16,11 @@ namespace papercraft::cli {
 /// The support flags every command that places supports takes (fabricate, sweep, simulate).
 using SupportFlags = fab::SupportOverrides;
 
+/// Checks the flags as given, before kI = 1 - kD (or kD = 1 - kI) fills in the other weight, so a
+/// bad value is blamed on the flag that holds it. InputError names the flag, the value and the
+/// allowed range.
+void check_support_flags(const SupportFlags& flags);
+
 struct FabricateOptions {
   std::filesystem::path scene;
   std::filesystem::path output_dir;

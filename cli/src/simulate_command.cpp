@@ -137,6 +137,7 @@ void print_summary(const check::SimulationResult& sim, const fab::Json& summary,
 int run_simulate(const SimulateCommandOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const check::SimulateOptions so = shell_options(options);
+  check_support_flags(options.flags);
   const fab::LoadedScene loaded = fab::load_for_fabrication(options.scene, options.flags);
   check::paper_material(loaded.paper, so);  // bad material values fail here, before any work
   if (options.render && !viz::display_available()) {

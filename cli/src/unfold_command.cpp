@@ -50,6 +50,9 @@ fab::SheetOutputOptions parse_formats(const std::string& text) {
   return o;
 }
 
+// The largest --scale: a model of 1 mm printed at this scale is 1 km across.
+constexpr double kMaxUnfoldScale = 1e6;
+
 // The paper, margins and tabs of the flags, checked in the order the user reads them.
 fab::FabricationSettings unfold_settings(const UnfoldCommandOptions& o) {
   fab::FabricationSettings settings;
@@ -57,7 +60,12 @@ fab::FabricationSettings unfold_settings(const UnfoldCommandOptions& o) {
   settings.sheet.margin_mm = o.margin_mm;
   settings.sheet.spacing_mm = o.spacing_mm;
   (void)settings.sheet.printable();  // validates
-  if (o.scale < 0.0 || !std::isfinite(o.scale)) throw InputError("--scale", "must be positive");
+  // A printed size beyond kMaxUnfoldScale times the model's fits no paper, and its areas overflow.
+  if (o.scale && !(*o.scale > 0.0 && *o.scale <= kMaxUnfoldScale)) {
+    throw InputError("--scale " + format_significant(*o.scale, 6),
+                     "must be a positive number, at most " + format_significant(kMaxUnfoldScale, 6) +
+                         " (printed size over model size)");
+  }
   if (!o.no_tabs) {
     settings.guides.width_mm = o.tab_mm;
     if (!(o.tab_mm >= settings.guides.min_width_mm) || !std::isfinite(o.tab_mm)) {
@@ -89,11 +97,11 @@ model::Scene load_input(const UnfoldCommandOptions& o, bool is_scene, fab::Unfol
   model::Scene scene;
   if (is_scene) {
     scene = model::load_scene(o.input);
-    uo.scale = o.scale > 0.0 ? o.scale : scene.settings.physical_scale;
+    uo.scale = o.scale.value_or(scene.settings.physical_scale);
     return scene;
   }
   if (!o.components.empty()) throw InputError("--component", "applies to scene files only");
-  uo.scale = o.scale > 0.0 ? o.scale : 1.0;
+  uo.scale = o.scale.value_or(1.0);
   // The mesh's own checks name the file and the first bad polygon, edge or vertex.
   model::MeshImportOptions mo;
   const model::MeshImport m = model::import_mesh_file(o.input, mo);

@@ -13,7 +13,7 @@ namespace papercraft::cli {
 struct UnfoldCommandOptions {
   std::filesystem::path input;  // .obj .off .ply .stl mesh, or a scene .json
   std::filesystem::path output_dir;
-  double scale = 0.0;            // printed size over model size; 0: the scene's (meshes: 1)
+  std::optional<double> scale;   // printed size over model size; unset: the scene's (meshes: 1)
   std::string paper = "letter";  // letter, a4, a3, legal, tabloid, WxHmm
   double margin_mm = 10.0;
   double spacing_mm = 2.0;

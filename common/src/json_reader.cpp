@@ -135,8 +135,8 @@ Json parse_json(std::string_view text, const std::string& source, const JsonPars
                      std::string(wording.prefix) + message);
   } catch (const typename Json::out_of_range& e) {
     if (!wording.number_overflow_is_input_error) throw;
-    const std::string message = wording.short_message ? after_head(e.what(), "] ") : e.what();
-    throw InputError(source, std::string(wording.prefix) + message);
+    // nlohmann's "[json.exception.out_of_range.406] " head says nothing a reader needs.
+    throw InputError(source, std::string(wording.prefix) + after_head(e.what(), "] "));
   }
 }
 

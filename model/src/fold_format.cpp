@@ -833,8 +833,7 @@ FoldImport import_crease_pattern(const FoldPattern& fp, const FoldImportOptions&
 
 FoldImport parse_fold(std::string_view text, const std::string& source, const FoldImportOptions& options) {
   options.validate();
-  // FOLD messages keep nlohmann's whole text.
-  const json root = parse_json<json>(text, source, {.short_message = false});
+  const json root = parse_json<json>(text, source);
   if (!root.is_object()) throw InputError(source, "a FOLD file is a JSON object, not " + describe(root));
   FoldImport out;
   FoldImportReport& report = out.report;

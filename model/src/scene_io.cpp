@@ -1319,9 +1319,8 @@ void save_scene(const Scene& scene, const std::filesystem::path& path) {
 std::string operation_to_json(const Operation& operation) { return op_to(operation).dump(); }
 
 Operation operation_from_json(std::string_view text, const std::string& source) {
-  // Single operations keep nlohmann's whole message and its number-overflow exception.
-  const json j = parse_json<json>(
-      text, source, {.short_message = false, .number_overflow_is_input_error = false});
+  // Single operations keep nlohmann's whole message for syntax errors.
+  const json j = parse_json<json>(text, source, {.short_message = false});
   return op_from(j, source);
 }
 

@@ -643,6 +643,11 @@ std::uint32_t scale(Component& c, const Scale& op) {
   require_finite(op.factor, "scale factor");
   require_finite(op.center, "scale center");
   if (!(op.factor > 0.0)) throw InputError("scale factor must be positive, not " + format_significant(op.factor, 6));
+  const double scaled = c.length_scale() * op.factor;
+  if (!(scaled >= 1.0 / kGeometryRange && scaled <= kGeometryRange)) {
+    throw InputError("scale factor " + format_significant(op.factor, 6) + " makes the sheet " +
+                     format_significant(scaled, 6) + " m across; " + geometry_range_text());
+  }
   Transaction tx(c, op);
   for (VertexId v : c.live_vertices()) {
     Vertex& data = tx.vertex(v);

@@ -1,6 +1,10 @@
 #include "transaction.hpp"
 
+#include <cmath>
+
+#include "geometry.hpp"
 #include "papercraft/common/errors.hpp"
+#include "papercraft/common/format.hpp"
 
 namespace papercraft::model {
 
@@ -135,8 +139,48 @@ void classify(const std::vector<Elem>& storage, std::size_t first_new,
 
 }  // namespace
 
+std::string geometry_range_text() {
+  return "sheets must be " + format_significant(1.0 / kGeometryRange, 6) + " m to " +
+         format_significant(kGeometryRange, 6) +
+         " m across (the kernel's range, docs/scene-format.md \"Range\")";
+}
+
+void Transaction::check_range() const {
+  const double scale = ComponentAccess::length_scale(c_);
+  if (!(scale >= 1.0 / kGeometryRange && scale <= kGeometryRange)) {
+    throw InputError("makes the sheet " + format_significant(scale, 6) + " m across; " +
+                     geometry_range_text());
+  }
+  const double limit = kGeometryRange * scale;
+  const auto& vertices = ComponentAccess::vertices(c_);
+  for (const auto& [id, before] : record_.vertices_before) check_vertex_range(id, vertices[id.index()], limit);
+  for (std::size_t i = first_new_vertex_; i < vertices.size(); ++i) {
+    check_vertex_range(VertexId(static_cast<std::uint32_t>(i)), vertices[i], limit);
+  }
+}
+
+void Transaction::check_vertex_range(VertexId v, const Vertex& data, double limit) const {
+  const char* space = nullptr;
+  double value = 0.0;
+  if (!(data.position.cwiseAbs().maxCoeff() <= limit)) {
+    space = "in the world";
+    value = data.position.cwiseAbs().maxCoeff();
+  } else if (!(data.material.cwiseAbs().maxCoeff() <= limit)) {
+    space = "on the sheet";
+    value = data.material.cwiseAbs().maxCoeff();
+  } else {
+    return;
+  }
+  const double scale = ComponentAccess::length_scale(c_);
+  throw InputError("puts vertex " + to_string(v) + " " + format_significant(value, 6) + " m from the origin " +
+                   space + ", beyond the kernel's range of " + format_significant(kGeometryRange, 6) +
+                   " sheet extents (" + format_significant(limit, 6) + " m for this " +
+                   format_significant(scale, 6) + " m sheet; docs/scene-format.md, \"Range\")");
+}
+
 std::uint32_t Transaction::commit() {
   PAPERCRAFT_ASSERT(!committed_, "transaction committed twice");
+  check_range();
   classify(ComponentAccess::vertices(c_), first_new_vertex_, record_.vertices_before,
            record_.vertices_after, record_.created.vertices, record_.hidden.vertices,
            record_.changed.vertices);

@@ -22,6 +22,10 @@ struct ComponentAccess {
   static bool& has_sheet(Component& c) { return c.has_sheet_; }
 };
 
+/// "sheets must be 0.0001 m to 10000 m across (the kernel's range, ...)": the reason of every
+/// refusal of a length scale outside kGeometryRange.
+std::string geometry_range_text();
+
 class Transaction {
  public:
   Transaction(Component& component, Operation operation);
@@ -51,10 +55,14 @@ class Transaction {
   void set_has_sheet(bool sheet);
   OperationRecord& record() { return record_; }
 
-  /// Finalises the record and appends it; returns its index.
+  /// Finalises the record and appends it; returns its index. InputError (and the transaction
+  /// rolls back) if the operation leaves the kernel's range (kGeometryRange).
   std::uint32_t commit();
 
  private:
+  void check_range() const;
+  void check_vertex_range(VertexId v, const Vertex& data, double limit) const;
+
   template <class IdT, class Elem>
   Elem& touch(std::vector<Elem>& storage, std::size_t first_new,
               std::unordered_map<std::uint32_t, std::size_t>& seen,

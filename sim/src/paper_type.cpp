@@ -176,10 +176,9 @@ void PaperType::validate(const std::string& where) const {
 }
 
 PaperType parse_paper_type(const std::string& json_text, const std::string& where) {
-  // Paper types keep nlohmann's whole message and its number-overflow exception.
-  const json doc = parse_json<json>(
-      json_text, where,
-      {.prefix = "invalid JSON: ", .short_message = false, .number_overflow_is_input_error = false});
+  // Paper types keep nlohmann's whole message for syntax errors.
+  const json doc =
+      parse_json<json>(json_text, where, {.prefix = "invalid JSON: ", .short_message = false});
   if (!doc.is_object()) fail(where, "", "the top level must be a JSON object");
   PaperObject top(doc, where, JsonStyle::Pointers);
   top.allow_only({"format", "format_version", "name", "description", "grammage_g_m2",

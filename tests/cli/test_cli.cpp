@@ -112,5 +112,117 @@ TEST(Cli, RenderErrorsAreInputErrors) {
   EXPECT_FALSE(fs::exists(dir / "out"));
 }
 
+// A value nested 100,000 or 1,000,000 deep where another type is expected, through every command
+// that reads JSON: exit 2 naming the file, the place and the limit (it used to overflow the stack).
+TEST(Cli, JsonNestedTooDeepExitsTwoNamingTheFileAndTheLimit) {
+  const fs::path dir = scratch("cli_deep_json");
+  const std::string limit = "arrays and objects nested more than 1000 deep";
+  for (std::size_t depth : {std::size_t{100000}, std::size_t{1000000}}) {
+    SCOPED_TRACE(depth);
+    const std::string deep = std::string(depth, '[') + std::string(depth, ']');
+    const fs::path scene = dir / "scene.json", session = dir / "session.json", fold = dir / "deep.fold",
+                   paper = dir / "paper.json";
+    write(scene, R"({"format":"papercraft3d-scene","version":1,"views":[{"name":"v","up":)" + deep +
+                     R"(,"eye":[0,0,1]}]})");
+    write(session, R"({"format":"papercraft3d-gestures","version":1,"scene":{"format":"papercraft3d-scene","name":)" +
+                       deep + R"(,"version":1}})");
+    write(fold, R"({"file_spec":1,"vertices_coords":)" + deep + R"(,"faces_vertices":[]})");
+    write(paper, R"({"format":"papercraft.paper-type","format_version":1,"name":)" + deep + R"(,"x":1})");
+    const std::pair<std::string, std::string> cases[] = {
+        {"info " + scene.string(), scene.string() + ":1:"},
+        {"build " + scene.string() + " -o " + (dir / "b").string(), scene.string() + ":1:"},
+        {"fabricate " + scene.string() + " -o " + (dir / "f").string(), scene.string() + ":1:"},
+        {"simulate " + scene.string() + " -o " + (dir / "s").string(), scene.string() + ":1:"},
+        {"replay " + session.string() + " -o " + (dir / "r.json").string(), session.string() + ":1:"},
+        {"build " + session.string() + " -o " + (dir / "b").string(), session.string() + ":1:"},
+        {"import " + fold.string() + " --scene " + (dir / "i.json").string() + " --create --name x", fold.string() + ":1:"},
+        {"fabricate " + planar_demo_scene() + " --supports-only -o " + (dir / "f").string() + " --paper-type " +
+             paper.string(),
+         paper.string() + ":1:"},
+    };
+    for (const auto& [args, where] : cases) {
+      const CommandResult r = run(args);
+      EXPECT_EQ(r.status, 2) << args << "\n" << r.output;
+      EXPECT_NE(r.output.find(where), std::string::npos) << args << "\n" << r.output;
+      EXPECT_NE(r.output.find(limit), std::string::npos) << args << "\n" << r.output;
+    }
+    for (const char* out : {"b", "f", "s", "r.json", "i.json"}) EXPECT_FALSE(fs::exists(dir / out)) << out;
+  }
+}
+
+// The three inputs that passed their operation's checks and failed only the final invariant
+// check (exit 1): now refused where the operation is applied, naming it and the kernel's range.
+TEST(Cli, GeometryOutsideTheKernelsRangeExitsTwoNamingTheOperation) {
+  const fs::path dir = scratch("cli_range");
+  const std::string sheets = R"({"format":"papercraft3d-scene","version":1,"components":[
+    {"name":"a","log":[{"op":"create_sheet","shape":"rectangle","width_m":0.1,"height_m":0.1}A]},
+    {"name":"b","log":[{"op":"create_sheet","shape":"rectangle","width_m":0.1,"height_m":0.1}]}]B})";
+  auto scene = [&](const std::string& log, const std::string& assembly) {
+    std::string s = sheets;
+    s.replace(s.find("}A]"), 3, "}" + log + "]");
+    s.replace(s.find("]B}"), 3, "]" + assembly + "}");
+    return s;
+  };
+  const std::string pin = R"({"op":"pin","a":{"component":"a","point":[0.05,0.05]},"b":{"component":"b","point":[0.05,0.05]}})";
+  const std::pair<std::string, std::string> cases[] = {
+      {scene(R"(,{"op":"scale","factor":1e100})", ""),
+       "components[0] ('a'): operation 1 (scale): scale factor 1e+100 makes the sheet 1e+99 m across; sheets must be "
+       "0.0001 m to 10000 m across"},
+      {scene(R"(,{"op":"scale","factor":1e300})", ""),
+       "components[0] ('a'): operation 1 (scale): scale factor 1e+300 makes the sheet 1e+299 m across"},
+      {scene("", R"(,"assembly":[{"op":"translate","target":"a","by_m":[1e9,0,0]},)" + pin + "]"),
+       "assembly[0] (translate): component 'a': operation 1 (transform): puts vertex v0 1e+09 m from the origin in the "
+       "world, beyond the kernel's range of 10000 sheet extents (1000 m for this 0.1 m sheet"},
+      {scene(R"(,{"op":"extend","edge":[0.1,0.05],"p0":[2147483648,0],"p1":[2147483648,0.1]},
+               {"op":"crease","p0":[0.05,0],"p1":[0.05,0.1]},{"op":"fold","edge":[0.05,0.05],"angle_deg":90})",
+             R"(,"assembly":[)" + pin + "]"),
+       "components[0] ('a'): operation 1 (extend): puts vertex v4 2.14748e+09 m from the origin in the world"},
+  };
+  for (const auto& [text, message] : cases) {
+    write(dir / "s.json", text);
+    for (const std::string command : {"info", "build"}) {
+      const CommandResult r = run(command + " " + (dir / "s.json").string() + (command == "build" ? " -o " + (dir / "out").string() : ""));
+      EXPECT_EQ(r.status, 2) << r.output;
+      EXPECT_NE(r.output.find((dir / "s.json").string() + ": " + message), std::string::npos) << r.output;
+      EXPECT_FALSE(fs::exists(dir / "out"));
+    }
+  }
+}
+
+// Messages that named the wrong thing or nothing: each names the flag or the file now.
+TEST(Cli, FlagAndFormatMessagesNameTheirFlagOrFile) {
+  const fs::path dir = scratch("cli_messages");
+  const std::string demo = planar_demo_scene();
+  const std::string out = " -o " + (dir / "out").string();
+  write(dir / "bad.fold", "{\"file_spec\": 1,,}");
+  write(dir / "big.fold", "{\"file_spec\": 1e999}");
+  write(dir / "paper.json", R"({"format":"papercraft.paper-type","format_version":1e999})");
+  const std::pair<std::string, std::string> cases[] = {
+      {"fabricate " + demo + out + " --kD 1e999", "papercraft: error: --kD inf: must be in [0, 1] (Eq. 9: kI + kD = 1)"},
+      {"fabricate " + demo + out + " --kD 2", "papercraft: error: --kD 2: must be in [0, 1]"},
+      {"simulate " + demo + out + " --kI -0.5", "papercraft: error: --kI -0.5: must be in [0, 1]"},
+      {"fabricate " + demo + out + " --ring-views -1", "papercraft: error: --ring-views -1: must be 0..360 (0: no ring views)"},
+      {"fabricate " + demo + out + " --ring-views 100000", "papercraft: error: --ring-views 100000: must be 0..360"},
+      {"unfold " + demo + out + " --scale 0",
+       "papercraft: error: --scale 0: must be a positive number, at most 1e+06 (printed size over model size)"},
+      {"unfold " + demo + out + " --scale -2", "papercraft: error: --scale -2: must be a positive number"},
+      {"unfold " + demo + out + " --scale 1e308", "papercraft: error: --scale 1e+308: must be a positive number, at most 1e+06"},
+      {"import " + (dir / "bad.fold").string() + " --scene " + (dir / "i.json").string() + " --create --name x",
+       "papercraft: error: " + (dir / "bad.fold").string() +
+           ":1:17: malformed JSON: syntax error while parsing object key - unexpected ','; expected string literal\n"},
+      {"import " + (dir / "big.fold").string() + " --scene " + (dir / "i.json").string() + " --create --name x",
+       "papercraft: error: " + (dir / "big.fold").string() + ": malformed JSON: number overflow parsing '1e999'\n"},
+      {"fabricate " + demo + out + " --supports-only --paper-type " + (dir / "paper.json").string(),
+       "papercraft: error: " + (dir / "paper.json").string() + ": invalid JSON: number overflow parsing '1e999'\n"},
+  };
+  for (const auto& [args, message] : cases) {
+    const CommandResult r = run(args);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find(message), std::string::npos) << args << "\n" << r.output;
+    EXPECT_FALSE(fs::exists(dir / "out"));
+    EXPECT_FALSE(fs::exists(dir / "i.json"));
+  }
+}
+
 }  // namespace
 }  // namespace papercraft::cli::testing

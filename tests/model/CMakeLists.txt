@@ -10,6 +10,7 @@ papercraft_add_gtest(test_model
     test_example_scenes.cpp
     test_fold.cpp
     test_import.cpp
+    test_input_limits.cpp
     test_invariants.cpp
     test_scene_io.cpp
     test_sheet.cpp

@@ -92,7 +92,7 @@ TEST(MeshReaders, ObjErrorsNameTheLine) {
   EXPECT_INPUT_ERROR(import_text("v 0 0 0\nv 1e300 0 0\nv 0 1e300 0\nf 1 2 3\n", MeshFormat::Obj),
                      "vertex 1 of the file has a coordinate of magnitude 1e+300 (placed), beyond 1e100");
   MeshImportOptions shrunk;
-  shrunk.placement.scale = 1e-250;  // placed, they are small enough
+  shrunk.placement.scale = 1e-300;  // placed, they are small enough (1 m, in the kernel's range)
   EXPECT_EQ(import_text("v 0 0 0\nv 1e300 0 0\nv 0 1e300 0\nf 1 2 3\n", MeshFormat::Obj, shrunk).mesh.faces.size(), 1u);
 }
 

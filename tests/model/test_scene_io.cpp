@@ -139,10 +139,11 @@ TEST(SceneIO, BadInputNamesTheFileOperationAndReason) {
   EXPECT_INPUT_ERROR(load_scene("/nonexistent/scene.json"), "/nonexistent/scene.json: no such file");
 }
 
-// A message quotes the start of an offending value; a value nested 100,000 deep is quoted by its
-// first characters without being serialised whole.
+// A message quotes the start of an offending value; a value nested 900 deep (under the readers'
+// limit, tests/model/test_input_limits.cpp) is quoted by its first characters without being
+// serialised whole.
 TEST(SceneIO, DeeplyNestedValueIsQuotedByItsPrefix) {
-  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  const std::string deep = std::string(900, '[') + std::string(900, ']');
   EXPECT_INPUT_ERROR(parse_scene(with_log(R"(, {"op": "fold", "edge": [0.1, 0.1], "angle_deg": )" + deep + "}"), "s.json"),
                      "operation 2: field 'angle_deg' must be a number, not " + std::string(57, '[') + "...");
   EXPECT_INPUT_ERROR(parse_scene(with_log(R"(, {"op": "fold", "edge": [0.1, 0.1], "angle_deg": [1, {"a": "b"}, true]})"), "s.json"),

@@ -32,7 +32,8 @@ struct JsonParseWording {
   /// Put before nlohmann's message.
   std::string_view prefix = "malformed JSON: ";
   /// Drop nlohmann's "[json.exception.parse_error.101] parse error at line 1, column 2: " head
-  /// (the line and column come first in the InputError's place already).
+  /// of a syntax error (the line and column come first in the InputError's place already). A
+  /// number overflow's "[json.exception.out_of_range.406] " head is always dropped.
   bool short_message = true;
   /// A number too large for a double ("1e999") is an InputError naming the source; when false,
   /// nlohmann's out_of_range exception passes through.

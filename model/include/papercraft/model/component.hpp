@@ -145,6 +145,15 @@ struct FaceFrame {
   double distance_to_plane(const Eigen::Vector3d& p) const { return (p - origin).dot(normal); }
 };
 
+/// The kernel's working range, one factor either way: a component's length scale (its sheet's
+/// extent) lies in [1 / kGeometryRange, kGeometryRange] metres, and every coordinate of its
+/// vertices, in the world and on the sheet, lies within kGeometryRange length scales of the
+/// origin. Rounding of such a coordinate (2.2e-16 x 1e4 = 2.2e-12 length scales) stays under the
+/// smallest tolerance (snap_tolerance, 1e-11 length scales), and areas and their squares stay far
+/// from overflow and underflow. Every operation that would leave the range is refused with an
+/// InputError (docs/scene-format.md, "Range").
+inline constexpr double kGeometryRange = 1e4;
+
 class Component {
  public:
   Component() = default;
