@@ -32,14 +32,20 @@ struct JsonParseWording {
   /// Put before nlohmann's message.
   std::string_view prefix = "malformed JSON: ";
   /// Drop nlohmann's "[json.exception.parse_error.101] parse error at line 1, column 2: " head
-  /// (the line and column come first in the InputError's place already).
+  /// of a syntax error (the line and column come first in the InputError's place already). A
+  /// number overflow's "[json.exception.out_of_range.406] " head is always dropped.
   bool short_message = true;
   /// A number too large for a double ("1e999") is an InputError naming the source; when false,
   /// nlohmann's out_of_range exception passes through.
   bool number_overflow_is_input_error = true;
 };
 
-/// Parses `text`; a syntax error is an InputError placed at "source:line:column".
+/// The deepest nesting of arrays and objects parse_json accepts; scenes, sessions, FOLD files and
+/// paper types need fewer than 10 levels.
+inline constexpr std::size_t kMaxJsonDepth = 1000;
+
+/// Parses `text`; a syntax error, or arrays and objects nested more than kMaxJsonDepth deep, is an
+/// InputError placed at "source:line:column".
 template <class Json>
 Json parse_json(std::string_view text, const std::string& source,
                 const JsonParseWording& wording = {});
