@@ -10,6 +10,7 @@
 #include <charconv>
 #include <csignal>
 #include <cstdio>  // renameat2, RENAME_EXCHANGE, RENAME_NOREPLACE (glibc 2.28+, _GNU_SOURCE)
+#include <array>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -355,6 +356,25 @@ std::string OutputSet::removed_message() const {
   list("removed ", removed_);
   list("could not remove ", kept_);
   return text;
+}
+
+void require_complete_png(const std::filesystem::path& path, const std::string& name) {
+  // The last 12 bytes of every PNG: the IEND chunk's zero length, its type and its CRC.
+  static constexpr std::array<unsigned char, 12> kIend{0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xAE, 0x42, 0x60, 0x82};
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  std::array<unsigned char, 12> tail{};
+  bool complete = false;
+  if (!ec && size >= tail.size()) {
+    std::ifstream in(path, std::ios::binary);
+    in.seekg(static_cast<std::streamoff>(size - tail.size()));
+    in.read(reinterpret_cast<char*>(tail.data()), static_cast<std::streamsize>(tail.size()));
+    complete = in && tail == kIend;
+  }
+  if (!complete) {
+    throw InputError(name, "write failed: the PNG was cut short at " + std::to_string(ec ? 0 : size) +
+                               " bytes (a full disk or a file size limit)");
+  }
 }
 
 }  // namespace papercraft

@@ -227,7 +227,8 @@ TEST(Faults, FullDiskFailsNamingTheFileAndKeepsTheEarlierRun) {
 }
 
 // A file-size limit (`ulimit -f`, with SIGXFSZ ignored so that write() fails with EFBIG): any
-// user can run it. 40 KiB stops the larger SVG sheets (written by write_file_atomically).
+// user can run it. 40 KiB stops the larger SVG sheets (written by write_file_atomically) and the
+// PNGs.
 TEST(Faults, FileSizeLimitFailsNamingTheFileAndKeepsTheEarlierRun) {
   const fs::path out = scratch("file_size") / "out";
   const Tree before = make_earlier_run(out);
@@ -235,7 +236,24 @@ TEST(Faults, FileSizeLimitFailsNamingTheFileAndKeepsTheEarlierRun) {
   EXPECT_EQ(result.status, 2) << result.output;
   EXPECT_NE(result.output.find("papercraft: error: " + out.string() + "/"), std::string::npos)
       << "names the file: " << result.output;
-  EXPECT_NE(result.output.find("File too large"), std::string::npos) << result.output;
+  // The SVGs and the PNGs are written in parallel: whichever meets the limit first is named, an
+  // SVG with the system's reason, a PNG by its missing end.
+  EXPECT_TRUE(result.output.find("File too large") != std::string::npos ||
+              result.output.find("the PNG was cut short") != std::string::npos)
+      << result.output;
+  EXPECT_TRUE(snapshot(out) == before) << "the earlier run changed: " << differences(before, snapshot(out));
+  EXPECT_EQ(siblings(out), std::vector<std::string>{}) << "left beside the directory";
+}
+
+// 64 KiB lets every text and SVG file of this fabrication through but not the 300 dpi sheet PNGs,
+// whose writer (OpenImageIO) does not report the failed write: the cut-short PNG is caught by its
+// missing IEND chunk (require_complete_png) instead of passing as written with exit 0.
+TEST(Faults, FileSizeLimitThatCutsAPngShortFailsNamingIt) {
+  const fs::path out = scratch("png_size") / "out";
+  const Tree before = make_earlier_run(out);
+  const CommandResult result = shell("trap \"\" XFSZ; ulimit -f 64; " + fabricate(out, kNewArgs));
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_NE(result.output.find(".png: write failed: the PNG was cut short at"), std::string::npos) << result.output;
   EXPECT_TRUE(snapshot(out) == before) << "the earlier run changed: " << differences(before, snapshot(out));
   EXPECT_EQ(siblings(out), std::vector<std::string>{}) << "left beside the directory";
 }

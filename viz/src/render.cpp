@@ -290,6 +290,7 @@ void write_png(const Image& image, const std::filesystem::path& path) {
         !out->close()) {
       throw InputError(path.string(), "OpenImageIO failed to write: " + out->geterror());
     }
+    require_complete_png(tmp, path.string());
   });
 }
 

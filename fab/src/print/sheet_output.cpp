@@ -581,6 +581,7 @@ void write_png(const SheetRaster& raster, double dpi, const fs::path& path) {
     throw InputError(path.string(), "cannot write the PNG: " + error);
   }
   if (!out->close()) throw InputError(path.string(), "cannot finish the PNG: " + out->geterror());
+  require_complete_png(path, path.string());
 }
 
 }  // namespace

@@ -854,6 +854,7 @@ void write_colour_coded_png(const std::filesystem::path& path, const VisibilityE
     if (!out->open(tmp.string(), spec) || !out->write_image(OIIO::TypeDesc::UINT8, rgba.data()) ||
         !out->close())
       throw InputError(path.string(), "cannot write PNG: " + out->geterror());
+    require_complete_png(tmp, path.string());
   });
 }
 

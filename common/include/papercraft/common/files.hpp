@@ -28,6 +28,11 @@ void write_via_temporary(const std::filesystem::path& path,
 /// Reads a whole text file; throws InputError naming the path when it cannot be read.
 std::string read_text_file(const std::filesystem::path& path);
 
+/// InputError naming `name` unless the PNG at `path` ends with its IEND chunk. OpenImageIO's PNG
+/// writer does not report a failed write (a full disk, a file size limit), so a file cut short
+/// would otherwise pass as written.
+void require_complete_png(const std::filesystem::path& path, const std::string& name);
+
 /// A set of output files committed together: every file is first written to a staging directory
 /// beside the output directory, and only commit() makes them visible. If the set is destroyed
 /// without commit(), the staging directory is removed, so a failed job leaves no partial output
