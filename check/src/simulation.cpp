@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 
 #include "papercraft/common/errors.hpp"
 #include "papercraft/sim/constants.hpp"
@@ -159,7 +160,8 @@ Simulation run_simulation(const fab::LoadedScene& loaded, fab::SupportOptions pl
     placement.k_deformation = 1.0;
   }
   const auto start = std::chrono::steady_clock::now();
-  const fab::SupportProblem problem(loaded.fab, loaded.paper, placement);
+  const std::unique_ptr<fab::SupportProblem> owned = fab::make_support_problem(loaded, placement);
+  const fab::SupportProblem& problem = *owned;
   if (as_is) {
     s.placed.options = placement;
     s.placed.result.candidates = problem.candidates();

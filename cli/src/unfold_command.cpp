@@ -52,6 +52,8 @@ fab::SheetOutputOptions parse_formats(const std::string& text) {
 
 // The largest --scale: a model of 1 mm printed at this scale is 1 km across.
 constexpr double kMaxUnfoldScale = 1e6;
+// GuideOptions::validate's upper bound on a tab's width (fab/print/guides.hpp).
+constexpr double kMaxTabMm = 50.0;
 
 // The paper, margins and tabs of the flags, checked in the order the user reads them.
 fab::FabricationSettings unfold_settings(const UnfoldCommandOptions& o) {
@@ -71,6 +73,11 @@ fab::FabricationSettings unfold_settings(const UnfoldCommandOptions& o) {
     if (!(o.tab_mm >= settings.guides.min_width_mm) || !std::isfinite(o.tab_mm)) {
       throw InputError("--tab-mm " + format_significant(o.tab_mm, 6),
                        "must be at least " + format_significant(settings.guides.min_width_mm, 6) + " mm (or use --no-tabs)");
+    }
+    // The guides' own bound (GuideOptions::validate), named by the flag that set it.
+    if (o.tab_mm > kMaxTabMm) {
+      throw InputError("--tab-mm " + format_significant(o.tab_mm, 6),
+                       "must be at most " + format_significant(kMaxTabMm, 6) + " mm");
     }
   }
   return settings;

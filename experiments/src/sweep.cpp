@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <sstream>
 
 #include "papercraft/common/errors.hpp"
@@ -175,7 +176,9 @@ SweepResult run_sweep(const fab::LoadedScene& loaded, const SweepSettings& setti
   for (const std::string& key : keys) {
     const std::vector<std::size_t>& rows_here = rows_of[key];
     const auto build_start = std::chrono::steady_clock::now();
-    const fab::SupportProblem problem(loaded.fab, loaded.paper, settings.options[rows_here.front()]);
+    const std::unique_ptr<fab::SupportProblem> owned =
+        fab::make_support_problem(loaded, settings.options[rows_here.front()]);
+    const fab::SupportProblem& problem = *owned;
     const double build_seconds = seconds_since(build_start);
     std::vector<SupportOptions> group;
     for (std::size_t row : rows_here) group.push_back(settings.options[row]);

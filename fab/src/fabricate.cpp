@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <sstream>
 
 #include "papercraft/common/errors.hpp"
@@ -193,9 +194,17 @@ std::size_t PlacedSupports::support_count() const {
   return count;
 }
 
+std::unique_ptr<SupportProblem> make_support_problem(const LoadedScene& loaded, const SupportOptions& options) {
+  try {
+    return std::make_unique<SupportProblem>(loaded.fab, loaded.paper, options);
+  } catch (const InputError& e) {
+    throw e.within(loaded.path.string());  // "the scene has no key views", a view that sees nothing
+  }
+}
+
 PlacedSupports place_supports(const LoadedScene& loaded, const SupportOptions& options) {
-  const SupportProblem problem(loaded.fab, loaded.paper, options);
-  return place_supports(loaded, problem, options);
+  const std::unique_ptr<SupportProblem> problem = make_support_problem(loaded, options);
+  return place_supports(loaded, *problem, options);
 }
 
 PlacedSupports place_supports(const LoadedScene& loaded, const SupportProblem& problem,

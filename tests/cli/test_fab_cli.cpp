@@ -248,9 +248,28 @@ TEST(Fabricate, AKeyViewThatSeesNothingIsNamedWithItsFile) {
   write(dir / "sky.json", scene.dump(2));
   const CommandResult r = run("fabricate " + (dir / "sky.json").string() + " --supports-only --no-render -o " + (dir / "out").string());
   EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_NE(r.output.find("view 'sky'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("sky.json: view 'sky'"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("sees nothing"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+TEST(Fabricate, ASceneWithoutKeyViewsIsNamedWhenVisibilityIsWeighted) {
+  const fs::path dir = scratch("fab_no_views");
+  json scene = json::parse(slurp(kScenes + "shelf.json"));
+  scene["views"] = json::array();
+  write(dir / "blind.json", scene.dump(2));
+  for (const char* command : {"fabricate", "sweep", "simulate"}) {
+    std::string args = std::string(command) + " " + (dir / "blind.json").string() + " --no-times";
+    args += std::string(command) == "sweep" ? " --param kD=0.5 -o " + (dir / "out.csv").string()
+                                            : " --no-render -o " + (dir / "out").string();
+    if (std::string(command) == "fabricate") args += " --supports-only";
+    const CommandResult r = run(args);
+    EXPECT_EQ(r.status, 2) << command << ": " << r.output;
+    EXPECT_NE(r.output.find("blind.json: views: the scene has no key views"), std::string::npos)
+        << command << ": " << r.output;
+    EXPECT_FALSE(fs::exists(dir / "out")) << command;
+    EXPECT_FALSE(fs::exists(dir / "out.csv")) << command;
+  }
 }
 
 // A calibrated or other paper type from the command line (as `papercraft calibrate` writes them).

@@ -166,3 +166,18 @@ TEST(PaperType, LookupErrors) {
 
 }  // namespace
 }  // namespace papercraft::sim
+
+// Found by fuzz_paper_type (tests/fuzz): a number beyond a double's range was nlohmann's exception
+// (exit 1, no file named); now it is an InputError naming the file.
+TEST(PaperType, NumberBeyondADoubleIsAnInputErrorNamingTheFile) {
+  for (const char* name : {"number-overflow.json", "number-overflow-grammage.json"}) {
+    const std::filesystem::path file = std::filesystem::path(PAPERCRAFT_SOURCE_DIR) / "tests/data/paper_types" / name;
+    try {
+      papercraft::sim::parse_paper_type(papercraft::read_text_file(file), file.string());
+      ADD_FAILURE() << name << " was accepted";
+    } catch (const papercraft::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("number overflow"), std::string::npos) << e.what();
+    }
+  }
+}

@@ -531,6 +531,7 @@ TEST(UnfoldCli, BadInputExitsTwoNamingTheProblemAndWritesNothing) {
        "scale at which it fits is 0.2683"},
       {"unfold " + cube + " -o OUT --scale 0.06 --format pdf,jpg", "--format 'pdf,jpg': 'jpg' is not one of pdf, svg, png"},
       {"unfold " + cube + " -o OUT --scale 0.06 --tab-mm 0.5", "--tab-mm 0.5"},
+      {"unfold " + cube + " -o OUT --scale 0.06 --tab-mm 1e308", "--tab-mm 1e+308: must be at most 50 mm"},
       {"unfold " + cube + " -o OUT --scale 0.06 --flat-weight -1", "--flat-weight -1: must be finite and not negative"},
       {"unfold " + cube + " -o OUT --scale 0.06 --concave-weight inf", "--concave-weight inf: must be finite and not negative"},
       {"unfold " + (dir / "fin.off").string() + " -o OUT",

@@ -7,6 +7,7 @@
 // The JSON and CSV writers of the results live beside them.
 
 #include <filesystem>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -84,6 +85,10 @@ struct PlacedSupports {
   std::vector<AssemblySupport> assembly_supports() const;
   std::size_t support_count() const;
 };
+
+/// The setting-independent part of the search for `loaded` (SupportProblem), its InputErrors
+/// (no key views, a view that sees nothing of the scene) named within the scene's file.
+std::unique_ptr<SupportProblem> make_support_problem(const LoadedScene& loaded, const SupportOptions& options);
 
 /// §6.1 on a loaded scene: the candidate pool, the greedy search of Eq. 11 (SupportProblem), and
 /// the chosen supports added to a copy of the scene as components.
