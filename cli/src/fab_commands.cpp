@@ -54,12 +54,6 @@ fab::FabricationSettings sheet_settings(const FabricateOptions& options) {
   return settings;
 }
 
-void require_display(bool render) {
-  if (render && !viz::display_available()) {
-    throw InputError("render", "no X display (DISPLAY is not set): Debian's VTK renders only through X; run under "
-                               "`xvfb-run -a`, or pass --no-render");
-  }
-}
 
 // Every key view of the supported scene, the supports in white.
 void add_renders(const FabricateOptions& options, const model::Scene& supported, const std::string& stem,
@@ -177,7 +171,7 @@ int run_fabricate(const FabricateOptions& options) {
   check_support_flags(options.flags);
   const fab::LoadedScene loaded = fab::load_for_fabrication(options.scene, options.flags, options.scale);
   const fab::SupportOptions support_options = fab::resolve_support_options(loaded.scene, options.flags);
-  require_display(options.render);
+  if (options.render) viz::require_display("pass --no-render");
   const fab::PlacedSupports placed = fab::place_supports(loaded, support_options);
 
   const std::string stem = loaded.stem();

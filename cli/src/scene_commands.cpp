@@ -129,10 +129,7 @@ int run_build(const BuildOptions& options) {
         }
       }
     }
-    if (!viz::display_available()) {
-      throw InputError("render", "no X display (DISPLAY is not set): Debian's VTK renders only "
-                                 "through X; run under `xvfb-run -a`, or build without --render");
-    }
+    viz::require_display("build without --render");
   }
   OutputSet out(options.output_dir);
   const model::ObjText obj = model::scene_to_obj(scene, stem + ".mtl");

@@ -140,10 +140,7 @@ int run_simulate(const SimulateCommandOptions& options) {
   check_support_flags(options.flags);
   const fab::LoadedScene loaded = fab::load_for_fabrication(options.scene, options.flags);
   check::paper_material(loaded.paper, so);  // bad material values fail here, before any work
-  if (options.render && !viz::display_available()) {
-    throw InputError("render", "no X display (DISPLAY is not set): Debian's VTK renders only through X; run under "
-                               "`xvfb-run -a`, or pass --no-render");
-  }
+  if (options.render) viz::require_display("pass --no-render");
   for (const std::string& v : options.render_views) loaded.scene.view(v);  // InputError naming an unknown view
   const fab::SupportOptions placement = fab::resolve_support_options(loaded.scene, options.flags);
   const check::Simulation simulation = check::run_simulation(loaded, placement, options.as_is, so);

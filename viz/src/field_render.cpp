@@ -175,10 +175,7 @@ Image render_field(const FieldMesh& mesh, const model::Camera& view, const Field
   options.validate();
   view.validate();
   mesh.check();
-  if (!display_available()) {
-    throw InputError("render", "no X display (DISPLAY is not set): Debian's VTK renders only through X; run the "
-                               "command under `xvfb-run -a`");
-  }
+  require_display();
   const FieldMesh::Scalars* scalar = mesh.point_scalar(options.scalar);
   if (!scalar) throw InputError("render field '" + options.scalar + "'", "is not a point field of the mesh");
   const FieldMesh::Vectors* warp = nullptr;

@@ -52,6 +52,13 @@ bool display_available() {
   return display != nullptr && display[0] != '\0';
 }
 
+void require_display(const std::string& instead) {
+  if (display_available()) return;
+  throw InputError("render", "no X display (DISPLAY is not set): Debian's VTK renders only through X; run " +
+                                 (instead.empty() ? std::string("the command under `xvfb-run -a`")
+                                                  : "under `xvfb-run -a`, or " + instead));
+}
+
 namespace {
 
 // The live faces of a component painted with `appearance` (-1: its own colour), each face with
@@ -141,10 +148,7 @@ void add_edges(vtkRenderer* renderer, const Scene& scene, EdgeKind kind, double 
 Image render(const Scene& scene, const Camera& view, const RenderOptions& options) {
   options.validate();
   view.validate();
-  if (!display_available()) {
-    throw InputError("render", "no X display (DISPLAY is not set): Debian's VTK renders only "
-                               "through X; run the command under `xvfb-run -a`");
-  }
+  require_display();
   const int width = options.width_px > 0 ? options.width_px : view.width_px;
   const int height = options.height_px > 0 ? options.height_px : view.height_px;
 

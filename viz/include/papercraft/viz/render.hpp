@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "papercraft/model/scene.hpp"
@@ -33,6 +34,10 @@ struct Image {
 
 /// True if an X display is available for VTK's OpenGL window.
 bool display_available();
+
+/// InputError ("render": no X display, run under `xvfb-run -a`) unless display_available().
+/// `instead`, when given, says how to do without rendering ("pass --no-render").
+void require_display(const std::string& instead = "");
 
 /// Renders the scene as seen from `view`. InputError if there is no display (with the xvfb-run
 /// hint) or the options are bad.
