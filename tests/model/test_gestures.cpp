@@ -1113,7 +1113,8 @@ TEST(Sessions, ReplayGivesTheSceneAndSavingAndLoadingItGivesIdenticalComponents)
   ASSERT_EQ(replay.events.size(), 15u);
   EXPECT_EQ(replay.events[0].result.gesture, "sheet_resized");
   // The pinch spread the fingers from 0.05 to 0.12 apart on the sheet's plane: 2.4 times the size.
-  const auto& sheet = std::get<CreateSheet>(replay.events[0].result.operations().at(0).second);
+  const auto operations = replay.events[0].result.operations();  // a copy: the reference below outlives no temporary
+  const auto& sheet = std::get<CreateSheet>(operations.at(0).second);
   EXPECT_NEAR(sheet.width_m, 0.24, 1e-12);
   EXPECT_NEAR(sheet.height_m, 0.18, 1e-12);
   EXPECT_EQ(replay.events[9].result.gesture, "insert");

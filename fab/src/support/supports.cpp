@@ -155,7 +155,7 @@ std::vector<ViewCamera> ring_views(const FabScene& scene, int count, double elev
 }
 
 SupportProblem::SupportProblem(const FabScene& scene, const sim::PaperType& paper, const SupportOptions& options)
-    : impl_(new Impl(scene, paper, options)) {
+    : impl_(std::make_unique<Impl>(scene, paper, options)) {
   const auto start = std::chrono::steady_clock::now();
   options.validate();
   Impl& d = *impl_;
@@ -210,7 +210,7 @@ SupportProblem::SupportProblem(const FabScene& scene, const sim::PaperType& pape
   d.setup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-SupportProblem::~SupportProblem() { delete impl_; }
+SupportProblem::~SupportProblem() = default;
 
 const std::vector<Candidate>& SupportProblem::candidates() const { return impl_->candidates; }
 

@@ -7,6 +7,7 @@
 #include <optional>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -194,7 +195,8 @@ class SupportProblem {
 
  private:
   struct Impl;
-  Impl* impl_;
+  // Owned, so that a constructor that throws (a view that sees nothing) frees what it built.
+  std::unique_ptr<Impl> impl_;
 };
 
 /// `base` with what the scene file's `settings.supports` sets (model/scene.hpp SupportSettings).
