@@ -16,9 +16,9 @@ struct CommandResult {
 
 inline std::string papercraft_binary() { return std::string(PAPERCRAFT_BINARY_DIR) + "/bin/papercraft"; }
 
-/// Runs `papercraft ARGS` (a shell fragment) and returns its exit status and output.
-inline CommandResult run(const std::string& args, const std::string& env = "") {
-  const std::string command = env + " " + papercraft_binary() + " " + args + " 2>&1";
+/// Runs a shell command line as it is (popen: /bin/sh -c) and returns its exit status and what it
+/// printed on standard output (add "2>&1" to have standard error too).
+inline CommandResult run_command(const std::string& command) {
   CommandResult result;
   FILE* pipe = ::popen(command.c_str(), "r");
   if (!pipe) return result;
@@ -27,6 +27,11 @@ inline CommandResult run(const std::string& args, const std::string& env = "") {
   const int raw = ::pclose(pipe);
   result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
   return result;
+}
+
+/// Runs `papercraft ARGS` (a shell fragment) and returns its exit status and output.
+inline CommandResult run(const std::string& args, const std::string& env = "") {
+  return run_command(env + " " + papercraft_binary() + " " + args + " 2>&1");
 }
 
 inline std::filesystem::path scratch(const std::string& name) {

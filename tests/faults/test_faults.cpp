@@ -21,18 +21,16 @@
 #include <thread>
 #include <vector>
 
+#include "../cli/cli_helpers.hpp"
+
 extern char** environ;
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CommandResult {
-  int status = -1;
-  std::string output;  // stdout and stderr
-};
-
-std::string papercraft_binary() { return std::string(PAPERCRAFT_BINARY_DIR) + "/bin/papercraft"; }
+using papercraft::cli::testing::CommandResult;
+using papercraft::cli::testing::papercraft_binary;
 
 std::string fixture_scene() { return std::string(PAPERCRAFT_SOURCE_DIR) + "/tests/fab/scenes/table.json"; }
 
@@ -47,14 +45,7 @@ std::string fabricate(const fs::path& out, const char* args) {
 
 // Runs a shell command line (bash, for `ulimit -f` in kilobytes) and returns its status and output.
 CommandResult shell(const std::string& command) {
-  CommandResult result;
-  FILE* pipe = ::popen(("bash -c '" + command + "' 2>&1").c_str(), "r");
-  if (!pipe) return result;
-  std::array<char, 4096> buffer{};
-  while (std::fgets(buffer.data(), buffer.size(), pipe)) result.output += buffer.data();
-  const int raw = ::pclose(pipe);
-  result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return result;
+  return papercraft::cli::testing::run_command("bash -c '" + command + "' 2>&1");
 }
 
 fs::path scratch(const std::string& name) {
