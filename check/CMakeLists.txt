@@ -5,4 +5,5 @@ papercraft_add_module(check
   SOURCES
     src/simulate.cpp
     src/simulation.cpp
+    src/verify.cpp
   PUBLIC_DEPS papercraft::fab papercraft::sim papercraft::model papercraft::common)

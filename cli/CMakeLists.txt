@@ -9,7 +9,8 @@ add_executable(papercraft
   src/calibrate_command.cpp
   src/fab_commands.cpp
   src/unfold_command.cpp
-  src/simulate_command.cpp)
+  src/simulate_command.cpp
+  src/verify_command.cpp)
 target_link_libraries(papercraft PRIVATE
   papercraft::model papercraft::viz papercraft::sim papercraft::fab papercraft::check
   papercraft::experiments papercraft::common papercraft::warnings

@@ -55,6 +55,11 @@ std::string to_string(BucklingStatus status, const std::string& solver_message) 
 
 std::string SupportBuckling::status_text() const { return to_string(status, solver_message); }
 
+std::string SupportBuckling::mode_kind() const {
+  if (std::isnan(global_share)) return "";
+  return global_share >= 0.5 ? "global" : "local";
+}
+
 GroundHold parse_ground_hold(const std::string& text) {
   // A scene's faces always rest on something that holds them sideways: not frictionless.
   return fem::parse_ground_contact(text, {GroundHold::Glued, GroundHold::Sticking});
@@ -385,6 +390,29 @@ SupportEnds support_ends(const model::Scene& scene, int component, const SimSupp
   return ends;
 }
 
+// How much of a buckling mode of a tube whose axis runs along -z is a global (Euler) mode: the
+// nodes binned along the axis in slices `slice_m` thick, the share of the lateral (x, y) motion's
+// squared norm that the slices' mean lateral translations carry. A column bowing as a whole moves
+// its cross-sections rigidly (share near 1); walls rippling locally (docs/fem.md §9) move the
+// panels of one section in opposite directions (share near 0).
+double global_mode_share(const fem::TriangleMesh& mesh, const fem::ShellModel& model, int part,
+                         const fem::BucklingMode& mode, double slice_m) {
+  std::map<long long, std::pair<Eigen::Vector2d, int>> slices;
+  double total = 0.0;
+  for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
+    const Vector3d& u = mode.displacements.at(static_cast<std::size_t>(model.node(part, static_cast<int>(v))));
+    const Eigen::Vector2d lateral(u.x(), u.y());
+    auto& slice = slices[std::llround(mesh.vertices[v].z() / slice_m)];
+    slice.first += lateral;
+    ++slice.second;
+    total += lateral.squaredNorm();
+  }
+  if (!(total > 0.0)) return 0.0;
+  double translated = 0.0;
+  for (const auto& [key, slice] : slices) translated += slice.first.squaredNorm() / slice.second;
+  return translated / total;
+}
+
 // The isolated buckling model of one prism support (docs/fem.md §3, §11): its own mesh, rotated
 // so its axis runs down -z; foot faces clamped, top faces on a rigid plate free only along the
 // axis (§5.3's fixed-fixed column), in three variants (SupportBuckling).
@@ -489,12 +517,15 @@ SupportBuckling buckle_support(const model::Scene& scene, int component, const S
       return std::string(fem::to_string(r.status)) + (r.reason.empty() ? "" : ": " + r.reason);
     }
     *critical = r.modes.front().load_factor * 1.0;
+    if (glued_seam && !closed_ends) out.global_share = global_mode_share(mesh.mesh, model, part, r.modes.front(), mo.max_edge_length_m);
     return std::nullopt;
   };
   out.triangles = static_cast<int>(mesh.mesh.triangles.size());
   const std::optional<std::string> built = solve(true, false, &out.critical_load_n);
-  const std::optional<std::string> closed = solve(true, true, &out.closed_critical_load_n);
-  const std::optional<std::string> open = solve(false, false, &out.open_seam_critical_load_n);
+  const std::optional<std::string> closed =
+      options.buckling_variants ? solve(true, true, &out.closed_critical_load_n) : std::nullopt;
+  const std::optional<std::string> open =
+      options.buckling_variants ? solve(false, false, &out.open_seam_critical_load_n) : std::nullopt;
   // The first variant that has no critical load names the status.
   if (built) {
     out.status = BucklingStatus::SolveFailed;
@@ -934,6 +965,7 @@ SupportBuckling support_buckling(const model::Scene& scene, const SimulationResu
     cache.emplace(key, iso);
   }
   b.cached = iso.cached;
+  b.global_share = iso.global_share;
   b.status = iso.status;
   b.solver_message = iso.solver_message;
   b.critical_load_n = iso.critical_load_n;

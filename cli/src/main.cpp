@@ -16,6 +16,7 @@
 #include "scene_commands.hpp"
 #include "simulate_command.hpp"
 #include "unfold_command.hpp"
+#include "verify_command.hpp"
 
 namespace {
 
@@ -294,6 +295,47 @@ void add_simulate_command(CLI::App& app, int& status) {
   simulate_cmd->callback([simulate, &status] { status = cli::run_simulate(*simulate); });
 }
 
+// Verification of the scene as built (docs/verify.md).
+void add_verify_command(CLI::App& app, int& status) {
+  auto verify = std::make_shared<cli::VerifyCommandOptions>();
+  CLI::App* verify_cmd = app.add_subcommand(
+      "verify", "Verify a supported scene as it will be built: the shell model with the printout's tabs, taped seams, "
+                "glued pins, supports and ground contact under self-weight (linear, and nonlinear where the sag is large "
+                "against the thickness); per model a verdict (verified, sags, support_buckles, unstable, mechanism) with "
+                "its figures, per support its load and buckling factor: verify.json, verify.md, the sag field (.vtu) and "
+                "renders with the failing regions coloured (needs X: xvfb-run -a). Exit status 0: every model verified; "
+                "3: a model is not");
+  verify_cmd->add_option("scene", verify->scene, "Scene file (JSON): a supported scene (fabricate's STEM_supported.json), "
+                                                 "or any scene with --place")
+      ->required()
+      ->check(CLI::ExistingFile);
+  verify_cmd->add_option("-o,--output", verify->output_dir, "Output directory")->required();
+  verify_cmd->add_flag("--place", verify->place, "Place supports first, as fabricate --supports-only places them");
+  add_support_flags(verify_cmd, verify->flags);
+  verify_cmd->add_option("--scale", verify->scale, "Printed size over model size (default: the scene's physical scale)");
+  verify_cmd->add_option("--mesh-size", verify->mesh_size_m, "Largest triangle edge on the components, metres (default 0.01)");
+  verify_cmd->add_option("--support-mesh-factor", verify->support_mesh_factor,
+                         "Support parts: largest edge as a fraction of the prism side (default 0.5)");
+  verify_cmd->add_option("--buckling-mesh-factor", verify->buckling_mesh_factor,
+                         "Buckling models: largest edge as a fraction of the prism side (default 0.25)");
+  verify_cmd->add_option("--ground", verify->ground, "Faces on the ground: glued (all DOFs, default) or sticking (translations)")
+      ->check(CLI::IsMember({"glued", "sticking"}));
+  verify_cmd->add_option("--nonlinear", verify->nonlinear, "auto (default: where the linear sag is large against the "
+                                                           "thickness and near d_m), always or never")
+      ->check(CLI::IsMember({"auto", "always", "never"}));
+  verify_cmd->add_option("--min-buckling-factor", verify->min_buckling_factor,
+                         "A support buckles below this critical load over its load (default 1)");
+  verify_cmd->add_option("--young-modulus", verify->young_modulus_pa, "Override the paper type's bending modulus, Pa");
+  verify_cmd->add_option("--poisson", verify->poisson_ratio, "Override Poisson's ratio");
+  verify_cmd->add_option("--thickness", verify->thickness_m, "Override the paper thickness, metres (the grammage stays)");
+  verify_cmd->add_flag("!--no-render", verify->render, "Do not render (no X display needed)");
+  verify_cmd->add_option("--view", verify->render_views, "Render only these key views (repeatable)");
+  verify_cmd->add_option("--width", verify->width_px, "Render width in pixels (default: each view's)");
+  verify_cmd->add_option("--height", verify->height_px, "Render height in pixels (default: each view's)");
+  verify_cmd->add_flag("!--no-times", verify->times, "Write no wall times, so reruns give identical files");
+  verify_cmd->callback([verify, &status] { status = cli::run_verify(*verify); });
+}
+
 // The program's exit status for an error: 2 for bad input (the message names the file, element
 // or value), 1 for an internal error (a bug).
 int report(const std::exception& e) {
@@ -315,13 +357,13 @@ int main(int argc, char** argv) {
   CLI::App app{"PaperCraft3D research testbed: paper-based 3D modeling and scene fabrication\n"
                "(Paczkowski, Dorsey, Rushmeier, Kim, IEEE TVCG). Exit status: 0 success, 2 bad\n"
                "input (the message names the file, element or value), 3 done but a model is short\n"
-               "of a support condition (fabricate), 1 internal error."};
+               "of a support condition (fabricate) or not verified (verify), 1 internal error."};
   app.set_version_flag("--version", "papercraft 0.1.0 (scene format 1)");
   app.require_subcommand(1);
   int status = 0;
   for (auto* add : {add_build_command, add_render_command, add_info_command, add_replay_command, add_import_command,
                     add_export_command, add_calibrate_command, add_fabricate_command, add_sweep_command,
-                    add_unfold_command, add_simulate_command}) {
+                    add_unfold_command, add_simulate_command, add_verify_command}) {
     add(app, status);
   }
   try {

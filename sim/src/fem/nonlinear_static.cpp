@@ -170,6 +170,10 @@ NonlinearStaticResult solve_nonlinear_static(const ShellModel& model,
       result.steps.push_back({lambda, it, res});
       if (it <= 6) step = std::min(options.max_load_step, 1.5 * step);
       progress.update(static_cast<size_t>(lambda * 1000.0));
+      if (lambda < 1.0 && options.stop_after_step && options.stop_after_step(lambda, u)) {
+        result.stopped = true;
+        break;
+      }
       continue;
     }
     u = u_saved;

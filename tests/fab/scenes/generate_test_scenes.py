@@ -87,6 +87,15 @@ def main():
     lid = g.component("lid", [g.rect(0.1, 0.1), g.transform(translate=(0.05, -0.05, 0.2))], color=(0.9, 0.3, 0.3))
     out["floating_lid.json"] = scene("floating_lid", "Test scene: a lid floating above a box, which no support "
                                      "can reach the ground from.", shelf_views, [box, lid], [])
+    # A 20 mm strip rising at 10 degrees for 60 mm from an 80 mm flap on the ground, with no
+    # support: a cantilever clamped along the crease (Eq. 4's setting), which sags about 6 mm at its
+    # tip in printer paper, more than d_m = 3 mm (check/verify.hpp's tests). Eq. 3: the flap's 80 x
+    # 20 mm centred 40 mm from its end, the strip's 60 x 20 mm centred 80 + 30 cos 10 = 109.54 mm
+    # out, so c(m) lies 69.80 mm out, inside the flap (stable: the verdict is the sag alone).
+    strip = g.component("strip", [g.rect(0.02, 0.14), g.crease((0, 0.08), (0.02, 0.08)),
+                                  g.fold((0.01, 0.08), 10, moving=(0.01, 0.11))], color=(0.9, 0.85, 0.6))
+    out["cantilever_strip.json"] = scene("cantilever_strip", "Test scene: a strip rising at 10 degrees from a flap "
+                                         "on the ground, with nothing under it.", shelf_views, [strip], [])
     for file_name, data in out.items():
         path = os.path.join(HERE, file_name)
         text = json.dumps(data, indent=1) + "\n"

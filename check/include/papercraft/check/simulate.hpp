@@ -57,6 +57,9 @@ struct SimulateOptions {
   bool buckling = true;
   double buckling_mesh_factor = 0.25;
   int buckling_modes = 1;
+  /// Also the two variants beside the support as built: closed ends (the paper's column) and the
+  /// seam open. Off, only the as-built critical load is solved (a third of the work).
+  bool buckling_variants = true;
   GroundHold ground = GroundHold::Glued;
   /// A face is on the ground as fab_scene.hpp's GroundOptions says.
   GroundOptions ground_options;
@@ -147,6 +150,12 @@ struct SupportBuckling {
   double open_seam_critical_load_n = std::numeric_limits<double>::infinity();  ///< seam open, tabs held
   double factor = std::numeric_limits<double>::infinity();           ///< critical (as built) / axial load
   bool cached = false;           ///< same geometry as an earlier support: its loads were reused
+  /// The as-built lowest mode's share of lateral motion that translates whole cross-sections
+  /// (binned along the axis): near 1 for Euler's global column mode, near 0 when the walls ripple
+  /// and the sections distort (local plate buckling, docs/fem.md §9). NaN without a mode.
+  double global_share = std::numeric_limits<double>::quiet_NaN();
+  /// "global" (global_share ≥ 0.5), "local", or "" without a mode.
+  std::string mode_kind() const;
   double euler_paper_n = 0.0;    ///< §5.3 as printed: 4π²EI/L², I = √3/32 (m_o⁴ − m_i⁴)
   int triangles = 0, dofs = 0;
   double seconds = 0.0;

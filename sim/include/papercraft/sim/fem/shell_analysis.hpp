@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -137,6 +138,11 @@ struct NonlinearStaticOptions {
   double force_tolerance = 1e-10;
   double displacement_tolerance = 1e-8;
   int max_load_steps = 1000;
+  /// Called after every converged load step with the load factor reached and the displacements
+  /// there; returning true ends the analysis at that load factor (NonlinearStaticResult::stopped).
+  /// A caller that only needs to know whether a deflection exceeds a bound stops once it does:
+  /// on a stable path under dead loads the deflection grows with the load factor.
+  std::function<bool(double load_factor, const std::vector<Eigen::Vector3d>& displacements_m)> stop_after_step;
   void validate() const;
 };
 
@@ -150,6 +156,8 @@ struct NonlinearStaticResult {
   AnalysisStatus status = AnalysisStatus::Success;
   std::string reason;
   double load_factor = 0.0;  ///< reached (1 on success)
+  /// NonlinearStaticOptions::stop_after_step ended it at load_factor (status Success).
+  bool stopped = false;
   std::vector<Eigen::Vector3d> displacements_m;
   /// Rotation vectors of the nodes' total rotations (finite rotations, axis · angle).
   std::vector<Eigen::Vector3d> rotations_rad;
