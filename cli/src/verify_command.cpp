@@ -82,7 +82,7 @@ void add_renders(const VerifyCommandOptions& options, const model::Scene& suppor
   ground.size_m *= s;
   viz::FieldRenderOptions ro;
   ro.scalar = "failing";
-  ro.title = "0 ok 1 mechanism 2 unstable 3 buckles 4 sags";
+  ro.title = "failing (verify.md)";
   ro.range_max = 4.0;
   ro.width_px = options.width_px;
   ro.height_px = options.height_px;

@@ -16,3 +16,6 @@ add_dependencies(test_fab_cli papercraft)
 papercraft_add_gtest(test_fabricate_full_cli SOURCES test_fabricate_full_cli.cpp LIBS nlohmann_json::nlohmann_json
   LABELS integration)
 add_dependencies(test_fabricate_full_cli papercraft)
+# `papercraft verify`: a supported scene checked as built; one test renders, so under xvfb.
+papercraft_add_gtest(test_verify_cli SOURCES test_verify_cli.cpp LIBS papercraft::viz nlohmann_json::nlohmann_json XVFB LABELS integration)
+add_dependencies(test_verify_cli papercraft)

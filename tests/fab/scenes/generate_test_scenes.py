@@ -95,7 +95,9 @@ def main():
     strip = g.component("strip", [g.rect(0.02, 0.14), g.crease((0, 0.08), (0.02, 0.08)),
                                   g.fold((0.01, 0.08), 10, moving=(0.01, 0.11))], color=(0.9, 0.85, 0.6))
     out["cantilever_strip.json"] = scene("cantilever_strip", "Test scene: a strip rising at 10 degrees from a flap "
-                                         "on the ground, with nothing under it.", shelf_views, [strip], [])
+                                         "on the ground, with nothing under it.",
+                                         [g.view("close", (0.12, 0.02, 0.06), (0.01, 0.1, 0.005), size=(512, 384))],
+                                         [strip], [])
     for file_name, data in out.items():
         path = os.path.join(HERE, file_name)
         text = json.dumps(data, indent=1) + "\n"
