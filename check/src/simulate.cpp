@@ -402,7 +402,8 @@ double global_mode_share(const fem::TriangleMesh& mesh, const fem::ShellModel& m
   for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
     const Vector3d& u = mode.displacements.at(static_cast<std::size_t>(model.node(part, static_cast<int>(v))));
     const Eigen::Vector2d lateral(u.x(), u.y());
-    auto& slice = slices[std::llround(mesh.vertices[v].z() / slice_m)];
+    // (Eigen's vectors are not zeroed by default construction.)
+    auto& slice = slices.try_emplace(std::llround(mesh.vertices[v].z() / slice_m), Eigen::Vector2d::Zero(), 0).first->second;
     slice.first += lateral;
     ++slice.second;
     total += lateral.squaredNorm();

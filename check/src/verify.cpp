@@ -64,9 +64,10 @@ void VerifyOptions::validate() const {
     throw InputError("nonlinear share of d_m",
                      "must be positive, not " + format_double(nonlinear_share_of_d_m));
   }
-  if (nonlinear_max_load_steps < 1) {
-    throw InputError("nonlinear load steps",
-                     "must be at least 1, not " + std::to_string(nonlinear_max_load_steps));
+  if (nonlinear_max_load_steps < 1 || nonlinear_max_newton_iterations < 1) {
+    throw InputError("nonlinear load steps and Newton iterations",
+                     "must be at least 1, not " + std::to_string(nonlinear_max_load_steps) +
+                         " and " + std::to_string(nonlinear_max_newton_iterations));
   }
   if (!(min_buckling_factor > 0.0) || !std::isfinite(min_buckling_factor)) {
     throw InputError("minimum buckling factor",
@@ -461,7 +462,18 @@ void solve_nonlinear(Verification& v, const VerifyOptions& options, const std::v
   for (int m : asked) asked_parts.push_back(v.models[static_cast<std::size_t>(m)].parts);
   fem::NonlinearStaticOptions no;
   no.solver.show_progress = options.shell.show_progress;
-  if (stop_early) no.max_load_steps = options.nonlinear_max_load_steps;
+  if (stop_early) {
+    no.max_load_steps = options.nonlinear_max_load_steps;
+    no.max_total_newton_iterations = options.nonlinear_max_newton_iterations;
+    // The first load step where linear theory puts every asked model 20 % past d_m: if the
+    // nonlinear solution agrees there, one step decides (docs/verify.md).
+    double least = INFINITY;
+    for (int m : asked)
+      least = std::min(least, v.models[static_cast<std::size_t>(m)].linear_largest_sag_m);
+    if (std::isfinite(least) && least > 0.0) {
+      no.initial_load_step = std::clamp(1.2 * v.d_m_m / least, no.min_load_step, no.max_load_step);
+    }
+  }
   if (stop_early && !asked_parts.empty()) {
     no.stop_after_step = [&](double, const std::vector<Vector3d>& u) {
       return std::all_of(asked_parts.begin(), asked_parts.end(),
@@ -535,6 +547,7 @@ void mechanism_figures(const Verification& v, const VerifyOptions& options, Mode
       largest = std::max(largest, sim.statics.displacements_m[static_cast<std::size_t>(n)].norm());
     if (!(largest > v.d_m_m)) continue;
     const double share = rigid_share(sim.model, nodes, sim.statics.displacements_m);
+    mc.moving.push_back({sim.parts[static_cast<std::size_t>(p)].component, share, largest});
     if (share >= options.mechanism_rigid_share)
       mc.mechanism.push_back({sim.parts[static_cast<std::size_t>(p)].component, share, largest});
   }
@@ -762,6 +775,12 @@ fab::Json model_json(const Verification& v, const ModelCheck& mc) {
                          {"rigid_share", m.rigid_share},
                          {"largest_displacement_m", m.displacement_m}});
   }
+  fab::Json moving = fab::Json::array();
+  for (const ModelCheck::RigidComponent& m : mc.moving) {
+    moving.push_back({{"component", m.component},
+                      {"rigid_share", m.rigid_share},
+                      {"largest_displacement_m", m.displacement_m}});
+  }
   return {{"name", mc.name},
           {"verdict", to_string(mc.verdict)},
           {"reason", mc.reason},
@@ -784,7 +803,8 @@ fab::Json model_json(const Verification& v, const ModelCheck& mc) {
                : fab::Json(nullptr)},
           {"centre_of_mass_m", vec(mc.centre_of_mass)},
           {"support_polygon_margin_m", finite_or_null(mc.support_polygon_margin_m)},
-          {"mechanism", mechanism}};
+          {"mechanism", mechanism},
+          {"components_moving_over_d_m", moving}};
 }
 
 }  // namespace

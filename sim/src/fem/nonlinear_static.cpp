@@ -117,7 +117,7 @@ NonlinearStaticResult solve_nonlinear_static(const ShellModel& model,
     const double target = lambda + step >= 1.0 - 1e-12 ? 1.0 : lambda + step;
     const std::vector<Eigen::Vector3d> u_saved = u;
     const std::vector<Eigen::Matrix3d> rot_saved = rot;
-    bool converged = false, lost_definiteness = false;
+    bool converged = false, lost_definiteness = false, out_of_iterations = false;
     int it = 0;
     double res = 0.0, last_correction = std::numeric_limits<double>::infinity();
     for (; it < options.max_newton_iterations; ++it) {
@@ -138,6 +138,10 @@ NonlinearStaticResult solve_nonlinear_static(const ShellModel& model,
           (it > 0 &&
            last_correction <= options.displacement_tolerance * std::max(largest, 1e-12 * size))) {
         converged = true;
+        break;
+      }
+      if (options.max_total_newton_iterations > 0 && result.total_newton_iterations >= options.max_total_newton_iterations) {
+        out_of_iterations = true;
         break;
       }
       const detail::FactorOutcome outcome = solver.factorize(
@@ -178,6 +182,12 @@ NonlinearStaticResult solve_nonlinear_static(const ShellModel& model,
     }
     u = u_saved;
     rot = rot_saved;
+    if (out_of_iterations) {
+      result.status = AnalysisStatus::NotConverged;
+      result.reason = "more than max_total_newton_iterations = " + std::to_string(options.max_total_newton_iterations) +
+                      " Newton iterations; the last converged load factor is " + format_double(lambda);
+      break;
+    }
     step *= 0.5;
     if (step < options.min_load_step) {
       result.status =

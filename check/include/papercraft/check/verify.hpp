@@ -55,11 +55,12 @@ struct VerifyOptions {
   /// ch. 13; a strip rising at 10° sags 1.0035 × its linear value, docs/fem.md §11, so 0.8 keeps
   /// every model whose verdict the nonlinear solution could change).
   double nonlinear_share_of_d_m = 0.8;
-  /// Auto: at most this many load steps (tried ones included; docs/fem.md §2), so that a scene
-  /// with near-mechanisms, where Newton crawls, ends in bounded time; the verdicts that are not
-  /// certain by then use the linear solution, and the report says so. Deterministic, unlike a
-  /// time limit. Always: no bound (sim's 1000).
+  /// Auto: at most this many load steps (tried ones included) and Newton iterations in all
+  /// (docs/fem.md §2), so that a scene with near-mechanisms, where Newton crawls, ends in bounded
+  /// time; the verdicts that are not certain by then use the linear solution, and the report says
+  /// so. Deterministic, unlike a time limit. Always: no bound (sim's 1000 steps).
   int nonlinear_max_load_steps = 20;
+  int nonlinear_max_newton_iterations = 40;
   /// A support buckles when its buckling factor (critical load / its load) is below this.
   double min_buckling_factor = 1.0;
   /// A component is a mechanism when more than this share of its displacement's squared norm is
@@ -117,6 +118,8 @@ struct ModelCheck {
     double rigid_share = 0.0, displacement_m = 0.0;
   };
   std::vector<RigidComponent> mechanism;
+  /// Every component of the model that moves more than d_m (linear), with its rigid share.
+  std::vector<RigidComponent> moving;
 };
 
 struct Verification {

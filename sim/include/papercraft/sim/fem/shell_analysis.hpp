@@ -138,6 +138,10 @@ struct NonlinearStaticOptions {
   double force_tolerance = 1e-10;
   double displacement_tolerance = 1e-8;
   int max_load_steps = 1000;
+  /// At most this many Newton iterations over all load steps (0: no bound); beyond, the analysis
+  /// ends with NotConverged at the last converged load factor (a bound on the work that does not
+  /// depend on the machine, unlike a time limit).
+  int max_total_newton_iterations = 0;
   /// Called after every converged load step with the load factor reached and the displacements
   /// there; returning true ends the analysis at that load factor (NonlinearStaticResult::stopped).
   /// A caller that only needs to know whether a deflection exceeds a bound stops once it does:
