@@ -15,6 +15,7 @@
 
 #include "papercraft/common/errors.hpp"
 #include "papercraft/common/format.hpp"
+#include "papercraft/common/progress.hpp"
 #include "papercraft/sim/constants.hpp"
 
 namespace papercraft::check {
@@ -431,8 +432,12 @@ bool needs_nonlinear(const Verification& v, const VerifyOptions& options, std::v
     return false;
   }
   if (options.nonlinear == NonlinearMode::Always) {
-    *why = "linear and nonlinear (--nonlinear always); " + largest;
-    return true;
+    asked->clear();
+    for (std::size_t m = 0; m < v.models.size(); ++m) {
+      if (!v.models[m].parts.empty()) asked->push_back(static_cast<int>(m));
+    }
+    *why = "linear and nonlinear, every model to full load (--nonlinear always); " + largest;
+    return !asked->empty();
   }
   if (asked->empty()) {
     *why = "linear only: " + largest + ", within " +
@@ -453,51 +458,121 @@ bool needs_nonlinear(const Verification& v, const VerifyOptions& options, std::v
   return true;
 }
 
-// The nonlinear solution, stopped once every model it was asked for sags more than d_m (on a
-// stable path the sag grows with the load factor, so the verdict `sags` is then certain).
-void solve_nonlinear(Verification& v, const VerifyOptions& options, const std::vector<int>& asked,
-                     bool stop_early) {
-  SimulationResult& sim = v.result;
-  std::vector<std::vector<int>> asked_parts;
-  for (int m : asked) asked_parts.push_back(v.models[static_cast<std::size_t>(m)].parts);
+// The supported scene with only the components named and the ground's (the components the
+// shell model leaves out), and the pins and tapes among them.
+model::Scene sub_scene(const model::Scene& scene, const SimulationResult& sim,
+                       const std::set<std::string>& keep) {
+  model::Scene out = scene;
+  std::vector<model::SceneComponent>& components = out.components();
+  std::set<std::string> kept;
+  for (std::size_t ci = 0; ci < scene.components().size(); ++ci) {
+    const std::string& name = scene.components()[ci].name;
+    if (keep.count(name) || !sim.part_of_component(static_cast<int>(ci))) kept.insert(name);
+  }
+  std::erase_if(components, [&](const model::SceneComponent& c) { return !kept.count(c.name); });
+  std::erase_if(out.pins, [&](const model::Pin& p) {
+    return !kept.count(p.a.component) || !kept.count(p.b.component);
+  });
+  std::erase_if(out.tapes, [&](const model::Tape& t) {
+    return !kept.count(t.a.component) || !kept.count(t.b.component);
+  });
+  return out;
+}
+
+// The nonlinear solution of model mc alone (its components, its supports, the ground), stopped
+// with `stop_early` once it sags more than d_m (on a stable path the sag grows with the load
+// factor, so the verdict `sags` is then certain), and bounded in steps and Newton iterations; its
+// displacements copied into `merged` (the whole scene's nodes).
+void solve_model_nonlinear(Verification& v, const VerifyOptions& options,
+                           const SimulateOptions& shell, const sim::PaperType& paper,
+                           bool stop_early, ModelCheck& mc, std::vector<Vector3d>& merged) {
+  const SimulationResult& sim = v.result;
+  std::set<std::string> keep;
+  for (int p : mc.parts) keep.insert(sim.parts[static_cast<std::size_t>(p)].component);
+  std::vector<SimSupport> supports;
+  for (int k : mc.supports) {
+    keep.insert(sim.supports[static_cast<std::size_t>(k)].component);
+    supports.push_back(sim.supports[static_cast<std::size_t>(k)]);
+  }
+  SimulateOptions so = shell;
+  so.buckling = false;
+  so.show_progress = false;
+  const SimulationResult alone =
+      simulate_scene(sub_scene(v.placement.supported, sim, keep), paper, supports, so);
+  std::vector<int> own;
+  for (std::size_t p = 0; p < alone.parts.size(); ++p) {
+    if (alone.parts[p].support < 0) own.push_back(static_cast<int>(p));
+  }
   fem::NonlinearStaticOptions no;
   no.solver.show_progress = options.shell.show_progress;
   if (stop_early) {
     no.max_load_steps = options.nonlinear_max_load_steps;
     no.max_total_newton_iterations = options.nonlinear_max_newton_iterations;
-    // The first load step where linear theory puts every asked model 20 % past d_m: if the
-    // nonlinear solution agrees there, one step decides (docs/verify.md).
-    double least = INFINITY;
-    for (int m : asked)
-      least = std::min(least, v.models[static_cast<std::size_t>(m)].linear_largest_sag_m);
-    if (std::isfinite(least) && least > 0.0) {
-      no.initial_load_step = std::clamp(1.2 * v.d_m_m / least, no.min_load_step, no.max_load_step);
+    // The first load step where linear theory puts the model 20 % past d_m: if the nonlinear
+    // solution agrees there, one step decides (docs/verify.md).
+    if (mc.linear_largest_sag_m > 0.0) {
+      no.initial_load_step =
+          std::clamp(1.2 * v.d_m_m / mc.linear_largest_sag_m, no.min_load_step, 1.0);
+      no.max_load_step = std::max(no.max_load_step, no.initial_load_step);
     }
-  }
-  if (stop_early && !asked_parts.empty()) {
     no.stop_after_step = [&](double, const std::vector<Vector3d>& u) {
-      return std::all_of(asked_parts.begin(), asked_parts.end(),
-                         [&](const std::vector<int>& parts) {
-                           return largest_sag(sim, parts, u).value_m > v.d_m_m;
-                         });
+      return largest_sag(alone, own, u).value_m > v.d_m_m;
     };
   }
+  const fem::NonlinearStaticResult r = fem::solve_nonlinear_static(alone.model, no);
+  mc.nonlinear_solved =
+      r.displacements_m.size() == static_cast<std::size_t>(alone.model.node_count());
+  mc.nonlinear_status =
+      std::string(fem::to_string(r.status)) + (r.reason.empty() ? "" : ": " + r.reason);
+  mc.nonlinear_load_factor = r.load_factor;
+  mc.nonlinear_stopped = r.stopped;
+  mc.nonlinear_load_steps = static_cast<int>(r.steps.size());
+  mc.nonlinear_newton_iterations = r.total_newton_iterations;
+  mc.nonlinear_dofs = alone.statics.stats.dofs;
+  if (!mc.nonlinear_solved) return;
+  // The same components meshed the same way: part by part, node for node.
+  for (const SimPart& p : alone.parts) {
+    const SimPart* full =
+        sim.part_of_component(component_index(v.placement.supported, p.component));
+    const fem::ShellModel::Part& a = alone.model.part(p.part);
+    PAPERCRAFT_ASSERT(full && sim.model.part(full->part).node_count == a.node_count,
+                      "the model of '" + p.component + "' alone is meshed as in the scene");
+    const int first = sim.model.part(full->part).first_node;
+    for (int n = 0; n < a.node_count; ++n) {
+      merged[static_cast<std::size_t>(first + n)] =
+          r.displacements_m[static_cast<std::size_t>(a.first_node + n)];
+    }
+  }
+}
+
+// The nonlinear solutions of the models asked for, each alone (so a floppy model elsewhere does not
+// slow Newton down for all), into the result's nonlinear displacements (the linear ones elsewhere).
+void solve_nonlinear(Verification& v, const VerifyOptions& options, const SimulateOptions& shell,
+                     const sim::PaperType& paper, const std::vector<int>& asked, bool stop_early) {
+  SimulationResult& sim = v.result;
   const auto t0 = std::chrono::steady_clock::now();
-  sim.nonlinear = fem::solve_nonlinear_static(sim.model, no);
+  std::vector<Vector3d> merged = sim.statics.displacements_m;
+  Progress progress("verify: nonlinear models", asked.size());
+  for (std::size_t k = 0; k < asked.size(); ++k) {
+    ModelCheck& mc = v.models[static_cast<std::size_t>(asked[k])];
+    solve_model_nonlinear(v, options, shell, paper, stop_early, mc, merged);
+    progress.update(k + 1);
+    v.analysis += std::string(k ? "; '" : ". Nonlinear, each model alone: '") + mc.name +
+                  "' to load factor " + format_trimmed(mc.nonlinear_load_factor, 4) + " (" +
+                  std::to_string(mc.nonlinear_newton_iterations) + " Newton iterations" +
+                  (mc.nonlinear_stopped ? ", stopped: it sags more than d_m there"
+                   : mc.nonlinear_load_factor >= 1.0
+                       ? ""
+                       : "; " + mc.nonlinear_status + "; the linear figures decide") +
+                  ")";
+  }
+  progress.finish();
+  sim.nonlinear = {};
+  sim.nonlinear.displacements_m = std::move(merged);
+  sim.has_nonlinear = true;
   sim.nonlinear_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  sim.has_nonlinear =
-      sim.nonlinear.displacements_m.size() == static_cast<std::size_t>(sim.model.node_count());
   v.nonlinear = true;
-  v.analysis += "; the nonlinear solution reached load factor " +
-                format_trimmed(sim.nonlinear.load_factor, 4);
-  if (sim.nonlinear.stopped)
-    v.analysis += " and stopped there: every model it was needed for sagged more than d_m";
-  if (sim.nonlinear.status != fem::AnalysisStatus::Success) {
-    v.analysis += std::string(" and ended with ") + fem::to_string(sim.nonlinear.status) + ": " +
-                  sim.nonlinear.reason +
-                  " (verdicts not certain at that load factor use the linear solution)";
-  }
 }
 
 // The sag figures of a model: linear, then nonlinear where it was solved (at full load, or at a
@@ -507,9 +582,9 @@ void sag_figures(const Verification& v, ModelCheck& mc, bool use_nonlinear) {
   const Sag linear = largest_sag(sim, mc.parts, sim.statics.displacements_m);
   mc.linear_largest_sag_m = linear.value_m;
   Sag chosen = linear;
-  if (use_nonlinear && sim.has_nonlinear) {
+  if (use_nonlinear && mc.nonlinear_solved) {
     const Sag nl = largest_sag(sim, mc.parts, sim.nonlinear.displacements_m);
-    const bool full = sim.nonlinear.load_factor >= 1.0;
+    const bool full = mc.nonlinear_load_factor >= 1.0;
     if (full || nl.value_m > v.d_m_m) {
       chosen = nl;
       mc.sag_nonlinear = true;
@@ -737,7 +812,14 @@ Verification run_verification(const fab::LoadedScene& loaded, const fab::Support
   }
   std::vector<int> asked;
   const bool nonlinear = needs_nonlinear(v, options, &asked, &v.analysis);
-  if (nonlinear) solve_nonlinear(v, options, asked, options.nonlinear == NonlinearMode::Auto);
+  if (nonlinear) {
+    try {
+      solve_nonlinear(v, options, shell, loaded.paper, asked,
+                      options.nonlinear == NonlinearMode::Auto);
+    } catch (const InputError& e) {
+      throw e.within(loaded.path.string());
+    }
+  }
   v.rows = compare_deformation(v.result, loaded.fab, *problem, v.placement.result);
   std::set<std::string> support_names;
   for (const SupportCheck& s : v.supports) support_names.insert(s.name);
@@ -746,10 +828,9 @@ Verification run_verification(const fab::LoadedScene& loaded, const fab::Support
   v.samples_over_d_m = 0;
   for (std::size_t m = 0; m < v.models.size(); ++m) {
     ModelCheck& mc = v.models[m];
-    const bool use =
-        nonlinear && (options.nonlinear == NonlinearMode::Always ||
-                      std::find(asked.begin(), asked.end(), static_cast<int>(m)) != asked.end());
-    sag_figures(v, mc, use);
+    sag_figures(
+        v, mc,
+        nonlinear && std::find(asked.begin(), asked.end(), static_cast<int>(m)) != asked.end());
     stability_figures(v, mc);
     decide(v, options, mc);
     v.samples_over_d_m += mc.samples_over_d_m;

@@ -7,3 +7,5 @@ papercraft_add_gtest(test_simulate_scenes SOURCES test_simulate_scenes.cpp
 # Verification as built (check/verify.hpp): fixtures.
 papercraft_add_gtest(test_verify SOURCES test_verify.cpp
   LIBS papercraft::check papercraft::fab papercraft::model papercraft::sim)
+papercraft_add_gtest(test_verify_scenes SOURCES test_verify_scenes.cpp
+  LIBS papercraft::check papercraft::fab papercraft::model papercraft::sim LABELS slow)

@@ -62,6 +62,8 @@ TEST(Verify, CantileveredStripSagsByEq4AndALittleMoreNonlinearly) {
   EXPECT_TRUE(v.nonlinear);
   EXPECT_TRUE(m.sag_nonlinear);
   EXPECT_FALSE(m.lower_bound);
+  EXPECT_EQ(m.nonlinear_load_factor, 1.0);
+  EXPECT_EQ(m.nonlinear_status, "success");
   EXPECT_NEAR(m.largest_sag_m / m.linear_largest_sag_m, 1.0035, 0.003);
   // Where: the tip of the rising face.
   EXPECT_EQ(m.sag_component, "strip");
@@ -98,8 +100,11 @@ TEST(Verify, AutoNonlinearStopsOnceTheStripSagsMoreThanDm) {
   const check::ModelCheck& m = v.models.front();
   EXPECT_EQ(m.verdict, check::Verdict::Sags);
   ASSERT_TRUE(v.nonlinear);
-  EXPECT_TRUE(v.result.nonlinear.stopped);
-  EXPECT_LT(v.result.nonlinear.load_factor, 1.0);
+  EXPECT_TRUE(m.nonlinear_stopped);
+  EXPECT_LT(m.nonlinear_load_factor, 1.0);
+  // Its first load step is where linear theory puts it 20 % past d_m: one step decides.
+  EXPECT_EQ(m.nonlinear_load_steps, 1);
+  EXPECT_NEAR(m.nonlinear_load_factor, 1.2 * v.d_m_m / m.linear_largest_sag_m, 1e-12);
   EXPECT_TRUE(m.lower_bound);
   EXPECT_GT(m.largest_sag_m, v.d_m_m);
   EXPECT_LT(m.largest_sag_m, m.linear_largest_sag_m);

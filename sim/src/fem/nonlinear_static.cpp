@@ -53,6 +53,29 @@ std::vector<detail::CorotReference> corotational_references(const ShellModel& mo
   return refs;
 }
 
+// Load stepping ended short of full load at load factor `lambda` (the step that failed was
+// `step`): the bound on Newton iterations was reached, or the step could not be cut further
+// because the tangent lost definiteness (a limit or bifurcation point) or Newton did not converge.
+void stop_short(NonlinearStaticResult& result, const NonlinearStaticOptions& options,
+                bool out_of_iterations, bool lost_definiteness, double lambda, double step) {
+  if (out_of_iterations) {
+    result.status = AnalysisStatus::NotConverged;
+    result.reason = "more than max_total_newton_iterations = " +
+                    std::to_string(options.max_total_newton_iterations) +
+                    " Newton iterations; the last converged load factor is " +
+                    format_double(lambda);
+    return;
+  }
+  result.status =
+      lost_definiteness ? AnalysisStatus::NotPositiveDefinite : AnalysisStatus::NotConverged;
+  result.reason =
+      std::string(lost_definiteness ? "the tangent stiffness lost definiteness (a limit or "
+                                      "bifurcation point: buckling)"
+                                    : "Newton did not converge") +
+      " at load factor " + format_double(lambda) + " even with load steps of " +
+      format_double(step);
+}
+
 }  // namespace
 
 NonlinearStaticResult solve_nonlinear_static(const ShellModel& model,
@@ -140,7 +163,8 @@ NonlinearStaticResult solve_nonlinear_static(const ShellModel& model,
         converged = true;
         break;
       }
-      if (options.max_total_newton_iterations > 0 && result.total_newton_iterations >= options.max_total_newton_iterations) {
+      if (options.max_total_newton_iterations > 0 &&
+          result.total_newton_iterations >= options.max_total_newton_iterations) {
         out_of_iterations = true;
         break;
       }
@@ -182,24 +206,11 @@ NonlinearStaticResult solve_nonlinear_static(const ShellModel& model,
     }
     u = u_saved;
     rot = rot_saved;
-    if (out_of_iterations) {
-      result.status = AnalysisStatus::NotConverged;
-      result.reason = "more than max_total_newton_iterations = " + std::to_string(options.max_total_newton_iterations) +
-                      " Newton iterations; the last converged load factor is " + format_double(lambda);
+    if (out_of_iterations || 0.5 * step < options.min_load_step) {
+      stop_short(result, options, out_of_iterations, lost_definiteness, lambda, step);
       break;
     }
     step *= 0.5;
-    if (step < options.min_load_step) {
-      result.status =
-          lost_definiteness ? AnalysisStatus::NotPositiveDefinite : AnalysisStatus::NotConverged;
-      result.reason =
-          std::string(lost_definiteness ? "the tangent stiffness lost definiteness (a limit or "
-                                          "bifurcation point: buckling)"
-                                        : "Newton did not converge") +
-          " at load factor " + format_double(lambda) + " even with load steps of " +
-          format_double(step * 2.0);
-      break;
-    }
   }
   progress.finish();
   result.load_factor = lambda;

@@ -105,6 +105,13 @@ struct ModelCheck {
   /// The nonlinear analysis stopped before full load once this model sagged more than d_m: the
   /// figures are at that load factor, lower bounds of the full load's.
   bool lower_bound = false;
+  /// Its nonlinear solution, on a model of its own components, its supports and the ground
+  /// (models share no joints, fab_scene.hpp), when it was solved.
+  bool nonlinear_solved = false;
+  std::string nonlinear_status;  ///< sim's status, and its reason where it is not success
+  double nonlinear_load_factor = 0.0;
+  bool nonlinear_stopped = false;  ///< stopped once it sagged more than d_m
+  int nonlinear_load_steps = 0, nonlinear_newton_iterations = 0, nonlinear_dofs = 0;
   double lowest_buckling_factor = std::numeric_limits<double>::infinity();
   int weakest_support = -1;                                  ///< index into Verification::supports
   Eigen::Vector3d centre_of_mass = Eigen::Vector3d::Zero();  ///< deformed, with its supports

@@ -146,7 +146,8 @@ struct NonlinearStaticOptions {
   /// there; returning true ends the analysis at that load factor (NonlinearStaticResult::stopped).
   /// A caller that only needs to know whether a deflection exceeds a bound stops once it does:
   /// on a stable path under dead loads the deflection grows with the load factor.
-  std::function<bool(double load_factor, const std::vector<Eigen::Vector3d>& displacements_m)> stop_after_step;
+  std::function<bool(double load_factor, const std::vector<Eigen::Vector3d>& displacements_m)>
+      stop_after_step;
   void validate() const;
 };
 
