@@ -7,12 +7,17 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <exception>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include "papercraft/common/errors.hpp"
 #include "papercraft/common/files.hpp"
@@ -73,6 +78,9 @@ void SimulateOptions::validate() const {
   positive("support mesh factor", support_mesh_factor);
   positive("buckling mesh factor", buckling_mesh_factor);
   positive("tie tolerance", tie_tolerance_m);
+  if (buckling_threads < 1 || buckling_threads > 64) {
+    throw InputError("buckling threads", "must be 1..64, not " + std::to_string(buckling_threads));
+  }
   if (buckling_modes < 1 || buckling_modes > 50) {
     throw InputError("buckling modes", "must be 1..50, not " + std::to_string(buckling_modes));
   }
@@ -924,12 +932,12 @@ BucklingKey buckling_key(const model::Scene& scene, const model::SceneComponent&
           std::llround(area * 1e9),         std::llround(std::abs(top_normal.dot(axis)) * 1e6), top_panel, seams};
 }
 
-// Buckling of support k (§5.3's column check, docs/fem.md §3 and §11): the load the scene's
-// static solution puts on it (the ground's reaction on its foot along its axis) and the critical
-// load of its own model (buckle_support), shared between congruent supports through `cache`.
-SupportBuckling support_buckling(const model::Scene& scene, const SimulationResult& out, std::size_t k,
-                                 const GroundFaces& ground, const SimulateOptions& options,
-                                 std::map<BucklingKey, SupportBuckling>& cache) {
+// The part of support k's buckling (§5.3's column check, docs/fem.md §3 and §11) that needs no
+// analysis: the load the scene's static solution puts on it (the ground's reaction on its foot
+// along its axis) and its status where it has no model of its own; otherwise `*key` (congruent
+// supports share one analysis) and `*component` (its scene component) are set.
+SupportBuckling support_load(const model::Scene& scene, const SimulationResult& out, std::size_t k,
+                             const SimulateOptions& options, std::optional<BucklingKey>* key, int* component) {
   const SimSupport& sup = out.supports[k];
   SupportBuckling b;
   b.support = static_cast<int>(k);
@@ -955,17 +963,15 @@ SupportBuckling support_buckling(const model::Scene& scene, const SimulationResu
     b.status = BucklingStatus::NotComputed;
     return b;
   }
-  const BucklingKey key = buckling_key(scene, scene.components()[static_cast<std::size_t>(ci)], sup, axis, area);
-  SupportBuckling iso;
-  if (const auto it = cache.find(key); it != cache.end()) {
-    iso = it->second;
-    iso.cached = true;
-    iso.seconds = 0.0;
-  } else {
-    iso = buckle_support(scene, ci, sup, ground, out.material, options);
-    cache.emplace(key, iso);
-  }
-  b.cached = iso.cached;
+  *key = buckling_key(scene, scene.components()[static_cast<std::size_t>(ci)], sup, axis, area);
+  *component = ci;
+  return b;
+}
+
+// Completes support b with the analysis of its own model, `iso` (or a congruent earlier
+// support's, `cached`): the critical loads, and the factor under an axial load.
+void apply_analysis(SupportBuckling& b, const SupportBuckling& iso, bool cached) {
+  b.cached = cached;
   b.global_share = iso.global_share;
   b.status = iso.status;
   b.solver_message = iso.solver_message;
@@ -974,24 +980,58 @@ SupportBuckling support_buckling(const model::Scene& scene, const SimulationResu
   b.open_seam_critical_load_n = iso.open_seam_critical_load_n;
   b.triangles = iso.triangles;
   b.dofs = iso.dofs;
-  b.seconds = iso.seconds;
+  b.seconds = cached ? 0.0 : iso.seconds;
   if (iso.status == BucklingStatus::Ok && b.axial_load_n > 0.0) b.factor = b.critical_load_n / b.axial_load_n;
   if (iso.status == BucklingStatus::Ok && !(b.axial_load_n > 0.0)) b.status = BucklingStatus::OkBracing;
-  return b;
 }
 
-// Buckling of each support, in order, with progress.
+// Buckling of each support: its load, then one analysis per distinct shape (each on its own
+// model, independent of the others, so SimulateOptions::buckling_threads may run them side by
+// side: the results do not depend on the order), shared by the congruent supports.
 void buckle_supports(const model::Scene& scene, const GroundFaces& ground, const SimulateOptions& options,
                      SimulationResult& out) {
   const auto t1 = std::chrono::steady_clock::now();
-  Progress progress("support buckling", out.supports.size());
-  std::map<BucklingKey, SupportBuckling> cache;
-  for (std::size_t k = 0; k < out.supports.size(); ++k) {
-    out.buckling.push_back(support_buckling(scene, out, k, ground, options, cache));
-    const BucklingStatus status = out.buckling.back().status;
-    if (status != BucklingStatus::Tab && status != BucklingStatus::NoComponent) progress.update(k + 1);
+  const std::size_t n = out.supports.size();
+  std::vector<int> component(n, -1);
+  std::vector<std::size_t> tasks;                // the first support of each distinct shape
+  std::vector<std::size_t> task_of(n, SIZE_MAX);  // per support, its analysis
+  std::map<BucklingKey, std::size_t> first;
+  for (std::size_t k = 0; k < n; ++k) {
+    std::optional<BucklingKey> key;
+    out.buckling.push_back(support_load(scene, out, k, options, &key, &component[k]));
+    if (!key) continue;
+    const auto [it, fresh] = first.emplace(*key, tasks.size());
+    if (fresh) tasks.push_back(k);
+    task_of[k] = it->second;
   }
+  std::vector<SupportBuckling> iso(tasks.size());
+  std::vector<std::exception_ptr> errors(tasks.size());
+  std::atomic<std::size_t> next{0}, done{0};
+  Progress progress("support buckling", tasks.size());
+  auto work = [&](bool draw) {
+    for (std::size_t i = next++; i < tasks.size(); i = next++) {
+      const std::size_t k = tasks[i];
+      try {
+        iso[i] = buckle_support(scene, component[k], out.supports[k], ground, out.material, options);
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+      ++done;
+      if (draw) progress.update(done);
+    }
+  };
+  std::vector<std::thread> helpers;
+  const std::size_t threads = std::min<std::size_t>(static_cast<std::size_t>(options.buckling_threads), tasks.size());
+  for (std::size_t t = 1; t < threads; ++t) helpers.emplace_back(work, false);
+  work(true);
+  for (std::thread& t : helpers) t.join();
   progress.finish();
+  for (const std::exception_ptr& e : errors) {
+    if (e) std::rethrow_exception(e);  // the first in support order
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    if (task_of[k] != SIZE_MAX) apply_analysis(out.buckling[k], iso[task_of[k]], tasks[task_of[k]] != k);
+  }
   out.buckling_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
 }
 

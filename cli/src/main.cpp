@@ -325,6 +325,8 @@ void add_verify_command(CLI::App& app, int& status) {
       ->check(CLI::IsMember({"auto", "always", "never"}));
   verify_cmd->add_option("--min-buckling-factor", verify->min_buckling_factor,
                          "A support buckles below this critical load over its load (default 1)");
+  verify_cmd->add_option("--threads", verify->threads, "Supports' buckling analyses run side by side (default 2; "
+                                                     "the same results for any count)");
   verify_cmd->add_option("--young-modulus", verify->young_modulus_pa, "Override the paper type's bending modulus, Pa");
   verify_cmd->add_option("--poisson", verify->poisson_ratio, "Override Poisson's ratio");
   verify_cmd->add_option("--thickness", verify->thickness_m, "Override the paper thickness, metres (the grammage stays)");

@@ -64,6 +64,7 @@ check::VerifyOptions verify_options(const VerifyCommandOptions& options) {
   vo.shell.young_modulus_pa = options.young_modulus_pa;
   vo.shell.poisson_ratio = options.poisson_ratio;
   vo.shell.thickness_m = options.thickness_m;
+  vo.shell.buckling_threads = options.threads;
   vo.nonlinear = check::parse_nonlinear_mode(options.nonlinear);
   vo.min_buckling_factor = options.min_buckling_factor;
   vo.validate();

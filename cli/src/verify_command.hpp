@@ -27,6 +27,8 @@ struct VerifyCommandOptions {
   std::string ground = "glued";
   std::string nonlinear = "auto";
   double min_buckling_factor = 1.0;
+  /// The supports' buckling analyses side by side (the same results for any count).
+  int threads = 2;
   std::optional<double> young_modulus_pa, poisson_ratio, thickness_m;
   // Outputs.
   bool render = true;

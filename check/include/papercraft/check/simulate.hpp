@@ -60,6 +60,9 @@ struct SimulateOptions {
   /// Also the two variants beside the support as built: closed ends (the paper's column) and the
   /// seam open. Off, only the as-built critical load is solved (a third of the work).
   bool buckling_variants = true;
+  /// The distinct support shapes' analyses run on this many threads (each on its own model: the
+  /// results are the same for any count).
+  int buckling_threads = 1;
   GroundHold ground = GroundHold::Glued;
   /// A face is on the ground as fab_scene.hpp's GroundOptions says.
   GroundOptions ground_options;
