@@ -17,6 +17,7 @@
 #include "papercraft/model/operations.hpp"
 #include "papercraft/model/scene_io.hpp"
 #include "papercraft/sim/cantilever.hpp"
+#include "papercraft/sim/column.hpp"
 
 namespace {
 
@@ -192,6 +193,37 @@ TEST(Verify, ShelfWithPlacedSupportsIsVerifiedWithEverySupportsLoadAndFactor) {
   // The as-built variant alone: no closed-ends or open-seam analyses.
   for (const check::SupportBuckling& b : v.result.buckling)
     EXPECT_TRUE(std::isinf(b.closed_critical_load_n));
+}
+
+TEST(Verify, BucklingModesAreLocalInPaperAndGlobalInCard) {
+  // The shelf's prisms (8 mm side, about 100 mm long) in printer paper: sim/column's estimates say
+  // the walls buckle first (local plate buckling, k = 4, far below Euler's load), and the FEM mode
+  // moves the sections' panels against each other (global share near 0.3: local). Overriding the
+  // thickness to 1 mm card raises the wall load with t³ but Euler's only with t (I ∝ side³ t):
+  // Euler's global mode comes first, and the FEM mode translates whole cross-sections (share 1).
+  const fab::LoadedScene loaded = fab::load_for_fabrication(kScenes + "shelf.json");
+  for (const double t : {0.0, 0.001}) {
+    check::VerifyOptions o = quiet(0.01, check::NonlinearMode::Never);
+    if (t > 0.0) o.shell.thickness_m = t;
+    const check::Verification v = verify(loaded, true, o);
+    for (const check::SimSupport& s : v.result.supports) {
+      const sim::PrismColumnCheck estimate = sim::check_prism_column(
+          v.result.material.young_modulus_pa, s.side_m, v.result.material.thickness_m, s.length_m);
+      const check::SupportCheck& c =
+          v.supports[static_cast<std::size_t>(&s - v.result.supports.data())];
+      if (t > 0.0) {
+        EXPECT_EQ(estimate.governing, sim::ColumnFailureMode::EulerBuckling) << s.component;
+        EXPECT_EQ(c.mode, "global") << s.component << " " << c.global_share;
+        EXPECT_GT(c.global_share, 0.9) << s.component;
+        // Only the tabs are held, so the ends are less than clamped: below the fixed-fixed load.
+        EXPECT_LT(c.critical_load_n, estimate.euler_load_n) << s.component;
+      } else {
+        EXPECT_EQ(estimate.governing, sim::ColumnFailureMode::LocalWallBuckling) << s.component;
+        EXPECT_EQ(c.mode, "local") << s.component << " " << c.global_share;
+        EXPECT_LT(c.global_share, 0.5) << s.component;
+      }
+    }
+  }
 }
 
 TEST(Verify, SupportsOfASupportedSceneReadBackAsPlacedAndVerifyTheSame) {
