@@ -3,3 +3,4 @@
 add_subdirectory(model)
 add_subdirectory(sim)
 add_subdirectory(fab)
+add_subdirectory(check)
