@@ -455,6 +455,21 @@ class LineSplit {
     }
   }
 
+  // Refuse a crossing nearer than the feature tolerance to an end of the edge it splits: the
+  // piece of edge it leaves would be too short for its direction (and the fold angle measured
+  // along it) to mean anything.
+  void refuse_short_edge(EdgeId e) {
+    const VertexId a = c_.edge(e).vertices[0], b = c_.edge(e).vertices[1];
+    const double t = s(a) / (s(a) - s(b));
+    const double length = (c_.material(b) - c_.material(a)).norm();
+    const double to_a = t * length, to_b = (1.0 - t) * length;
+    if (std::min(to_a, to_b) >= c_.feature_tolerance()) return;
+    const VertexId near_v = to_a < to_b ? a : b;
+    throw InputError("the crease line crosses edge " + to_string(e) + " " + format_significant(std::min(to_a, to_b), 6) +
+                     " m from its vertex " + to_string(near_v) + ", which would leave an edge shorter than " +
+                     format_significant(c_.feature_tolerance(), 6) + " m; move the line or pass it through the vertex");
+  }
+
   // Refuse slivers: each part must be wider than the feature tolerance.
   void refuse_sliver(FaceId f, const Face& face, const SplitPlan& plan) {
     const std::size_t m = plan.nodes.size();
@@ -507,6 +522,9 @@ class LineSplit {
     plan.on_line[1] = zeros[1];
     plan.left_first = plan.nodes[(zeros[0] + 1) % plan.nodes.size()].s > 0.0;
     refuse_sliver(f, face, plan);
+    for (const SplitPlan::Node& node : plan.nodes) {
+      if (node.crossing >= 0) refuse_short_edge(node.edge);
+    }
     return plan;
   }
 

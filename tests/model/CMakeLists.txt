@@ -16,7 +16,7 @@ papercraft_add_gtest(test_model
     test_sheet.cpp
     test_tools.cpp
     test_undo.cpp
-  LIBS papercraft::model)
+  LIBS papercraft::model nlohmann_json::nlohmann_json)
 target_include_directories(test_model PRIVATE ${PROJECT_SOURCE_DIR}/model/src)
 papercraft_add_gtest(test_model_property
   SOURCES

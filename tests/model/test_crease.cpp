@@ -1,5 +1,10 @@
 // crease = SPLIT (§4.1, §4.4 and Fig. 5): hand-computed results.
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
 #include "fixtures.hpp"
+#include "papercraft/model/scene_io.hpp"
 
 namespace papercraft::model::testing {
 namespace {
@@ -134,6 +139,54 @@ TEST(Crease, BadLinesAreRefusedAndChangeNothing) {
   EXPECT_TRUE(Component::same_state(before, c, &difference)) << difference;
   EXPECT_EQ(c.log().size(), before.log().size());
 }
+
+TEST(Crease, ACrossingWithinTheFeatureToleranceOfAVertexIsRefused) {
+  // The line runs along the square's diagonal, 7e-13 m to the side of it: beyond the snap
+  // tolerance (the corners are not on the line) but it would cut edges 7e-13 m from a corner.
+  Component c;
+  checked(c, rectangle(0.025, 0.025));
+  const Component before = c;
+  const double off = 7e-13;
+  EXPECT_INPUT_ERROR(apply(c, crease_m(off, 0.0, 0.025, 0.025 - off)),
+                     "which would leave an edge shorter than 2.5e-08 m");
+  std::string difference;
+  EXPECT_TRUE(Component::same_state(before, c, &difference)) << difference;
+  // At the tolerance the crossing is accepted.
+  checked(c, crease_m(3e-8, 0.0, 0.025, 0.025 - 3e-8));
+  EXPECT_EQ(c.live_face_count(), 2u);
+}
+
+// fuzz_kernel's findings (tests/data/kernel): a crease on an example scene's component crossing
+// an edge within 1e-11 m of its vertex was accepted and left an edge too short for its direction,
+// so the stored fold angle of that edge no longer matched the one its faces make.
+class FuzzFinding : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(FuzzFinding, EveryStepKeepsTheInvariantsAndTheLastCreaseIsRefused) {
+  const std::filesystem::path dir = std::filesystem::path(PAPERCRAFT_SOURCE_DIR);
+  std::ifstream in(dir / "tests/data/kernel" / GetParam());
+  const nlohmann::json finding = nlohmann::json::parse(in);
+  const Scene scene = load_scene((dir / "data/scenes" / (finding.at("scene").get<std::string>() + ".json")).string());
+  Component c = scene.component(finding.at("component").get<std::string>()).component;
+  const auto& steps = finding.at("steps");
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    SCOPED_TRACE("step " + std::to_string(k));
+    const Operation op = operation_from_json(steps[k].at("operation").dump());
+    if (!steps[k].at("refused").get<bool>()) {
+      checked(c, op);
+      continue;
+    }
+    const Component before = c;
+    EXPECT_THROW(model::apply(c, op), InputError);
+    std::string difference;
+    EXPECT_TRUE(Component::same_state(before, c, &difference)) << difference;
+  }
+  EXPECT_INPUT_ERROR(model::apply(c, operation_from_json(steps.back().at("operation").dump())),
+                     "which would leave an edge shorter than");
+}
+
+INSTANTIATE_TEST_SUITE_P(Kernel, FuzzFinding,
+                         ::testing::Values("fold-angle-drift-1.json", "fold-angle-drift-2.json",
+                                           "fold-angle-drift-3.json"));
 
 }  // namespace
 }  // namespace papercraft::model::testing

@@ -27,6 +27,11 @@ using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
 Point3 point(const Vector3d& p) { return {p.x(), p.y(), p.z()}; }
 Triangle3 cgal(const Triangle& t) { return {point(t.a), point(t.b), point(t.c)}; }
 
+// A triangle whose corners are collinear (a face's fan over a vertex that lies on one of its
+// edges makes them) covers no more than its neighbours do, and CGAL's triangle tests require
+// non-degenerate triangles: the clash tests leave such triangles out.
+bool is_degenerate(const Triangle& t) { return cgal(t).is_degenerate(); }
+
 double cross2(const Vector2d& a, const Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
 
 // Sutherland-Hodgman: the part of a convex polygon with n·p <= c.
@@ -402,8 +407,13 @@ std::vector<Candidate> discard_blocked(const FabScene& scene, std::vector<Candid
   // §6.1 "supports cannot pass through any model in the scene": test the trimmed bodies against
   // every face (the ground's faces too, so a support stops on a floor, not under it).
   std::vector<Triangle3> scene_triangles;
+  std::vector<int> owner;  // the model of scene_triangles[k]
   scene_triangles.reserve(scene.triangles.size());
-  for (const Triangle& t : scene.triangles) scene_triangles.push_back(cgal(t));
+  for (std::size_t k = 0; k < scene.triangles.size(); ++k) {
+    if (is_degenerate(scene.triangles[k])) continue;
+    scene_triangles.push_back(cgal(scene.triangles[k]));
+    owner.push_back(scene.triangle_owner[k]);
+  }
   Tree tree(scene_triangles.begin(), scene_triangles.end());
   tree.accelerate_distance_queries();
   // A support enclosed by its own model (inside a closed box, from the face glued under a table)
@@ -422,7 +432,7 @@ std::vector<Candidate> discard_blocked(const FabScene& scene, std::vector<Candid
           std::vector<Id> hits;
           tree.all_intersected_primitives(Ray3(point(middle), point(middle + dir)), std::back_inserter(hits));
           const bool meets_model = std::any_of(hits.begin(), hits.end(), [&](const Id& id) {
-            return scene.triangle_owner[static_cast<std::size_t>(id - scene_triangles.cbegin())] == c.model;
+            return owner[static_cast<std::size_t>(id - scene_triangles.cbegin())] == c.model;
           });
           if (!meets_model) return false;
         }
@@ -435,7 +445,7 @@ std::vector<Candidate> discard_blocked(const FabScene& scene, std::vector<Candid
   for (Candidate& c : out) {
     bool blocked = false;
     for (const Triangle& t : trimmed_body(c)) {
-      if (tree.do_intersect(cgal(t))) {
+      if (!is_degenerate(t) && tree.do_intersect(cgal(t))) {
         blocked = true;
         break;
       }
@@ -488,7 +498,7 @@ bool supports_intersect(const Candidate& a, const Candidate& b) {
   const std::vector<Triangle> tb = b.kind == Candidate::Kind::Tab ? b.triangles : trimmed_body(b);
   for (const Triangle& x : ta) {
     for (const Triangle& y : tb) {
-      if (CGAL::do_intersect(cgal(x), cgal(y))) return true;
+      if (!is_degenerate(x) && !is_degenerate(y) && CGAL::do_intersect(cgal(x), cgal(y))) return true;
     }
   }
   return false;

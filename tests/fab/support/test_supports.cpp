@@ -13,6 +13,7 @@
 #include <set>
 #include <tuple>
 
+#include "../../../fab/src/support/candidates.hpp"
 #include "papercraft/common/errors.hpp"
 #include "papercraft/common/files.hpp"
 #include "papercraft/fab/fabricate.hpp"
@@ -752,6 +753,24 @@ TEST(SupportComponents, TopTabLandsOnTheNarrowStripItIsPinnedTo) {
     EXPECT_NEAR(0.5 * a2, o.area_m2 * 1e6, 1e-6) << "pin guide on piece " << x.piece;
   }
   EXPECT_EQ(pin_guides, 2);
+}
+
+// A face fanned over a vertex on one of its edges gives a triangle with collinear corners: it
+// covers nothing its neighbours do not, so the clash test (§6.1) must answer by the others alone
+// (CGAL's triangle test requires non-degenerate triangles and answers anything for one).
+TEST(SupportComponents, ADegenerateTriangleNeverMakesTwoSupportsClash) {
+  Candidate a, b;
+  a.kind = b.kind = Candidate::Kind::Tab;
+  // a: a unit square in z = 0 with a sliver-free fan, plus a degenerate triangle along x = 0.5.
+  a.triangles = {{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}}, {{0, 0, 0}, {1, 1, 0}, {0, 1, 0}},
+                 {{0.5, -1, 0.5}, {0.5, 0, 0.5}, {0.5, 2, 0.5}}};
+  // b: a vertical triangle in x = 0.5 that passes through the degenerate one but not the square.
+  b.triangles = {{{0.5, -1, 0.2}, {0.5, 2, 0.2}, {0.5, 0.5, 0.9}}};
+  EXPECT_FALSE(fab::detail::supports_intersect(a, b));
+  EXPECT_FALSE(fab::detail::supports_intersect(b, a));
+  // Lowered into the square, b does clash: the test still sees the other triangles.
+  for (auto* p : {&b.triangles[0].a, &b.triangles[0].b, &b.triangles[0].c}) p->z() -= 0.5;
+  EXPECT_TRUE(fab::detail::supports_intersect(a, b));
 }
 
 // --- bad input ----------------------------------------------------------------------------------
