@@ -16,6 +16,7 @@
 
 #include "papercraft/common/errors.hpp"
 #include "papercraft/common/files.hpp"
+#include "papercraft/common/limits.hpp"
 #include "papercraft/common/progress.hpp"
 #include "papercraft/model/operations.hpp"
 #include "papercraft/sim/cantilever.hpp"
@@ -553,6 +554,7 @@ std::vector<int> mesh_parts(const model::Scene& scene, const std::vector<SimSupp
   const double s = scene.settings.physical_scale;
   const std::map<std::string, int> support_of = supports_by_component(supports);
   std::vector<int> part_of(scene.components().size(), -1);
+  std::size_t faces_meshed = 0;
   for (std::size_t ci = 0; ci < scene.components().size(); ++ci) {
     const model::SceneComponent& sc = scene.components()[ci];
     if (ground.ground_component[ci] || sc.component.live_faces().empty()) continue;
@@ -565,12 +567,21 @@ std::vector<int> mesh_parts(const model::Scene& scene, const std::vector<SimSupp
       const double side = supports[static_cast<std::size_t>(it->second)].side_m;
       if (side > 0.0) part.mesh_size_m = std::min(options.mesh_size_m, options.support_mesh_factor * side);
     }
+    // The shell model's size bounds (papercraft/common/limits.hpp): faces before meshing, nodes
+    // after.
+    faces_meshed += sc.component.live_face_count();
+    check_size("component '" + sc.name + "'", "faces for the shell model (with the components before it)",
+               faces_meshed, kMaxShellFaces,
+               "meshing 80,000 faces took 8.6 GiB of memory; fewer, larger faces");
+    const std::string why = "its factorization takes about 50 kB of memory a node; a larger --mesh-size or fewer faces";
     const fem::PolygonSurface surface = surface_of(sc.component, s, &part.vertices);
     refuse_degenerate_faces(sc, s, out.material.thickness_m);
     fem::MeshingOptions mo;
     mo.max_edge_length_m = part.mesh_size_m;
     try {
       part.mesh = fem::mesh_polygons(surface, mo);
+      check_size("", "shell model nodes with the components before it",
+                 static_cast<std::size_t>(out.model.node_count()) + part.mesh.mesh.vertices.size(), kMaxShellNodes, why);
       part.part = out.model.add_part(sc.name, static_cast<long>(ci), part.mesh.mesh, out.material);
     } catch (const InputError& e) {
       throw e.within("component '" + sc.name + "'");

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "papercraft/common/errors.hpp"
+#include "papercraft/common/limits.hpp"
 #include "papercraft/sim/constants.hpp"
 
 namespace papercraft::check {
@@ -159,6 +160,12 @@ Simulation run_simulation(const fab::LoadedScene& loaded, fab::SupportOptions pl
     placement.k_visibility = 0.0;
     placement.k_deformation = 1.0;
   }
+  // The shell model's face bound (papercraft/common/limits.hpp), before the support problem's
+  // samples are made for faces the model could not take.
+  std::size_t faces = 0;
+  for (const model::SceneComponent& c : loaded.scene.components()) faces += c.component.live_face_count();
+  check_size(loaded.path.string() + ": scene '" + loaded.scene.name + "'", "faces for the shell model", faces,
+             kMaxShellFaces, "meshing 80,000 faces took 8.6 GiB of memory; fewer, larger faces");
   const auto start = std::chrono::steady_clock::now();
   const std::unique_ptr<fab::SupportProblem> owned = fab::make_support_problem(loaded, placement);
   const fab::SupportProblem& problem = *owned;

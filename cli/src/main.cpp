@@ -7,12 +7,14 @@
 #include <cstdio>
 #include <exception>
 #include <memory>
+#include <new>
 
 #include "calibrate_command.hpp"
 #include "fab_commands.hpp"
 #include "gesture_commands.hpp"
 #include "mesh_commands.hpp"
 #include "papercraft/common/errors.hpp"
+#include "papercraft/common/limits.hpp"
 #include "scene_commands.hpp"
 #include "simulate_command.hpp"
 #include "unfold_command.hpp"
@@ -297,6 +299,15 @@ void add_simulate_command(CLI::App& app, int& status) {
 // The program's exit status for an error: 2 for bad input (the message names the file, element
 // or value), 1 for an internal error (a bug).
 int report(const std::exception& e) {
+  if (dynamic_cast<const std::bad_alloc*>(&e)) {
+    // The address-space bound (papercraft/common/limits.hpp) turned the kernel's out-of-memory
+    // kill into this; the outputs are staged, so nothing was written.
+    std::fprintf(stderr,
+                 "papercraft: error: out of memory: the command needed more than its bound of %s "
+                 "(PAPERCRAFT_MEMORY_GIB sets it; by default 3/4 of this machine's memory); nothing was written\n",
+                 memory_bound_text(memory_bound_bytes()).c_str());
+    return 1;
+  }
   if (dynamic_cast<const InputError*>(&e)) {
     std::fprintf(stderr, "papercraft: error: %s\n", e.what());
     return 2;
@@ -315,7 +326,7 @@ int main(int argc, char** argv) {
   CLI::App app{"PaperCraft3D research testbed: paper-based 3D modeling and scene fabrication\n"
                "(Paczkowski, Dorsey, Rushmeier, Kim, IEEE TVCG). Exit status: 0 success, 2 bad\n"
                "input (the message names the file, element or value), 3 done but a model is short\n"
-               "of a support condition (fabricate), 1 internal error."};
+               "of a support condition (fabricate), 1 internal error or out of memory."};
   app.set_version_flag("--version", "papercraft 0.1.0 (scene format 1)");
   app.require_subcommand(1);
   int status = 0;
@@ -325,6 +336,7 @@ int main(int argc, char** argv) {
     add(app, status);
   }
   try {
+    apply_memory_bound();
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);

@@ -17,6 +17,7 @@
 #include <system_error>
 
 #include "papercraft/common/errors.hpp"
+#include "papercraft/common/limits.hpp"
 
 namespace papercraft {
 namespace fs = std::filesystem;
@@ -195,8 +196,24 @@ std::string read_text_file(const fs::path& path) {
   if (fs::is_directory(path, ec)) throw InputError(path.string(), "is a directory, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string(), "cannot open for reading");
+  // Sized from the file (one allocation, not a stream's doublings), within the input bound.
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (!ec) {
+    check_size(path.string(), "bytes", static_cast<std::size_t>(size), static_cast<std::size_t>(kMaxInputFileBytes),
+               "an input file is read whole into memory");
+    std::string text(static_cast<std::size_t>(size), '\0');
+    in.read(text.data(), static_cast<std::streamsize>(size));
+    if (in.gcount() == static_cast<std::streamsize>(size) && in.peek() == std::char_traits<char>::eof()) return text;
+    in.clear();
+    in.seekg(0);
+  }
+  // A file whose size is not known ahead (a pipe) or changed while read: as a stream.
   std::ostringstream ss;
   ss << in.rdbuf();
+  if (ss.tellp() > static_cast<std::streamoff>(kMaxInputFileBytes)) {
+    check_size(path.string(), "bytes", static_cast<std::size_t>(ss.tellp()), static_cast<std::size_t>(kMaxInputFileBytes),
+               "an input file is read whole into memory");
+  }
   return ss.str();
 }
 

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "papercraft/common/errors.hpp"
+#include "papercraft/common/limits.hpp"
 #include "papercraft/common/format.hpp"
 #include "papercraft/fab/print/layout.hpp"
 #include "papercraft/model/scene_io.hpp"
@@ -195,6 +196,11 @@ std::size_t PlacedSupports::support_count() const {
 }
 
 std::unique_ptr<SupportProblem> make_support_problem(const LoadedScene& loaded, const SupportOptions& options) {
+  // The support search's face bound (papercraft/common/limits.hpp), before its samples are made.
+  std::size_t faces = 0;
+  for (const model::SceneComponent& c : loaded.scene.components()) faces += c.component.live_face_count();
+  check_size(loaded.path.string() + ": scene '" + loaded.scene.name + "'", "faces for the support search", faces,
+             kMaxSupportFaces, "80,000 faces took 8.3 GiB of memory in its samples and candidates; fewer, larger faces");
   try {
     return std::make_unique<SupportProblem>(loaded.fab, loaded.paper, options);
   } catch (const InputError& e) {

@@ -7,6 +7,7 @@
 #include <bit>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <numbers>
 #include <optional>
@@ -18,11 +19,31 @@
 #include "papercraft/common/errors.hpp"
 #include "papercraft/common/files.hpp"
 #include "papercraft/common/format.hpp"
+#include "papercraft/common/limits.hpp"
 #include "papercraft/model/analysis.hpp"
 #include "papercraft/model/operations.hpp"
 
 namespace papercraft::model {
 namespace {
+
+// The mesh size bounds (papercraft/common/limits.hpp): a triangle soup has three vertices a
+// polygon. Checked as each reader goes (and on header counts), so a huge file is refused before
+// its polygons are held.
+constexpr std::size_t kMaxMeshVertices = 3 * kMaxMeshPolygons;
+const char* const kMeshBoundWhy = "about 1.5 kB of memory a face in import; simplify the mesh or split it into parts";
+
+void check_mesh_counts(const std::string& source, std::uint64_t vertices, std::uint64_t polygons) {
+  check_size(source, "vertices", static_cast<std::size_t>(std::min<std::uint64_t>(vertices, SIZE_MAX)),
+             kMaxMeshVertices, kMeshBoundWhy);
+  check_size(source, "polygons", static_cast<std::size_t>(std::min<std::uint64_t>(polygons, SIZE_MAX)),
+             kMaxMeshPolygons, kMeshBoundWhy);
+}
+
+void check_mesh_counts(const PolygonSoup& soup, const std::string& source) {
+  if (soup.positions.size() >= kMaxMeshVertices || soup.polygons.size() >= kMaxMeshPolygons) {
+    check_mesh_counts(source, soup.positions.size() + 1, soup.polygons.size() + 1);
+  }
+}
 
 using Eigen::Vector2d;
 using Eigen::Vector3d;
@@ -156,6 +177,7 @@ PolygonSoup parse_obj(std::string_view text, const std::string& source) {
     const std::string_view key = tokens[0];
     if (key == "v") {
       if (tokens.size() < 4) fail_at(source, line_no, "vertex needs x, y and z");
+      check_mesh_counts(soup, source);
       soup.positions.emplace_back(number_at(tokens[1], source, line_no, "coordinate"),
                                   number_at(tokens[2], source, line_no, "coordinate"),
                                   number_at(tokens[3], source, line_no, "coordinate"));
@@ -196,6 +218,7 @@ PolygonSoup parse_obj(std::string_view text, const std::string& source) {
         }
         textures.push_back(t);
       }
+      check_mesh_counts(soup, source);
       soup.polygons.push_back(std::move(polygon));
       corner_texture.push_back(std::move(textures));
       soup.polygon_lines.push_back(static_cast<std::uint32_t>(line_no));
@@ -268,6 +291,11 @@ PolygonSoup parse_off(std::string_view text, const std::string& source) {
   const auto nv = to_integer(counts[0]), nf = to_integer(counts[1]);
   if (!nv || !nf || *nv < 0 || *nf < 0 || *nv > 0xFFFFFFFELL || *nf > 0xFFFFFFFELL) {
     fail_at(source, counts_line, "bad counts " + excerpt(counts[0]) + " " + excerpt(counts[1]) + " (need non-negative integers below 4294967295)");
+  }
+  // Only counts the rest of the file could hold ("0 0 0" and "3 0 0 0" lines at the least) are
+  // refused by the bound; a file cut short says so where it ends.
+  if (static_cast<std::uint64_t>(text.size() - lines.offset()) >= 6 * static_cast<std::uint64_t>(*nv) + 8 * static_cast<std::uint64_t>(*nf)) {
+    check_mesh_counts(source, static_cast<std::uint64_t>(*nv), static_cast<std::uint64_t>(*nf));
   }
   for (long long i = 0; i < *nv; ++i) {
     if (!next_tokens(tokens)) {
@@ -506,6 +534,11 @@ PolygonSoup parse_ply(std::string_view bytes, const std::string& source) {
   PolygonSoup soup;
   soup.polygon_lines_are_lines = encoding == 0;
   PlyBody body(bytes, lines.offset(), encoding, lines.number() + 1, source);
+  // Only counts the body could hold (a byte an entry at the least, two in ASCII) are refused by
+  // the bound; a file cut short says so where it ends.
+  if (body.remaining() / (body.binary() ? 1 : 2) >= vertex->count + face->count) {
+    check_mesh_counts(source, vertex->count, face->count);
+  }
   for (const PlyElement& e : elements) {
     // A binary element needs at least one byte per property: refuse absurd counts before
     // reading (a corrupt header must not make us allocate gigabytes).
@@ -582,6 +615,7 @@ PolygonSoup parse_stl_binary(std::string_view bytes, const std::string& source) 
   PolygonSoup soup;
   soup.polygon_lines_are_lines = false;
   const std::uint32_t n = le32(bytes, 80);
+  check_mesh_counts(source, 3 * std::uint64_t{n}, n);
   for (std::uint32_t t = 0; t < n; ++t) {
     const std::size_t at = 84 + 50 * static_cast<std::size_t>(t) + 12;  // skip the normal
     std::vector<std::uint32_t> polygon;
@@ -651,6 +685,7 @@ PolygonSoup parse_stl_ascii(std::string_view text, const std::string& source) {
         break;
       case State::LoopDone:
         expect(key == "endfacet", "'endfacet'");
+        check_mesh_counts(soup, source);
         soup.polygons.push_back(polygon);
         soup.polygon_lines.push_back(static_cast<std::uint32_t>(facet_line));
         state = State::Solid;

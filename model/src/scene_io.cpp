@@ -7,6 +7,7 @@
 
 #include "json_object.hpp"
 #include "papercraft/common/errors.hpp"
+#include "papercraft/common/limits.hpp"
 #include "papercraft/common/files.hpp"
 #include "papercraft/common/json_reader.hpp"
 
@@ -409,6 +410,10 @@ Operation import_mesh_from(JsonObject& o) {
   }
   const json& faces = o.at("faces");
   if (!faces.is_array()) o.fail("faces", "must be an array of vertex index lists");
+  if (faces.size() > kMaxMeshPolygons) {
+    o.fail("faces", std::to_string(faces.size()) + " faces: more than the " + std::to_string(kMaxMeshPolygons) +
+                        " papercraft handles in one mesh (about 1.5 kB of memory a face)");
+  }
   for (std::size_t k = 0; k < faces.size(); ++k) {
     const json& f = faces[k];
     if (!f.is_array()) o.fail("faces", "entry " + std::to_string(k) + " must be an array of indices");
@@ -1050,6 +1055,8 @@ ComponentOrigin read_origin(const json& origin, FileComponent& fc) {
 std::deque<FileComponent> read_components(JsonObject& top, const std::string& source) {
   const json& comps = top.at("components");
   if (!comps.is_array()) top.fail("components", "must be an array");
+  check_size(source + ": components", "components", comps.size(), kMaxSceneComponents,
+             "4,000 components take about 0.5 GiB in fabricate; split the scene into several");
   std::deque<FileComponent> file_components;
   for (std::size_t i = 0; i < comps.size(); ++i) {
     const std::string where = source + ": components[" + std::to_string(i) + "]";

@@ -9,6 +9,8 @@
 #include "fixtures.hpp"
 #include "papercraft/common/format.hpp"
 #include "papercraft/common/json_reader.hpp"
+#include "papercraft/common/limits.hpp"
+#include "papercraft/model/mesh_io.hpp"
 #include "papercraft/model/fold_format.hpp"
 #include "papercraft/model/gestures.hpp"
 #include "papercraft/model/operations.hpp"
@@ -134,6 +136,32 @@ TEST(InputLimits, EveryOperationThatMovesGeometryStaysInTheKernelsRange) {
   mesh.faces = {{0, 1, 2}};
   Component imported;
   expect_refused(imported, mesh, "operation 0 (import_mesh): puts vertex v0 1e+07 m from the origin in the world");
+}
+
+// The mesh size bound (kMaxMeshPolygons, three vertices a polygon): a header that announces more
+// is refused before anything is read; a file that has more is refused where it passes the bound.
+TEST(InputLimits, MeshReadersRefuseMorePolygonsThanTheBoundBeforeHoldingThem) {
+  const std::string why = " papercraft handles (about 1.5 kB of memory a face in import; simplify the mesh or split it into parts)";
+  std::string off = "OFF\n3 5000001 0\n0 0 0\n1 0 0\n0 1 0\n";
+  off.resize(off.size() + 8 * 5'000'001, ' ');
+  EXPECT_INPUT_ERROR(parse_mesh(off, MeshFormat::Off, "big.off"), "big.off: 5000001 polygons: more than the 5000000" + why);
+  // Counts the rest of the file could hold, at a byte an entry (PLY) or a shortest line (OFF).
+  const std::string ply_body(5'000'004, '\0');
+  EXPECT_INPUT_ERROR(parse_mesh("ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+                                "property float y\nproperty float z\nelement face 5000001\n"
+                                "property list uchar int vertex_indices\nend_header\n" + ply_body,
+                                MeshFormat::Ply, "big.ply"),
+                     "big.ply: 5000001 polygons: more than the 5000000" + why);
+  // Counts it could not hold: the file is cut short, and says so where it ends.
+  EXPECT_INPUT_ERROR(parse_mesh("OFF\n3 5000001 0\n0 0 0\n1 0 0\n0 1 0\n", MeshFormat::Off, "short.off"),
+                     "short.off: the header announces 5000001 faces, but the file ends after 0");
+  // (A binary STL's count is checked against its size first; tests/extreme has one of the bound's
+  // size.)
+  // An OBJ says nothing ahead: the reader stops at the polygon past the bound.
+  std::string obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+  obj.reserve(obj.size() + 8 * (kMaxMeshPolygons + 1));
+  for (std::size_t k = 0; k <= kMaxMeshPolygons; ++k) obj += "f 1 2 3\n";
+  EXPECT_INPUT_ERROR(parse_mesh(obj, MeshFormat::Obj, "big.obj"), "big.obj: 5000001 polygons: more than the 5000000" + why);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <exception>
 #include <atomic>
 #include <bit>
 #include <cctype>
@@ -727,13 +728,34 @@ SheetLayout layout_pieces(const Unfolding& u, const SheetSpec& spec, const Piece
   std::optional<Trial> fine;
   std::thread fine_worker;
   std::atomic<bool> cancel_fine{false};
+  // An exception on the second thread (out of memory) is carried to this one, not std::terminate.
+  std::exception_ptr fine_error;
   const bool rasters = best.sheets.size() > lower_bound && u.pieces.size() <= 4000;
+  // If this thread throws, the second one is cancelled and joined before the stack unwinds past it.
+  struct CancelAndJoin {
+    std::thread& worker;
+    std::atomic<bool>& cancel;
+    ~CancelAndJoin() {
+      if (!worker.joinable()) return;
+      cancel = true;
+      worker.join();
+    }
+  } join_on_exit{fine_worker, cancel_fine};
   if (rasters && std::thread::hardware_concurrency() > 1) {
-    fine_worker = std::thread([&] { fine = raster_fill(u, attachments, cands, spec, 0.5, &cancel_fine); });
+    fine_worker = std::thread([&] {
+      try {
+        fine = raster_fill(u, attachments, cands, spec, 0.5, &cancel_fine);
+      } catch (...) {
+        fine_error = std::current_exception();
+      }
+    });
   }
   for (const double cell : {1.0, 0.5}) {
     if (!rasters || best.sheets.size() <= lower_bound) break;
-    if (cell == 0.5 && fine_worker.joinable()) fine_worker.join();
+    if (cell == 0.5 && fine_worker.joinable()) {
+      fine_worker.join();
+      if (fine_error) std::rethrow_exception(fine_error);
+    }
     Trial t = cell == 0.5 && fine ? std::move(*fine) : raster_fill(u, attachments, cands, spec, cell);
     SheetLayout trial;
     trial.spec = spec;

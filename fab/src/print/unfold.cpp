@@ -14,6 +14,7 @@
 #include "papercraft/common/errors.hpp"
 #include "papercraft/common/files.hpp"
 #include "papercraft/common/format.hpp"
+#include "papercraft/common/limits.hpp"
 
 namespace papercraft::fab {
 
@@ -62,6 +63,9 @@ void UnfoldOptions::validate() const {
 }
 
 namespace {
+
+// The unfolding's memory grows with its faces (papercraft/common/limits.hpp).
+const char* const kUnfoldBoundWhy = "a million faces take 3.5 GiB of memory; simplify the mesh";
 
 using detail::convex_hull;
 using detail::convex_interiors_overlap;
@@ -609,6 +613,8 @@ void check_faces_fit(const Surface& s, const std::string& name, const UnfoldOpti
 Unfolding unfold_component(const model::Component& component, const std::string& name,
                            int component_index, const UnfoldOptions& options) {
   options.validate();
+  check_size("component '" + name + "'", "faces to unfold", component.live_face_count(), kMaxUnfoldFaces,
+             kUnfoldBoundWhy);
   Unfolding out;
   out.scale = options.scale;
   out.printable = options.printable;
@@ -757,8 +763,15 @@ Unfolding unfold_scene(const model::Scene& scene, const UnfoldOptions& options,
   out.flat_weight = options.flat_weight;
   out.concave_weight = options.concave_weight;
   const auto& comps = scene.components();
+  auto selected = [&](const model::SceneComponent& c) {
+    return only.empty() || std::find(only.begin(), only.end(), c.name) != only.end();
+  };
+  // The bound is on the whole unfolding, refused before any of it is made.
+  std::size_t faces = 0;
+  for (const model::SceneComponent& c : comps) faces += selected(c) ? c.component.live_face_count() : 0;
+  check_size("scene '" + scene.name + "'", "faces to unfold", faces, kMaxUnfoldFaces, kUnfoldBoundWhy);
   for (std::size_t i = 0; i < comps.size(); ++i) {
-    if (!only.empty() && std::find(only.begin(), only.end(), comps[i].name) == only.end()) continue;
+    if (!selected(comps[i])) continue;
     if (comps[i].component.empty()) continue;
     Unfolding u = unfold_component(comps[i].component, comps[i].name, static_cast<int>(i), options);
     const int offset = static_cast<int>(out.pieces.size());
