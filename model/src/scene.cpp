@@ -352,8 +352,13 @@ void Scene::define_group(const std::string& group_name, const std::vector<std::s
     if (g.name == group_name) throw InputError(where, "the name is used twice");
   }
   if (members.empty()) throw InputError(where, "a group needs members");
-  for (const std::string& m : members) {
+  for (std::size_t i = 0; i < members.size(); ++i) {
+    const std::string& m = members[i];
     if (!has_component(m)) throw InputError(where, "member '" + m + "' is not a component");
+    // A member listed twice would be moved twice, and duplicated twice under one name.
+    if (std::find(members.begin(), members.begin() + static_cast<std::ptrdiff_t>(i), m) != members.begin() + static_cast<std::ptrdiff_t>(i)) {
+      throw InputError(where, "member '" + m + "' is listed twice");
+    }
   }
   groups.push_back({group_name, members});
 }

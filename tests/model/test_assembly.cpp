@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "fixtures.hpp"
 #include "papercraft/model/scene.hpp"
@@ -315,9 +316,26 @@ TEST(Assembly, BadAssemblyEntriesNameTheEntry) {
                      "assembly[0] (paint): appearance 'gold': no such appearance");
   EXPECT_INPUT_ERROR(parse_scene(with(R"({"op": "duplicate", "source": "a", "as": "b"})"), "s.json"),
                      "a component named 'b' exists");
+  // A member listed twice would be duplicated twice under one name (fuzz_scene's finding: the
+  // scene was accepted and its written form refused).
+  EXPECT_INPUT_ERROR(parse_scene(with(R"({"op": "group", "name": "g", "members": ["a", "b", "a"]})"), "s.json"),
+                     "s.json: assembly[0] (group): group 'g': member 'a' is listed twice");
   EXPECT_INPUT_ERROR(parse_scene(R"({"format": "papercraft3d-scene", "version": 1,
       "appearances": [{"name": "t", "texture": "missing.png"}], "components": []})", "s.json"),
                      "s.json: appearances[0]: appearance 't': missing.png: no such texture image");
+}
+
+// fuzz_scene's finding as it was found: the jungle, mutated so that the palm's group lists
+// palm_leaf_5 twice before the group is duplicated with the suffix "_b" (and, earlier, the
+// tiger's group tiger_leg_2 twice, which is where the reader now stops).
+TEST(Assembly, TheFuzzedSceneWhoseGroupListsAMemberTwiceIsRefused) {
+  const std::string source = std::string(PAPERCRAFT_SOURCE_DIR);
+  std::ifstream in(source + "/tests/data/scenes_fuzzed/group-member-twice.json", std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(text.size(), 40000u);
+  // Its textures are the example scenes' (the fuzzer read it beside data/scenes).
+  EXPECT_INPUT_ERROR(parse_scene(text, "fuzzed.json", source + "/data/scenes"),
+                     "fuzzed.json: assembly[20] (group): group 'tiger': member 'tiger_leg_2' is listed twice");
 }
 
 }  // namespace
