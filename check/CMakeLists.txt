@@ -6,4 +6,5 @@ papercraft_add_module(check
     src/simulate.cpp
     src/simulation.cpp
     src/verify.cpp
+    src/physics.cpp
   PUBLIC_DEPS papercraft::fab papercraft::sim papercraft::model papercraft::common)

@@ -765,6 +765,12 @@ std::vector<double> failing_nodes(const Verification& v, double min_factor) {
 
 }  // namespace
 
+namespace {
+void check_placement(const fab::LoadedScene& loaded, const fab::SupportProblem& problem,
+                     const std::vector<SimSupport>& supports, const VerifyOptions& options,
+                     Verification& v);
+}  // namespace
+
 Verification run_verification(const fab::LoadedScene& loaded, const fab::SupportOptions& placement,
                               bool place, const VerifyOptions& options) {
   options.validate();
@@ -791,7 +797,30 @@ Verification run_verification(const fab::LoadedScene& loaded, const fab::Support
   }
   v.placement_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  v.d_m_m = search.d_m_m;
+  check_placement(loaded, *problem, supports, options, v);
+  v.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return v;
+}
+
+Verification verify_placement(const fab::LoadedScene& loaded, const fab::SupportProblem& problem,
+                              const fab::PlacedSupports& placed, const VerifyOptions& options) {
+  options.validate();
+  const auto start = std::chrono::steady_clock::now();
+  Verification v;
+  v.placed = true;
+  v.placement = placed;
+  check_placement(loaded, problem, sim_supports(placed.result, placed.added), options, v);
+  v.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return v;
+}
+
+namespace {
+
+// The shell model of v.placement as built, its solutions and the verdicts (run_verification).
+void check_placement(const fab::LoadedScene& loaded, const fab::SupportProblem& problem,
+                     const std::vector<SimSupport>& supports, const VerifyOptions& options,
+                     Verification& v) {
+  v.d_m_m = v.placement.options.d_m_m;
   // As built (verify.hpp): no coincident edges glued, the as-built buckling variant alone, the
   // nonlinear solution decided below.
   SimulateOptions shell = options.shell;
@@ -820,7 +849,7 @@ Verification run_verification(const fab::LoadedScene& loaded, const fab::Support
       throw e.within(loaded.path.string());
     }
   }
-  v.rows = compare_deformation(v.result, loaded.fab, *problem, v.placement.result);
+  v.rows = compare_deformation(v.result, loaded.fab, problem, v.placement.result);
   std::set<std::string> support_names;
   for (const SupportCheck& s : v.supports) support_names.insert(s.name);
   std::erase_if(v.rows,
@@ -836,9 +865,9 @@ Verification run_verification(const fab::LoadedScene& loaded, const fab::Support
     v.samples_over_d_m += mc.samples_over_d_m;
   }
   v.failing = failing_nodes(v, options.min_buckling_factor);
-  v.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return v;
 }
+
+}  // namespace
 
 namespace {
 

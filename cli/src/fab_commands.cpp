@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "papercraft/check/physics.hpp"
 #include "papercraft/common/errors.hpp"
 #include "papercraft/common/files.hpp"
 #include "papercraft/common/progress.hpp"
@@ -36,6 +37,23 @@ void print_result(const fab::SupportResult& r, const fab::FabScene& fab) {
                 fab.models[m].name.c_str(), fab::to_string(s.status), s.chosen.size(), s.visibility, s.deformation,
                 s.stability_m, s.margin_m);
     if (!s.reason.empty()) std::printf("      %s\n", s.reason.c_str());
+  }
+}
+
+// What verification cost (check/physics.hpp): per model its verdicts, the supports added and I
+// from each key view, the paper's placement against the verified one.
+void print_physics(const check::PhysicsPlacement& p) {
+  std::printf("physics shell: %zu verifications, %d supports added (%zu -> %zu), %s (%.2f s)\n", p.rounds.size(),
+              p.added(), p.paper.support_count(), p.placed.support_count(),
+              p.all_verified() ? "every model verified" : "not every model verified", p.seconds);
+  for (const check::PhysicsModel& m : p.models) {
+    std::printf("  %-28s %-15s -> %-15s +%zu supports  I %.4f -> %.4f  sag %.2f -> %.2f mm\n", m.name.c_str(),
+                check::to_string(m.paper_verdict).c_str(), check::to_string(m.verdict).c_str(), m.added.size(),
+                m.paper_visibility, m.visibility, 1e3 * m.paper_largest_sag_m, 1e3 * m.largest_sag_m);
+    for (std::size_t v = 0; v < p.views.size(); ++v) {
+      std::printf("      I[%s] %.4f -> %.4f\n", p.views[v].c_str(), m.paper_view_visibility[v], m.view_visibility[v]);
+    }
+    if (!m.stop.empty()) std::printf("      %s\n", m.stop.c_str());
   }
 }
 
@@ -119,7 +137,7 @@ void claim_earlier_outputs(OutputSet& out, const std::string& stem) {
 // The rest of `fabricate` (§6.2-6.4) on the supported scene: staged into `out` with the supports' files.
 void write_fabrication(const FabricateOptions& options, const fab::LoadedScene& loaded,
                        const fab::PlacedSupports& placed, const fab::FabricationSettings& settings,
-                       double support_seconds, Json files, OutputSet& out) {
+                       double support_seconds, Json files, const Json* physics, OutputSet& out) {
   const auto start = std::chrono::steady_clock::now();
   const fab::Fabrication f = fab::print_supported_scene(loaded, placed, settings);
   const std::string source = options.scene.filename().string();
@@ -137,6 +155,7 @@ void write_fabrication(const FabricateOptions& options, const fab::LoadedScene& 
   if (!written.pdf.empty()) files.push_back(written.pdf);
   files.push_back(kFabricationSummary);
   Json summary = fab::fabrication_json(loaded, placed, f, settings);
+  if (physics) summary["physics"] = *physics;
   summary["files"] = files;
   if (options.times) {
     const double total = support_seconds + seconds_since(start);
@@ -172,7 +191,14 @@ int run_fabricate(const FabricateOptions& options) {
   const fab::LoadedScene loaded = fab::load_for_fabrication(options.scene, options.flags, options.scale);
   const fab::SupportOptions support_options = fab::resolve_support_options(loaded.scene, options.flags);
   if (options.render) viz::require_display("pass --no-render");
-  const fab::PlacedSupports placed = fab::place_supports(loaded, support_options);
+  std::optional<check::PhysicsPlacement> physics;
+  if (!options.physics.empty()) {
+    if (options.physics != "shell") throw InputError("--physics " + options.physics, "must be 'shell'");
+    physics = check::place_verified_supports(loaded, support_options, check::PhysicsOptions{});
+  }
+  const fab::PlacedSupports placed = physics ? physics->placed : fab::place_supports(loaded, support_options);
+  const std::optional<Json> physics_summary =
+      physics ? std::optional<Json>(check::physics_json(loaded, *physics, options.times)) : std::nullopt;
 
   const std::string stem = loaded.stem();
   OutputSet out(options.output_dir);
@@ -187,9 +213,13 @@ int run_fabricate(const FabricateOptions& options) {
   out.add_text(stem + "_supported.json", model::serialize_scene(placed.supported));
   if (options.render) add_renders(options, placed.supported, stem, out, files);
   if (options.visibility_png) add_visibility_pngs(loaded, placed, out, files);
+  if (physics_summary) summary["physics"] = *physics_summary;
   summary["files"] = files;
   out.add_text("supports.json", summary.dump(2) + "\n");
-  if (!options.supports_only) write_fabrication(options, loaded, placed, settings, seconds_since(started), files, out);
+  if (!options.supports_only) {
+    write_fabrication(options, loaded, placed, settings, seconds_since(started), files,
+                      physics_summary ? &*physics_summary : nullptr, out);
+  }
   out.commit();
   const fab::SupportResult& result = placed.result;
   std::printf("placed %zu supports on %zu models of '%s' (%zu candidates, %.2f s) -> %s\n", placed.support_count(),
@@ -197,6 +227,10 @@ int run_fabricate(const FabricateOptions& options) {
               options.output_dir.string().c_str());
   std::fputs(out.removed_message().c_str(), stdout);
   print_result(result, loaded.fab);
+  if (physics) {
+    print_physics(*physics);
+    return result.all_stable() && physics->all_verified() ? 0 : 3;
+  }
   return result.all_stable() ? 0 : 3;
 }
 

@@ -214,6 +214,11 @@ void add_fabricate_command(CLI::App& app, int& status) {
   fabricate_cmd->add_option("--width", fabricate->width_px, "Render width in pixels (default: each view's)");
   fabricate_cmd->add_option("--height", fabricate->height_px, "Render height in pixels (default: each view's)");
   fabricate_cmd->add_flag("!--no-times", fabricate->times, "Write zero wall times, so reruns give identical files");
+  fabricate_cmd->add_option("--physics", fabricate->physics,
+                            "shell: verify the placement as built with the shell model (as `verify` does) and add "
+                            "supports from the pool near what fails until every model is verified or no candidate "
+                            "helps; the cost goes into supports.json and fabricate.json ('physics'). Exit status 3 "
+                            "also when a model is not verified");
   fabricate_cmd->callback([fabricate, &status] { status = cli::run_fabricate(*fabricate); });
 }
 

@@ -227,6 +227,50 @@ double SupportProblem::visibility(int model, const std::vector<int>& supports) c
   return engine.visibility(model);
 }
 
+std::vector<double> SupportProblem::visibility_per_view(int model, const std::vector<int>& supports) const {
+  const Impl& d = *impl_;
+  std::vector<double> out;
+  if (d.views.empty()) return out;
+  VisibilityEngine engine(*d.engine);
+  for (int id : supports) {
+    const Candidate& c = d.candidates.at(static_cast<std::size_t>(id));
+    if (c.kind != Candidate::Kind::Ground) engine.add_support(c.triangles, c.model);
+  }
+  for (int v = 0; v < engine.view_count(); ++v) {
+    const std::size_t p = engine.model_pixels(v, model), s = engine.support_pixels(v, model);
+    out.push_back(p + s == 0 ? 0.0 : static_cast<double>(s) / static_cast<double>(p + s));  // Eq. 7, one view
+  }
+  return out;
+}
+
+std::vector<double> SupportProblem::visibility_with_each(int model, const std::vector<int>& supports,
+                                                         const std::vector<int>& extra) const {
+  const Impl& d = *impl_;
+  std::vector<double> out(extra.size(), 0.0);
+  if (d.views.empty()) return out;
+  VisibilityEngine engine(*d.engine);
+  for (int id : supports) {
+    const Candidate& c = d.candidates.at(static_cast<std::size_t>(id));
+    if (c.kind != Candidate::Kind::Ground) engine.add_support(c.triangles, c.model);
+  }
+  for (std::size_t k = 0; k < extra.size(); ++k) {
+    Coverage coverage = d.coverage.at(static_cast<std::size_t>(extra[k]));
+    engine.refresh(coverage);  // up to date with `supports` from the cached depths (no ray cast)
+    out[k] = engine.visibility_with(model, coverage);
+  }
+  return out;
+}
+
+bool SupportProblem::clashes(int a, int b) const { return impl_->clash(a, b); }
+
+std::vector<std::pair<int, double>> SupportProblem::support_loads(int model, const std::vector<int>& supports) const {
+  return impl_->loads(model, supports);
+}
+
+double SupportProblem::critical_load_n(int candidate) const {
+  return impl_->critical_load(impl_->candidates.at(static_cast<std::size_t>(candidate)));
+}
+
 namespace {
 // Set in solve_all's workers: their searches draw no progress line of their own.
 thread_local bool quiet_search = false;

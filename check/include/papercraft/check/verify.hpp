@@ -158,6 +158,11 @@ std::vector<SimSupport> supports_in_scene(const model::Scene& scene);
 Verification run_verification(const fab::LoadedScene& loaded, const fab::SupportOptions& placement,
                               bool place, const VerifyOptions& options);
 
+/// Verifies a placement made on `loaded` with `problem` (fab::place_supports, or one extended
+/// from it as check/physics.hpp does), the same way: InputError within the scene's file.
+Verification verify_placement(const fab::LoadedScene& loaded, const fab::SupportProblem& problem,
+                              const fab::PlacedSupports& placed, const VerifyOptions& options);
+
 /// verify.json without "seconds" and "files" (docs/verify.md): samples_over_d_m, models (name,
 /// verdict, figures), supports (name, load_n, buckling_factor, ...), the analysis.
 fab::Json verification_json(const fab::LoadedScene& loaded, const Verification& verification,

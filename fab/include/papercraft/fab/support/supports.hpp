@@ -9,6 +9,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "papercraft/fab/support/fab_scene.hpp"
@@ -192,6 +193,19 @@ class SupportProblem {
   double visibility(int model, const std::vector<int>& supports) const;
   /// The key views this problem uses (after SupportOptions::views).
   const std::vector<ViewCamera>& views() const;
+  /// Eq. 7 for model m from each key view alone, with `supports` (candidates of any model, each
+  /// added as a support of its own model, as the greedy search adds them).
+  std::vector<double> visibility_per_view(int model, const std::vector<int>& supports) const;
+  /// Eq. 7 for model m with `supports` (as visibility_per_view) and each of `extra` (candidates
+  /// of m) added alone, scored as the greedy search scores a step (Eq. 11), without casting a ray.
+  std::vector<double> visibility_with_each(int model, const std::vector<int>& supports,
+                                           const std::vector<int>& extra) const;
+  /// Whether two candidates' bodies intersect (§6.1 discards such candidates).
+  bool clashes(int a, int b) const;
+  /// Each support's share of model m's weight with the contacts `supports` (ground pieces
+  /// included), and the support's buckling load (§5.3's column check, sim/column.hpp).
+  std::vector<std::pair<int, double>> support_loads(int model, const std::vector<int>& supports) const;
+  double critical_load_n(int candidate) const;
 
  private:
   struct Impl;
