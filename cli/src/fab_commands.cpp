@@ -229,7 +229,8 @@ int run_fabricate(const FabricateOptions& options) {
   print_result(result, loaded.fab);
   if (physics) {
     print_physics(*physics);
-    return result.all_stable() && physics->all_verified() ? 0 : 3;
+    // The shell model's verdicts take the place of D(m)'s termination test (§6.1).
+    return physics->all_verified() ? 0 : 3;
   }
   return result.all_stable() ? 0 : 3;
 }

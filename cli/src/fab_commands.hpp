@@ -47,7 +47,8 @@ struct FabricateOptions {
 /// (sheet-NN-front.png/.svg, sheet-NN-back.png/.svg at 300 dpi, sheets.pdf), assembly.md,
 /// assembly.json and fabricate.json (the summary). All files appear together or not at all.
 /// Returns 0 when every model is stable, 3 when the search ended with a model short of a
-/// condition (the files say which and why; the sheets are written all the same).
+/// condition (the files say which and why; the sheets are written all the same). With physics
+/// "shell": 0 when every model is verified, 3 otherwise.
 int run_fabricate(const FabricateOptions& options);
 
 struct SweepOptions {

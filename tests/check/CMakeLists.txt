@@ -9,3 +9,6 @@ papercraft_add_gtest(test_verify SOURCES test_verify.cpp
   LIBS papercraft::check papercraft::fab papercraft::model papercraft::sim)
 papercraft_add_gtest(test_verify_scenes SOURCES test_verify_scenes.cpp
   LIBS papercraft::check papercraft::fab papercraft::model papercraft::sim LABELS slow)
+# Placement that passes verification (check/physics.hpp): fixtures.
+papercraft_add_gtest(test_physics SOURCES test_physics.cpp
+  LIBS papercraft::check papercraft::fab papercraft::model papercraft::sim nlohmann_json::nlohmann_json)
