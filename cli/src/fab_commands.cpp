@@ -50,8 +50,13 @@ void print_physics(const check::PhysicsPlacement& p) {
     std::printf("  %-28s %-15s -> %-15s +%zu supports  I %.4f -> %.4f  sag %.2f -> %.2f mm\n", m.name.c_str(),
                 check::to_string(m.paper_verdict).c_str(), check::to_string(m.verdict).c_str(), m.added.size(),
                 m.paper_visibility, m.visibility, 1e3 * m.paper_largest_sag_m, 1e3 * m.largest_sag_m);
-    for (std::size_t v = 0; v < p.views.size(); ++v) {
-      std::printf("      I[%s] %.4f -> %.4f\n", p.views[v].c_str(), m.paper_view_visibility[v], m.view_visibility[v]);
+    // I from each key view, where the supports changed.
+    if (!m.added.empty() && !p.views.empty()) {
+      std::printf("     ");
+      for (std::size_t v = 0; v < p.views.size(); ++v) {
+        std::printf(" I[%s] %.4f -> %.4f", p.views[v].c_str(), m.paper_view_visibility[v], m.view_visibility[v]);
+      }
+      std::printf("\n");
     }
     if (!m.stop.empty()) std::printf("      %s\n", m.stop.c_str());
   }

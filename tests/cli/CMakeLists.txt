@@ -19,3 +19,6 @@ add_dependencies(test_fabricate_full_cli papercraft)
 # `papercraft verify`: a supported scene checked as built; one test renders, so under xvfb.
 papercraft_add_gtest(test_verify_cli SOURCES test_verify_cli.cpp LIBS papercraft::viz nlohmann_json::nlohmann_json XVFB LABELS integration)
 add_dependencies(test_verify_cli papercraft)
+# `papercraft fabricate --physics shell`: the placement verified and extended until it passes.
+papercraft_add_gtest(test_physics_cli SOURCES test_physics_cli.cpp LIBS nlohmann_json::nlohmann_json LABELS integration)
+add_dependencies(test_physics_cli papercraft)
