@@ -191,14 +191,19 @@ void check_support_flags(const SupportFlags& flags) {
 
 int run_fabricate(const FabricateOptions& options) {
   const auto started = std::chrono::steady_clock::now();
+  if (!options.physics.empty() && options.physics != "none" && options.physics != "shell") {
+    throw InputError("--physics " + options.physics, "must be 'none' or 'shell'");
+  }
   const fab::FabricationSettings settings = sheet_settings(options);
   check_support_flags(options.flags);
   const fab::LoadedScene loaded = fab::load_for_fabrication(options.scene, options.flags, options.scale);
   const fab::SupportOptions support_options = fab::resolve_support_options(loaded.scene, options.flags);
   if (options.render) viz::require_display("pass --no-render");
+  // --physics, else the scene's settings.supports.physics (scene_io checks the file's value).
+  const std::string physics_model =
+      options.physics.empty() ? loaded.scene.settings.supports.physics.value_or("none") : options.physics;
   std::optional<check::PhysicsPlacement> physics;
-  if (!options.physics.empty()) {
-    if (options.physics != "shell") throw InputError("--physics " + options.physics, "must be 'shell'");
+  if (physics_model == "shell") {
     physics = check::place_verified_supports(loaded, support_options, check::PhysicsOptions{});
   }
   const fab::PlacedSupports placed = physics ? physics->placed : fab::place_supports(loaded, support_options);

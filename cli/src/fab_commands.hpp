@@ -36,8 +36,8 @@ struct FabricateOptions {
   bool visibility_png = false;  // Fig. 8's colour-coded renders, one per model and view
   int width_px = 0, height_px = 0;
   bool times = true;  // wall times in the files (the only fields that vary between runs)
-  /// "" (the paper's placement alone) or "shell": the placement verified and extended until it
-  /// passes (check/physics.hpp).
+  /// "shell": the placement verified and extended until it passes (check/physics.hpp); "none":
+  /// the paper's placement alone; "": the scene's settings.supports.physics, else none.
   std::string physics;
 };
 /// Places supports and writes, into output_dir: supports.json, support_steps.csv (one row per

@@ -218,7 +218,8 @@ void add_fabricate_command(CLI::App& app, int& status) {
                             "shell: verify the placement as built with the shell model (as `verify` does) and add "
                             "supports from the pool near what fails until every model is verified or no candidate "
                             "helps; the cost goes into supports.json and fabricate.json ('physics'). Exit status 3 "
-                            "also when a model is not verified");
+                            "also when a model is not verified. none: the paper's placement alone. Default: the scene's "
+                            "settings.supports.physics, else none");
   fabricate_cmd->callback([fabricate, &status] { status = cli::run_fabricate(*fabricate); });
 }
 

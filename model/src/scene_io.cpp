@@ -967,6 +967,12 @@ void read_support_settings(const json& supports, const std::string& source, Supp
     if (!g->is_boolean()) o.fail("geodesic_distance", "must be true or false, not " + describe(*g));
     ss.geodesic_distance = g->get<bool>();
   }
+  if (o.has("physics")) {
+    ss.physics = o.string("physics");
+    if (*ss.physics != "none" && *ss.physics != "shell") {
+      o.fail("physics", "must be \"none\" or \"shell\", not \"" + *ss.physics + "\"");
+    }
+  }
   o.finish();
 }
 
@@ -1253,6 +1259,7 @@ std::string serialize_scene(const Scene& scene) {
     if (sup.thicknesses_m) o["thicknesses_m"] = *sup.thicknesses_m;
     if (sup.resolution_px) o["resolution_px"] = *sup.resolution_px;
     if (sup.geodesic_distance) o["geodesic_distance"] = *sup.geodesic_distance;
+    if (sup.physics) o["physics"] = *sup.physics;
     settings["supports"] = o;
   }
   root["settings"] = settings;

@@ -127,4 +127,29 @@ TEST(FabricatePhysics, PaperTypeWithoutPoissonRatioIsNamedAndNothingWritten) {
   EXPECT_FALSE(fs::exists(dir / "out2"));
 }
 
+TEST(FabricatePhysics, TheScenesSupportSettingTurnsItOnAndABadValueIsNamed) {
+  const fs::path dir = scratch("physics_setting");
+  ordered_json scene = read_json(kStrip);
+  scene["settings"]["supports"]["physics"] = "shell";
+  write(dir / "strip.json", scene.dump(2));
+  const CommandResult r = run("fabricate " + (dir / "strip.json").string() +
+                              " --supports-only --no-render -o " + (dir / "out").string());
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(read_json(dir / "out" / "supports.json")["physics"]["all_verified"], true);
+  // --physics none overrides the file.
+  ASSERT_EQ(run("fabricate " + (dir / "strip.json").string() +
+                " --supports-only --no-render --physics none -o " + (dir / "none").string())
+                .status,
+            3);
+  EXPECT_FALSE(read_json(dir / "none" / "supports.json").contains("physics"));
+  scene["settings"]["supports"]["physics"] = "beam";
+  write(dir / "bad.json", scene.dump(2));
+  const CommandResult bad = run("fabricate " + (dir / "bad.json").string() +
+                                " --supports-only --no-render -o " + (dir / "bad").string());
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_NE(bad.output.find("bad.json: settings.supports"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("\"beam\""), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(dir / "bad"));
+}
+
 }  // namespace

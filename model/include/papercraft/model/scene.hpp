@@ -50,6 +50,7 @@ struct SupportSettings {
   std::optional<std::vector<double>> thicknesses_m;
   std::optional<int> resolution_px;
   std::optional<bool> geodesic_distance;
+  std::optional<std::string> physics;                 // "none" or "shell": fabricate --physics
   bool operator==(const SupportSettings&) const = default;
 };
 
