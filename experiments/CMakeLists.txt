@@ -1,5 +1,5 @@
 # experiments/: drivers of studies built on the libraries: sweeps of the support search over the
-# loaded scene (fab), the calibration report and the synthetic-data generator (sim). Cairo stays
+# loaded scene (fab; with the shell check of check/physics.hpp), the calibration report and the synthetic-data generator (sim). Cairo stays
 # inside this module's .cpp files; its public headers expose std, sim and fab types only.
 papercraft_add_module(experiments
   SOURCES
@@ -7,7 +7,7 @@ papercraft_add_module(experiments
     src/plot.cpp
     src/sweep.cpp
     src/synthetic_cantilever.cpp
-  PUBLIC_DEPS papercraft::fab papercraft::sim papercraft::common
+  PUBLIC_DEPS papercraft::check papercraft::fab papercraft::sim papercraft::common
   PRIVATE_DEPS PkgConfig::CAIRO)
 
 # Generator of the SYNTHETIC files in data/measurements/ (see data/measurements/README.md).

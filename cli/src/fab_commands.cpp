@@ -62,6 +62,12 @@ void print_physics(const check::PhysicsPlacement& p) {
   }
 }
 
+void check_physics_flag(const std::string& physics) {
+  if (!physics.empty() && physics != "none" && physics != "shell") {
+    throw InputError("--physics " + physics, "must be 'none' or 'shell'");
+  }
+}
+
 // The sheet settings, checked before any work.
 fab::FabricationSettings sheet_settings(const FabricateOptions& options) {
   fab::FabricationSettings settings;
@@ -191,9 +197,7 @@ void check_support_flags(const SupportFlags& flags) {
 
 int run_fabricate(const FabricateOptions& options) {
   const auto started = std::chrono::steady_clock::now();
-  if (!options.physics.empty() && options.physics != "none" && options.physics != "shell") {
-    throw InputError("--physics " + options.physics, "must be 'none' or 'shell'");
-  }
+  check_physics_flag(options.physics);
   const fab::FabricationSettings settings = sheet_settings(options);
   check_support_flags(options.flags);
   const fab::LoadedScene loaded = fab::load_for_fabrication(options.scene, options.flags, options.scale);
@@ -247,6 +251,7 @@ int run_fabricate(const FabricateOptions& options) {
 
 int run_sweep(const SweepOptions& options) {
   if (options.params.empty()) throw InputError("sweep", "needs at least one --param NAME=START:STOP:STEP");
+  check_physics_flag(options.physics);
   std::vector<experiments::SweepParameter> params;
   for (const std::string& spec : options.params) {
     experiments::SweepParameter p = experiments::parse_sweep_parameter(spec);
@@ -259,7 +264,11 @@ int run_sweep(const SweepOptions& options) {
   const fab::LoadedScene loaded = fab::load_for_fabrication(options.scene, options.flags);
   const fab::SupportOptions base = fab::resolve_support_options(loaded.scene, options.flags);
   const experiments::SweepSettings settings = experiments::expand_sweep(base, std::move(params));
-  const experiments::SweepResult sweep = experiments::run_sweep(loaded, settings);
+  const std::string physics_model =
+      options.physics.empty() ? loaded.scene.settings.supports.physics.value_or("none") : options.physics;
+  const check::PhysicsOptions physics;
+  const experiments::SweepResult sweep =
+      experiments::run_sweep(loaded, settings, physics_model == "shell" ? &physics : nullptr);
   const std::filesystem::path output = options.output_csv.empty()
                                            ? std::filesystem::path("sweep-" + loaded.stem() + ".csv")
                                            : options.output_csv;

@@ -57,6 +57,7 @@ struct SweepOptions {
   std::filesystem::path output_csv;  // default: sweep-STEM.csv
   SupportFlags flags;
   bool times = true;
+  std::string physics;  ///< as FabricateOptions::physics
 };
 /// One row per setting (the cartesian product of the params, first param outermost): supports,
 /// final I, D, S and status (experiments::run_sweep). Returns 0.

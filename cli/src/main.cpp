@@ -236,6 +236,10 @@ void add_sweep_command(CLI::App& app, int& status) {
   sweep_cmd->add_option("-o,--output", sweep->output_csv, "CSV to write (default sweep-STEM.csv)");
   add_support_flags(sweep_cmd, sweep->flags);
   sweep_cmd->add_flag("!--no-times", sweep->times, "Write zero wall times, so reruns give identical files");
+  sweep_cmd->add_option("--physics", sweep->physics,
+                        "shell: also verify each row's placement as built and add supports until it passes "
+                        "(fabricate --physics shell); its figures in extra columns. none: not. Default: the scene's "
+                        "settings.supports.physics, else none");
   sweep_cmd->callback([sweep, &status] { status = cli::run_sweep(*sweep); });
 }
 

@@ -157,7 +157,25 @@ SweepSettings expand_sweep(const SupportOptions& base, std::vector<SweepParamete
   return s;
 }
 
-SweepResult run_sweep(const fab::LoadedScene& loaded, const SweepSettings& settings) {
+namespace {
+
+SweepPhysicsRow physics_row(const check::PhysicsPlacement& p) {
+  SweepPhysicsRow row;
+  row.supports = p.placed.support_count();
+  row.supports_added = p.added();
+  row.samples_over_d_m = p.check.samples_over_d_m;
+  row.verifications = static_cast<int>(p.rounds.size());
+  for (const check::PhysicsModel& m : p.models) {
+    row.verified_models += m.verdict == check::Verdict::Verified;
+    if (!m.stop.empty()) row.reasons += (row.reasons.empty() ? "" : " | ") + m.name + ": " + m.stop;
+  }
+  return row;
+}
+
+}  // namespace
+
+SweepResult run_sweep(const fab::LoadedScene& loaded, const SweepSettings& settings,
+                      const check::PhysicsOptions* physics) {
   SweepResult sweep;
   sweep.settings = settings;
   const std::size_t rows = settings.options.size();
@@ -192,6 +210,11 @@ SweepResult run_sweep(const fab::LoadedScene& loaded, const SweepSettings& setti
     }
   }
   sweep.pools_built = keys.size();
+  if (physics) {
+    for (const SupportOptions& o : settings.options) {
+      sweep.physics.push_back(physics_row(check::place_verified_supports(loaded, o, *physics)));
+    }
+  }
   sweep.seconds = seconds_since(start);
   return sweep;
 }
@@ -201,7 +224,12 @@ std::string sweep_csv(const fab::LoadedScene& loaded, const SweepResult& sweep, 
   for (const SweepParameter& p : sweep.settings.parameters) csv << p.name << ',';
   csv << "k_visibility,k_deformation,s_min_m,d_m_m,candidate_spacing_m,resolution_px,candidates,supports,models,"
          "stable_models,visibility_mean,deformation_mean,stability_max_m,margin_min_m,reused_problem,search_passes,"
-         "seconds,status,reasons\n";
+         "seconds,status,reasons";
+  const bool physics = !sweep.physics.empty();
+  if (physics) {
+    csv << ",physics_supports,supports_added,verified_models,shell_samples_over_d_m,verifications,physics_reasons";
+  }
+  csv << '\n';
   for (std::size_t row = 0; row < sweep.results.size(); ++row) {
     const SupportOptions& o = sweep.settings.options[row];
     const SupportResult& r = sweep.results[row];
@@ -226,7 +254,13 @@ std::string sweep_csv(const fab::LoadedScene& loaded, const SweepResult& sweep, 
         << format_double(i_sum / n) << ',' << format_double(d_sum / n) << ',' << format_double(s_max) << ','
         << format_double(margin_min) << ',' << (sweep.reused_problem[row] ? "yes" : "no") << ',' << r.passes << ','
         << format_double(times ? sweep.row_seconds[row] : 0.0) << ',' << (r.all_stable() ? "stable" : "incomplete")
-        << ',' << fab::csv_field(reasons) << '\n';
+        << ',' << fab::csv_field(reasons);
+    if (physics) {
+      const SweepPhysicsRow& p = sweep.physics[row];
+      csv << ',' << p.supports << ',' << p.supports_added << ',' << p.verified_models << ',' << p.samples_over_d_m
+          << ',' << p.verifications << ',' << fab::csv_field(p.reasons);
+    }
+    csv << '\n';
   }
   return csv.str();
 }

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -150,6 +151,32 @@ TEST(FabricatePhysics, TheScenesSupportSettingTurnsItOnAndABadValueIsNamed) {
   EXPECT_NE(bad.output.find("bad.json: settings.supports"), std::string::npos) << bad.output;
   EXPECT_NE(bad.output.find("\"beam\""), std::string::npos) << bad.output;
   EXPECT_FALSE(fs::exists(dir / "bad"));
+}
+
+TEST(FabricatePhysics, SweepWithPhysicsAddsTheShellColumnsPerRow) {
+  const fs::path dir = scratch("physics_sweep");
+  const std::string common = "sweep " + kStrip + " --param max_supports=0,1 --no-times -o ";
+  const CommandResult r = run(common + (dir / "physics.csv").string() + " --physics shell");
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::istringstream csv(slurp(dir / "physics.csv"));
+  std::string header, none, one;
+  std::getline(csv, header);
+  std::getline(csv, none);
+  std::getline(csv, one);
+  EXPECT_NE(
+      header.find(
+          ",physics_supports,supports_added,verified_models,shell_samples_over_d_m,verifications,"
+          "physics_reasons"),
+      std::string::npos)
+      << header;
+  // No support from the search: one added, verified, after two verifications; one: nothing added.
+  EXPECT_NE(none.find(",1,1,1,0,2,"), std::string::npos) << none;
+  EXPECT_NE(one.find(",1,0,1,0,1,"), std::string::npos) << one;
+  // Without --physics the CSV is the search's alone.
+  ASSERT_EQ(run(common + (dir / "plain.csv").string()).status, 0);
+  const std::string plain = slurp(dir / "plain.csv");
+  EXPECT_EQ(plain.find("physics"), std::string::npos) << plain;
+  EXPECT_EQ(std::count(plain.begin(), plain.end(), '\n'), 3);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "papercraft/check/physics.hpp"
 #include "papercraft/fab/fabricate.hpp"
 
 namespace papercraft::experiments {
@@ -37,8 +38,20 @@ struct SweepSettings {
 /// SupportOptions::validate (named "sweep setting kD=1.5, ...").
 SweepSettings expand_sweep(const fab::SupportOptions& base, std::vector<SweepParameter> parameters);
 
+/// A row's placement verified and extended until it passes (check/physics.hpp), in figures.
+struct SweepPhysicsRow {
+  std::size_t supports = 0;  ///< after the supports verification added
+  int supports_added = 0;
+  int verified_models = 0;
+  int samples_over_d_m = 0;  ///< by the shell model, of the final placement
+  int verifications = 0;
+  std::string reasons;  ///< the models not verified: why no support was added
+};
+
 struct SweepResult {
   SweepSettings settings;
+  /// Per row with `physics` given to run_sweep, else empty.
+  std::vector<SweepPhysicsRow> physics;
   std::vector<fab::SupportResult> results;  ///< per row
   std::vector<double> row_seconds;          ///< a row's search, plus the pool it built
   std::vector<char> reused_problem;         ///< 1 where the row reused an earlier row's pool
@@ -50,11 +63,16 @@ struct SweepResult {
 /// change share one problem (the pool, samples and visibility coverages), built once in order of
 /// first appearance; each group's searches run over the cores (SupportProblem::solve_all: the
 /// same results as one by one).
-SweepResult run_sweep(const fab::LoadedScene& loaded, const SweepSettings& settings);
+/// With `physics` (sweep --physics shell), each row's placement is then verified and extended as
+/// fabricate --physics shell does (check::place_verified_supports, one row after another).
+SweepResult run_sweep(const fab::LoadedScene& loaded, const SweepSettings& settings,
+                      const check::PhysicsOptions* physics = nullptr);
 
 /// The sweep's CSV: the swept values, the options, pool size, supports, models, stable models,
 /// mean I and D, the largest S, the smallest margin, whether the pool was reused, search passes,
-/// seconds (zero unless `times`), status and the models' reasons.
+/// seconds (zero unless `times`), status and the models' reasons; with physics rows, their figures
+/// after those (physics_supports, supports_added, verified_models, shell_samples_over_d_m,
+/// verifications, physics_reasons).
 std::string sweep_csv(const fab::LoadedScene& loaded, const SweepResult& sweep, bool times);
 
 }  // namespace papercraft::experiments
