@@ -276,6 +276,42 @@ std::vector<Pick> pick_round(const SupportProblem& problem, const fab::PlacedSup
   return picks;
 }
 
+// Whether a model given supports this round fails less by the shell model's figures.
+bool any_improved(const Verification& before, const Verification& after,
+                  const std::vector<Pick>& picks) {
+  for (std::size_t m = 0; m < picks.size(); ++m) {
+    if (picks[m].ids.empty()) continue;
+    const ModelCheck& a = before.models[m];
+    const ModelCheck& b = after.models[m];
+    // The figure of the failure the supports were added for (decide() in verify.cpp).
+    const bool better =
+        b.verdict != a.verdict ||
+        (a.verdict == Verdict::Sags &&
+         (b.samples_over_d_m < a.samples_over_d_m || b.largest_sag_m < 0.99 * a.largest_sag_m)) ||
+        (a.verdict == Verdict::Unstable &&
+         b.support_polygon_margin_m > a.support_polygon_margin_m + 1e-6) ||
+        (a.verdict == Verdict::SupportBuckles &&
+         b.lowest_buckling_factor > 1.01 * a.lowest_buckling_factor);
+    if (better) return true;
+  }
+  return false;
+}
+
+// A round whose supports did not help: each model that had some keeps the reason.
+void drop_round(const Verification& before, const std::vector<Pick>& picks,
+                std::vector<PhysicsModel>& models) {
+  for (std::size_t m = 0; m < picks.size(); ++m) {
+    if (picks[m].ids.empty()) continue;
+    PhysicsModel& pm = models[m];
+    pm.added.resize(pm.added.size() - picks[m].ids.size());
+    pm.stop = "the " + std::to_string(picks[m].ids.size()) +
+              " support(s) the pool offers near the failing region change none of the shell "
+              "model's figures, so "
+              "none is kept (" +
+              to_string(before.models[m].verdict) + ": " + before.models[m].reason + ")";
+  }
+}
+
 PhysicsRound round_of(const Verification& v, int added) {
   PhysicsRound round;
   round.added = added;
@@ -367,9 +403,17 @@ PhysicsPlacement place_verified_supports(const fab::LoadedScene& loaded,
     int added = 0;
     for (const Pick& pick : picks) added += static_cast<int>(pick.ids.size());
     if (added == 0) break;
-    p.placed = extend_placement(loaded, *problem, p.placed, picks);
-    p.check = verify_placement(loaded, *problem, p.placed, physics.verify);
-    p.rounds.push_back(round_of(p.check, added));
+    fab::PlacedSupports extended = extend_placement(loaded, *problem, p.placed, picks);
+    Verification again = verify_placement(loaded, *problem, extended, physics.verify);
+    p.rounds.push_back(round_of(again, added));
+    if (!any_improved(p.check, again, picks)) {
+      // The shell model says the round's supports changed nothing that fails: not kept.
+      drop_round(p.check, picks, p.models);
+      p.rounds.back().kept = false;
+      break;
+    }
+    p.placed = std::move(extended);
+    p.check = std::move(again);
     progress.update(static_cast<std::size_t>(round + 1));
   }
   progress.finish();
@@ -413,7 +457,8 @@ fab::Json physics_json(const fab::LoadedScene& loaded, const PhysicsPlacement& p
   for (const PhysicsRound& r : p.rounds) {
     fab::Json j = {{"supports_added", r.added},
                    {"failing_models", r.failing_models},
-                   {"samples_over_d_m", r.samples_over_d_m}};
+                   {"samples_over_d_m", r.samples_over_d_m},
+                   {"kept", r.kept}};
     if (times) j["seconds"] = r.seconds;
     rounds.push_back(j);
   }

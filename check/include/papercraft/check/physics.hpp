@@ -46,6 +46,8 @@ struct PhysicsRound {
   int added = 0;           ///< supports added before it
   int failing_models = 0;  ///< models not verified after it
   int samples_over_d_m = 0;
+  /// Its supports were kept: some model given one fails less (the last round's may not be).
+  bool kept = true;
   double seconds = 0.0;
 };
 
