@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "papercraft/check/physics.hpp"
 #include "papercraft/common/errors.hpp"
 #include "papercraft/common/files.hpp"
 #include "papercraft/common/progress.hpp"
@@ -36,6 +37,34 @@ void print_result(const fab::SupportResult& r, const fab::FabScene& fab) {
                 fab.models[m].name.c_str(), fab::to_string(s.status), s.chosen.size(), s.visibility, s.deformation,
                 s.stability_m, s.margin_m);
     if (!s.reason.empty()) std::printf("      %s\n", s.reason.c_str());
+  }
+}
+
+// What verification cost (check/physics.hpp): per model its verdicts, the supports added and I
+// from each key view, the paper's placement against the verified one.
+void print_physics(const check::PhysicsPlacement& p) {
+  std::printf("physics shell: %zu verifications, %d supports added (%zu -> %zu), %s (%.2f s)\n", p.rounds.size(),
+              p.added(), p.paper.support_count(), p.placed.support_count(),
+              p.all_verified() ? "every model verified" : "not every model verified", p.seconds);
+  for (const check::PhysicsModel& m : p.models) {
+    std::printf("  %-28s %-15s -> %-15s +%zu supports  I %.4f -> %.4f  sag %.2f -> %.2f mm\n", m.name.c_str(),
+                check::to_string(m.paper_verdict).c_str(), check::to_string(m.verdict).c_str(), m.added.size(),
+                m.paper_visibility, m.visibility, 1e3 * m.paper_largest_sag_m, 1e3 * m.largest_sag_m);
+    // I from each key view, where the supports changed.
+    if (!m.added.empty() && !p.views.empty()) {
+      std::printf("     ");
+      for (std::size_t v = 0; v < p.views.size(); ++v) {
+        std::printf(" I[%s] %.4f -> %.4f", p.views[v].c_str(), m.paper_view_visibility[v], m.view_visibility[v]);
+      }
+      std::printf("\n");
+    }
+    if (!m.stop.empty()) std::printf("      %s\n", m.stop.c_str());
+  }
+}
+
+void check_physics_flag(const std::string& physics) {
+  if (!physics.empty() && physics != "none" && physics != "shell") {
+    throw InputError("--physics " + physics, "must be 'none' or 'shell'");
   }
 }
 
@@ -119,7 +148,7 @@ void claim_earlier_outputs(OutputSet& out, const std::string& stem) {
 // The rest of `fabricate` (§6.2-6.4) on the supported scene: staged into `out` with the supports' files.
 void write_fabrication(const FabricateOptions& options, const fab::LoadedScene& loaded,
                        const fab::PlacedSupports& placed, const fab::FabricationSettings& settings,
-                       double support_seconds, Json files, OutputSet& out) {
+                       double support_seconds, Json files, const Json* physics, OutputSet& out) {
   const auto start = std::chrono::steady_clock::now();
   const fab::Fabrication f = fab::print_supported_scene(loaded, placed, settings);
   const std::string source = options.scene.filename().string();
@@ -137,6 +166,7 @@ void write_fabrication(const FabricateOptions& options, const fab::LoadedScene& 
   if (!written.pdf.empty()) files.push_back(written.pdf);
   files.push_back(kFabricationSummary);
   Json summary = fab::fabrication_json(loaded, placed, f, settings);
+  if (physics) summary["physics"] = *physics;
   summary["files"] = files;
   if (options.times) {
     const double total = support_seconds + seconds_since(start);
@@ -167,12 +197,22 @@ void check_support_flags(const SupportFlags& flags) {
 
 int run_fabricate(const FabricateOptions& options) {
   const auto started = std::chrono::steady_clock::now();
+  check_physics_flag(options.physics);
   const fab::FabricationSettings settings = sheet_settings(options);
   check_support_flags(options.flags);
   const fab::LoadedScene loaded = fab::load_for_fabrication(options.scene, options.flags, options.scale);
   const fab::SupportOptions support_options = fab::resolve_support_options(loaded.scene, options.flags);
   if (options.render) viz::require_display("pass --no-render");
-  const fab::PlacedSupports placed = fab::place_supports(loaded, support_options);
+  // --physics, else the scene's settings.supports.physics (scene_io checks the file's value).
+  const std::string physics_model =
+      options.physics.empty() ? loaded.scene.settings.supports.physics.value_or("none") : options.physics;
+  std::optional<check::PhysicsPlacement> physics;
+  if (physics_model == "shell") {
+    physics = check::place_verified_supports(loaded, support_options, check::PhysicsOptions{});
+  }
+  const fab::PlacedSupports placed = physics ? physics->placed : fab::place_supports(loaded, support_options);
+  const std::optional<Json> physics_summary =
+      physics ? std::optional<Json>(check::physics_json(loaded, *physics, options.times)) : std::nullopt;
 
   const std::string stem = loaded.stem();
   OutputSet out(options.output_dir);
@@ -187,9 +227,13 @@ int run_fabricate(const FabricateOptions& options) {
   out.add_text(stem + "_supported.json", model::serialize_scene(placed.supported));
   if (options.render) add_renders(options, placed.supported, stem, out, files);
   if (options.visibility_png) add_visibility_pngs(loaded, placed, out, files);
+  if (physics_summary) summary["physics"] = *physics_summary;
   summary["files"] = files;
   out.add_text("supports.json", summary.dump(2) + "\n");
-  if (!options.supports_only) write_fabrication(options, loaded, placed, settings, seconds_since(started), files, out);
+  if (!options.supports_only) {
+    write_fabrication(options, loaded, placed, settings, seconds_since(started), files,
+                      physics_summary ? &*physics_summary : nullptr, out);
+  }
   out.commit();
   const fab::SupportResult& result = placed.result;
   std::printf("placed %zu supports on %zu models of '%s' (%zu candidates, %.2f s) -> %s\n", placed.support_count(),
@@ -197,11 +241,17 @@ int run_fabricate(const FabricateOptions& options) {
               options.output_dir.string().c_str());
   std::fputs(out.removed_message().c_str(), stdout);
   print_result(result, loaded.fab);
+  if (physics) {
+    print_physics(*physics);
+    // The shell model's verdicts take the place of D(m)'s termination test (§6.1).
+    return physics->all_verified() ? 0 : 3;
+  }
   return result.all_stable() ? 0 : 3;
 }
 
 int run_sweep(const SweepOptions& options) {
   if (options.params.empty()) throw InputError("sweep", "needs at least one --param NAME=START:STOP:STEP");
+  check_physics_flag(options.physics);
   std::vector<experiments::SweepParameter> params;
   for (const std::string& spec : options.params) {
     experiments::SweepParameter p = experiments::parse_sweep_parameter(spec);
@@ -214,7 +264,11 @@ int run_sweep(const SweepOptions& options) {
   const fab::LoadedScene loaded = fab::load_for_fabrication(options.scene, options.flags);
   const fab::SupportOptions base = fab::resolve_support_options(loaded.scene, options.flags);
   const experiments::SweepSettings settings = experiments::expand_sweep(base, std::move(params));
-  const experiments::SweepResult sweep = experiments::run_sweep(loaded, settings);
+  const std::string physics_model =
+      options.physics.empty() ? loaded.scene.settings.supports.physics.value_or("none") : options.physics;
+  const check::PhysicsOptions physics;
+  const experiments::SweepResult sweep =
+      experiments::run_sweep(loaded, settings, physics_model == "shell" ? &physics : nullptr);
   const std::filesystem::path output = options.output_csv.empty()
                                            ? std::filesystem::path("sweep-" + loaded.stem() + ".csv")
                                            : options.output_csv;

@@ -36,6 +36,9 @@ struct FabricateOptions {
   bool visibility_png = false;  // Fig. 8's colour-coded renders, one per model and view
   int width_px = 0, height_px = 0;
   bool times = true;  // wall times in the files (the only fields that vary between runs)
+  /// "shell": the placement verified and extended until it passes (check/physics.hpp); "none":
+  /// the paper's placement alone; "": the scene's settings.supports.physics, else none.
+  std::string physics;
 };
 /// Places supports and writes, into output_dir: supports.json, support_steps.csv (one row per
 /// greedy step), candidates.csv, STEM_supported.json (the scene with the supports as components)
@@ -44,7 +47,8 @@ struct FabricateOptions {
 /// (sheet-NN-front.png/.svg, sheet-NN-back.png/.svg at 300 dpi, sheets.pdf), assembly.md,
 /// assembly.json and fabricate.json (the summary). All files appear together or not at all.
 /// Returns 0 when every model is stable, 3 when the search ended with a model short of a
-/// condition (the files say which and why; the sheets are written all the same).
+/// condition (the files say which and why; the sheets are written all the same). With physics
+/// "shell": 0 when every model is verified, 3 otherwise.
 int run_fabricate(const FabricateOptions& options);
 
 struct SweepOptions {
@@ -53,6 +57,7 @@ struct SweepOptions {
   std::filesystem::path output_csv;  // default: sweep-STEM.csv
   SupportFlags flags;
   bool times = true;
+  std::string physics;  ///< as FabricateOptions::physics
 };
 /// One row per setting (the cartesian product of the params, first param outermost): supports,
 /// final I, D, S and status (experiments::run_sweep). Returns 0.

@@ -214,6 +214,12 @@ void add_fabricate_command(CLI::App& app, int& status) {
   fabricate_cmd->add_option("--width", fabricate->width_px, "Render width in pixels (default: each view's)");
   fabricate_cmd->add_option("--height", fabricate->height_px, "Render height in pixels (default: each view's)");
   fabricate_cmd->add_flag("!--no-times", fabricate->times, "Write zero wall times, so reruns give identical files");
+  fabricate_cmd->add_option("--physics", fabricate->physics,
+                            "shell: verify the placement as built with the shell model (as `verify` does) and add "
+                            "supports from the pool near what fails until every model is verified or no candidate "
+                            "helps; the cost goes into supports.json and fabricate.json ('physics'). Exit status 3 "
+                            "also when a model is not verified. none: the paper's placement alone. Default: the scene's "
+                            "settings.supports.physics, else none");
   fabricate_cmd->callback([fabricate, &status] { status = cli::run_fabricate(*fabricate); });
 }
 
@@ -230,6 +236,10 @@ void add_sweep_command(CLI::App& app, int& status) {
   sweep_cmd->add_option("-o,--output", sweep->output_csv, "CSV to write (default sweep-STEM.csv)");
   add_support_flags(sweep_cmd, sweep->flags);
   sweep_cmd->add_flag("!--no-times", sweep->times, "Write zero wall times, so reruns give identical files");
+  sweep_cmd->add_option("--physics", sweep->physics,
+                        "shell: also verify each row's placement as built and add supports until it passes "
+                        "(fabricate --physics shell); its figures in extra columns. none: not. Default: the scene's "
+                        "settings.supports.physics, else none");
   sweep_cmd->callback([sweep, &status] { status = cli::run_sweep(*sweep); });
 }
 
