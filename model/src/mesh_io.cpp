@@ -108,6 +108,10 @@ std::optional<long long> to_integer(std::string_view s) {
 
 std::string excerpt(std::string_view s) {
   std::string t(s.substr(0, 40));
+  // Control bytes (a NUL would end the message's C string) shown as '?'.
+  for (char& c : t) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  }
   if (s.size() > 40) t += "...";
   return "'" + t + "'";
 }
@@ -540,6 +544,12 @@ PolygonSoup parse_ply(std::string_view bytes, const std::string& source) {
     check_mesh_counts(source, vertex->count, face->count);
   }
   for (const PlyElement& e : elements) {
+    // An entry of no properties reads nothing, so a huge count of them would loop for ever on
+    // no data (fuzz_ply's finding): such an element is refused.
+    if (e.properties.empty() && e.count > 0) {
+      fail_at(source, e.header_line, "element " + excerpt(e.name) + " has no properties but announces " +
+                                         std::to_string(e.count) + " entries");
+    }
     // A binary element needs at least one byte per property: refuse absurd counts before
     // reading (a corrupt header must not make us allocate gigabytes).
     if (body.binary() && e.count > body.remaining()) {

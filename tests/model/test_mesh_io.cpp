@@ -194,6 +194,16 @@ TEST(MeshReaders, PlyBadHeadersAndBodies) {
                      "h.ply:14: vertex 3: 'one' is not a finite number");
   EXPECT_INPUT_ERROR(parse_mesh(ply_header("ascii", props, "uchar int") + "0 0 0\n1 0 0\n", MeshFormat::Ply, "h.ply"),
                      "vertex 2: the file ends");
+  // An element of no properties reads nothing: a huge count of it would loop for ever (fuzz_ply's
+  // finding, tests/data/ply/no-properties-huge-count.ply as it was found).
+  EXPECT_INPUT_ERROR(parse_mesh("ply\nformat ascii 1.0\nelement note 60000000000200000\nelement vertex 3\n" + props +
+                                    "element face 0\nproperty list uchar int vertex_indices\nend_header\n",
+                                MeshFormat::Ply, "h.ply"),
+                     "h.ply:3: element 'note' has no properties but announces 60000000000200000 entries");
+  {
+    const std::string path = std::string(PAPERCRAFT_SOURCE_DIR) + "/tests/data/ply/no-properties-huge-count.ply";
+    EXPECT_INPUT_ERROR(read_mesh_file(path), "has no properties but announces 60000000000200000 entries");
+  }
   // A binary header announcing more elements than there are bytes fails before allocating.
   EXPECT_INPUT_ERROR(parse_mesh("ply\nformat binary_little_endian 1.0\nelement vertex 999999999\n" + props +
                                     "element face 0\nproperty list uchar int vertex_indices\nend_header\nxyz",
