@@ -453,6 +453,21 @@ class PlyBody {
   const std::string& source_;
 };
 
+// Counts an element's entries cannot be read in, refused before reading: an entry of no
+// properties reads nothing, so a huge count of them would loop for ever on no data; a binary
+// entry needs at least a byte, so a corrupt header must not make us allocate gigabytes.
+void refuse_unreadable_count(const PlyElement& e, const PlyBody& body, const std::string& source) {
+  if (e.properties.empty() && e.count > 0) {
+    fail_at(source, e.header_line, "element " + excerpt(e.name) + " has no properties but announces " +
+                                       std::to_string(e.count) + " entries");
+  }
+  if (body.binary() && e.count > body.remaining()) {
+    fail_at(source, e.header_line, "element '" + e.name + "' announces " + std::to_string(e.count) +
+                                       " entries, more than the " + std::to_string(body.remaining()) +
+                                       " bytes left (truncated or corrupt file)");
+  }
+}
+
 PolygonSoup parse_ply(std::string_view bytes, const std::string& source) {
   LineReader lines(bytes);
   std::string_view line;
@@ -544,19 +559,7 @@ PolygonSoup parse_ply(std::string_view bytes, const std::string& source) {
     check_mesh_counts(source, vertex->count, face->count);
   }
   for (const PlyElement& e : elements) {
-    // An entry of no properties reads nothing, so a huge count of them would loop for ever on
-    // no data (fuzz_ply's finding): such an element is refused.
-    if (e.properties.empty() && e.count > 0) {
-      fail_at(source, e.header_line, "element " + excerpt(e.name) + " has no properties but announces " +
-                                         std::to_string(e.count) + " entries");
-    }
-    // A binary element needs at least one byte per property: refuse absurd counts before
-    // reading (a corrupt header must not make us allocate gigabytes).
-    if (body.binary() && e.count > body.remaining()) {
-      fail_at(source, e.header_line, "element '" + e.name + "' announces " + std::to_string(e.count) +
-                                         " entries, more than the " + std::to_string(body.remaining()) +
-                                         " bytes left (truncated or corrupt file)");
-    }
+    refuse_unreadable_count(e, body, source);
     for (std::uint64_t k = 0; k < e.count; ++k) {
       const std::string what = e.name + " " + std::to_string(k);
       Vector3d p = Vector3d::Zero();
