@@ -88,11 +88,6 @@ check::SimulateOptions shell_options(const SimulateCommandOptions& options) {
 // The displacement field from every key view asked for, in physical units.
 void add_renders(const SimulateCommandOptions& options, const model::Scene& supported, const viz::FieldMesh& mesh,
                  const std::string& stem, OutputSet& out, fab::Json& files) {
-  const double s = supported.settings.physical_scale;
-  model::GroundPlane ground = supported.settings.ground;
-  ground.height_m *= s;
-  ground.center_m *= s;
-  ground.size_m *= s;
   viz::FieldRenderOptions ro;
   ro.scalar = "displacement_magnitude_m";
   ro.display_factor = 1000.0;
@@ -102,17 +97,7 @@ void add_renders(const SimulateCommandOptions& options, const model::Scene& supp
   ro.range_max = options.colour_max_mm;
   ro.width_px = options.width_px;
   ro.height_px = options.height_px;
-  for (const model::Camera& view : supported.views) {
-    const auto& only = options.render_views;
-    if (!only.empty() && std::find(only.begin(), only.end(), view.name) == only.end()) continue;
-    model::Camera physical = view;
-    physical.eye *= s;
-    physical.target *= s;
-    const viz::Image image = viz::render_field(mesh, physical, ro, &ground);
-    const std::string name = stem + "_displacement_" + view.name + ".png";
-    out.add_file(name, [&](const std::filesystem::path& p) { viz::write_png(image, p); });
-    files.push_back(name);
-  }
+  render_field_views(supported, mesh, ro, options.render_views, stem, "displacement", out, files);
 }
 
 void print_summary(const check::SimulationResult& sim, const fab::Json& summary, const std::string& name,
@@ -133,6 +118,26 @@ void print_summary(const check::SimulationResult& sim, const fab::Json& summary,
 }
 
 }  // namespace
+
+void render_field_views(const model::Scene& supported, const viz::FieldMesh& mesh, const viz::FieldRenderOptions& ro,
+                        const std::vector<std::string>& only_views, const std::string& stem, const std::string& kind,
+                        OutputSet& out, fab::Json& files) {
+  const double s = supported.settings.physical_scale;
+  model::GroundPlane ground = supported.settings.ground;
+  ground.height_m *= s;
+  ground.center_m *= s;
+  ground.size_m *= s;
+  for (const model::Camera& view : supported.views) {
+    if (!only_views.empty() && std::find(only_views.begin(), only_views.end(), view.name) == only_views.end()) continue;
+    model::Camera physical = view;
+    physical.eye *= s;
+    physical.target *= s;
+    const viz::Image image = viz::render_field(mesh, physical, ro, &ground);
+    const std::string name = stem + "_" + kind + "_" + view.name + ".png";
+    out.add_file(name, [&](const std::filesystem::path& p) { viz::write_png(image, p); });
+    files.push_back(name);
+  }
+}
 
 int run_simulate(const SimulateCommandOptions& options) {
   const auto start = std::chrono::steady_clock::now();

@@ -9,6 +9,9 @@
 #include <vector>
 
 #include "fab_commands.hpp"
+#include "papercraft/common/files.hpp"
+#include "papercraft/model/scene.hpp"
+#include "papercraft/viz/field_render.hpp"
 
 namespace papercraft::cli {
 
@@ -45,5 +48,12 @@ struct SimulateCommandOptions {
 /// per-sample comparison with D(m) and Eq. 4) and, unless render is off, STEM_displacement_VIEW.png.
 /// Returns 0. Bad input throws InputError (exit status 2).
 int run_simulate(const SimulateCommandOptions& options);
+
+/// Renders `mesh` coloured as `ro` says from every key view of `supported` (only those named in
+/// `only_views` when it is not empty), in physical units, into `out` as STEM_KIND_VIEW.png, each
+/// listed in `files` (simulate's displacement and verify's failing regions).
+void render_field_views(const model::Scene& supported, const viz::FieldMesh& mesh, const viz::FieldRenderOptions& ro,
+                        const std::vector<std::string>& only_views, const std::string& stem, const std::string& kind,
+                        OutputSet& out, fab::Json& files);
 
 }  // namespace papercraft::cli

@@ -11,6 +11,7 @@
 #include "papercraft/common/format.hpp"
 #include "papercraft/viz/field_render.hpp"
 #include "papercraft/viz/render.hpp"
+#include "simulate_command.hpp"
 
 namespace papercraft::cli {
 namespace {
@@ -76,28 +77,13 @@ check::VerifyOptions verify_options(const VerifyCommandOptions& options) {
 void add_renders(const VerifyCommandOptions& options, const model::Scene& supported,
                  const viz::FieldMesh& mesh, const std::string& stem, OutputSet& out,
                  fab::Json& files) {
-  const double s = supported.settings.physical_scale;
-  model::GroundPlane ground = supported.settings.ground;
-  ground.height_m *= s;
-  ground.center_m *= s;
-  ground.size_m *= s;
   viz::FieldRenderOptions ro;
   ro.scalar = "failing";
   ro.title = "failing (verify.md)";
   ro.range_max = 4.0;
   ro.width_px = options.width_px;
   ro.height_px = options.height_px;
-  for (const model::Camera& view : supported.views) {
-    const auto& only = options.render_views;
-    if (!only.empty() && std::find(only.begin(), only.end(), view.name) == only.end()) continue;
-    model::Camera physical = view;
-    physical.eye *= s;
-    physical.target *= s;
-    const viz::Image image = viz::render_field(mesh, physical, ro, &ground);
-    const std::string name = stem + "_failing_" + view.name + ".png";
-    out.add_file(name, [&](const std::filesystem::path& p) { viz::write_png(image, p); });
-    files.push_back(name);
-  }
+  render_field_views(supported, mesh, ro, options.render_views, stem, "failing", out, files);
 }
 
 void print_summary(const check::Verification& v, const std::string& name,
