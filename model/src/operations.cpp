@@ -719,6 +719,26 @@ std::uint32_t do_crease(Component& c, const Crease& op) {
   return tx.commit();
 }
 
+// A fold angle so near flat (±pi) that no face of the turning side would lie farther than the
+// axis tolerance from its flat position is made flat. Otherwise the faces would stack within the
+// tolerance at which later operations take an edge as on a line, and a later fold along that line
+// would turn them as one rigid stack about an axis their edges miss by up to the tolerance,
+// stretching the faces hinged there.
+double snap_to_flat(const Component& c, const Axis& axis, const Side& side, double target) {
+  const double pi = std::numbers::pi;
+  const double short_of_flat = pi - std::abs(target);
+  if (short_of_flat <= 0.0) return target;
+  double reach = 0.0;
+  for (FaceId f : side.faces) {
+    for (VertexId v : c.face(f).vertices) {
+      reach = std::max(reach, geom::line_distance(axis.point, axis.direction, c.position(v)));
+    }
+  }
+  // The chord of the missing angle at the farthest vertex, 2 r sin(short/2) ~ r * short.
+  if (reach * short_of_flat > axis.tolerance) return target;
+  return std::copysign(pi, target);
+}
+
 }  // namespace
 
 
@@ -745,6 +765,7 @@ std::vector<EdgeId> fold_in(Transaction& tx, EdgeId e, double target, std::optio
     side = total_area(c, a.faces) < total_area(c, b.faces) ? std::move(a) : std::move(b);
   }
   Axis axis = axis_of(c, e);
+  target = snap_to_flat(c, axis, side, target);
   // Hinge edges: one face turning, one staying. All lie on the axis by construction.
   std::vector<EdgeId> hinges;
   for (FaceId f : side.faces) {

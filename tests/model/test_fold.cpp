@@ -1,5 +1,10 @@
 // fold = ROTATE about a crease or fold (§4.1): hand-computed positions and fold angles.
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
 #include "fixtures.hpp"
+#include "papercraft/model/scene_io.hpp"
 
 namespace papercraft::model::testing {
 namespace {
@@ -109,6 +114,43 @@ TEST(Fold, TearingAroundADegreeFourVertexIsRefused) {
   checked(c, fold_m(0.05, 0.15, 30.0, 0.05, 0.05));  // the bottom half tilts
   // Now the x = 0.1 line is broken at the centre: folding its top part alone would tear.
   EXPECT_INPUT_ERROR(apply(c, fold_m(0.1, 0.25, 90.0, 0.15, 0.25)), "does not separate the paper");
+}
+
+TEST(Fold, AFoldWithinTheAxisToleranceOfFlatIsMadeFlat) {
+  // The moving side reaches 0.1 m from the hinge and the axis tolerance is 1e-9 of the 0.3 m
+  // length scale: a fold short of flat by 1e-9 rad leaves its far edge 1e-10 m from flat, within
+  // the tolerance, so it is flat; by 1e-7 rad, 1e-8 m, beyond it, so it is kept as asked.
+  Component c = creased_sheet();
+  const VertexId corner = vertex_at(c, 0.2, 0.0);
+  checked(c, fold_m(0.1, 0.15, 180.0 - 1e-9 * 180.0 / kPi, 0.15, 0.15));
+  const EdgeId hinge = c.records().back().line_edges.at(0);
+  EXPECT_EQ(c.edge(hinge).fold_angle_rad, kPi);
+  EXPECT_TRUE(Component::is_folded_flat(c.edge(hinge)));
+  expect_near(c.position(corner), Vector3d(0.0, 0.0, 0.0));
+
+  Component d = creased_sheet();
+  checked(d, fold_m(0.1, 0.15, -(180.0 - 1e-7 * 180.0 / kPi), 0.15, 0.15));
+  EXPECT_DOUBLE_EQ(d.edge(hinge).fold_angle_rad, -(kPi - 1e-7));
+  EXPECT_FALSE(Component::is_folded_flat(d.edge(hinge)));
+  EXPECT_NEAR(d.position(vertex_at(d, 0.2, 0.0)).z(), -0.1 * std::sin(1e-7), 1e-16);
+}
+
+// A finding of fuzz_kernel on an example scene's component (tests/data/kernel): a fold 1.5e-9 rad
+// short of flat left an edge of the stack within the axis tolerance of a later fold's line.
+TEST(Fold, TheFuzzedNearFlatStackFoldsWithoutStretchingAFace) {
+  const std::filesystem::path dir = std::filesystem::path(PAPERCRAFT_SOURCE_DIR);
+  std::ifstream in(dir / "tests/data/kernel/near-flat-fold-stack.json");
+  const nlohmann::json finding = nlohmann::json::parse(in);
+  const Scene scene = load_scene((dir / "data/scenes" / (finding.at("scene").get<std::string>() + ".json")).string());
+  Component c = scene.component(finding.at("component").get<std::string>()).component;
+  for (const auto& step : finding.at("steps")) {
+    ASSERT_FALSE(step.at("refused").get<bool>());
+    checked(c, operation_from_json(step.at("operation").dump()));
+  }
+  // The stack is flat, and the last fold turned the stack's edge on its line with it.
+  EXPECT_EQ(c.edge(EdgeId(18)).fold_angle_rad, kPi);
+  const std::vector<EdgeId>& hinges = c.records().back().line_edges;
+  EXPECT_EQ(hinges, (std::vector<EdgeId>{EdgeId(13), EdgeId(23)}));
 }
 
 }  // namespace
