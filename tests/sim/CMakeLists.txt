@@ -39,3 +39,4 @@ papercraft_fem_test(sim_fem_buckling SOURCES fem/test_fem_buckling.cpp LABELS un
 papercraft_fem_test(sim_fem_errors SOURCES fem/test_fem_errors.cpp LABELS unit)
 papercraft_fem_test(sim_fem_solid SOURCES fem/test_fem_solid.cpp LABELS unit)
 papercraft_fem_test(sim_fem_ties SOURCES fem/test_fem_ties.cpp LABELS unit)
+papercraft_fem_test(sim_fem_orthotropic SOURCES fem/test_fem_orthotropic.cpp LABELS unit)

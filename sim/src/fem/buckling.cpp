@@ -78,9 +78,7 @@ Stiffnesses assemble_stiffnesses(const ShellModel& model, const detail::LinearSo
   Stiffnesses s;
   s.k_sigma = detail::assemble(model, pre.dofs, [&](int e, detail::Mat18& kg) {
     const auto& t = model.element(e);
-    const detail::CorotReference ref = detail::corotational_reference(
-        model.position(t[0]), model.position(t[1]), model.position(t[2]),
-        model.part(model.element_part(e)).material);
+    const detail::CorotReference ref = detail::corotational_reference(model, e);
     detail::CorotState state;
     for (int i = 0; i < 3; ++i) {
       state.x[static_cast<size_t>(i)] =

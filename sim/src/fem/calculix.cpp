@@ -227,6 +227,9 @@ void ShellDeckWriter::write_elements_and_sections() {
     for (int e = part.first_element; e < part.first_element + part.element_count; ++e)
       write_element(e);
     const ShellMaterial& m = part.material;
+    if (m.orthotropic())
+      throw InputError(model_.describe_part(p),
+                       "is orthotropic; the CalculiX deck writes isotropic materials only");
     sections_ << "*MATERIAL,NAME=M" << p << "\n*ELASTIC\n"
               << format_significant(m.young_modulus_pa * kStress, kDigits) << ","
               << format_significant(m.poisson_ratio, kDigits) << "\n*DENSITY\n"

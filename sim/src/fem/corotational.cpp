@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "dof_system.hpp"
 #include "dual2.hpp"
 
 namespace papercraft::sim::fem::detail {
@@ -294,12 +295,25 @@ void contract(const Partial& p, const Vec18* forces, Eigen::Matrix<double, 18, 1
 }  // namespace
 
 CorotReference corotational_reference(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                      const Eigen::Vector3d& c, const ShellMaterial& m) {
+                                      const Eigen::Vector3d& c, const ShellMaterial& m,
+                                      double material_angle_rad) {
   const TriangleFrame f = triangle_frame(a, b, c);
   CorotReference ref;
   ref.frame = f.rotation;
   ref.xy = f.xy;
-  ref.k_local = local_stiffness(f.xy, m);
+  ref.k_local = local_stiffness(f.xy, m, material_angle_rad);
+  return ref;
+}
+
+CorotReference corotational_reference(const ShellModel& model, int e) {
+  const auto& t = model.element(e);
+  const TriangleFrame f =
+      triangle_frame(model.position(t[0]), model.position(t[1]), model.position(t[2]));
+  CorotReference ref;
+  ref.frame = f.rotation;
+  ref.xy = f.xy;
+  ref.k_local = local_stiffness(f.xy, model.part(model.element_part(e)).material,
+                                element_material_angle(model, e, f.rotation));
   return ref;
 }
 

@@ -28,7 +28,10 @@ struct CorotReference {
 };
 
 CorotReference corotational_reference(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                      const Eigen::Vector3d& c, const ShellMaterial& m);
+                                      const Eigen::Vector3d& c, const ShellMaterial& m,
+                                      double material_angle_rad = 0.0);
+/// The reference of element e of `model` (its positions, material and material direction).
+CorotReference corotational_reference(const ShellModel& model, int e);
 
 struct CorotState {
   std::array<Eigen::Vector3d, 3> x;  ///< current positions

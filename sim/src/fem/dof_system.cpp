@@ -331,8 +331,18 @@ std::vector<ElementData> element_data(const ShellModel& model) {
     ElementData& d = data[static_cast<size_t>(e)];
     d.frame = triangle_frame(model.position(t[0]), model.position(t[1]), model.position(t[2]));
     d.material = &model.part(model.element_part(e)).material;
+    d.material_angle_rad = element_material_angle(model, e, d.frame.rotation);
   }
   return data;
+}
+
+double element_material_angle(const ShellModel& model, int e, const Eigen::Matrix3d& rotation) {
+  const ShellMaterial& m = model.part(model.element_part(e)).material;
+  if (!m.orthotropic()) return 0.0;
+  return material_angle_rad(
+      m, rotation, model.material_direction(e),
+      "element " + std::to_string(e - model.part(model.element_part(e)).first_element) + " of " +
+          model.describe_part(model.element_part(e)));
 }
 
 std::array<int, 18> element_dofs(const ShellModel& model, int e) {

@@ -59,8 +59,12 @@ std::string describe_free_dof(const ShellModel& model, const DofSystem& dofs, in
 struct ElementData {
   TriangleFrame frame;
   const ShellMaterial* material = nullptr;
-  Mat18 k_local() const { return local_stiffness(frame.xy, *material); }
+  double material_angle_rad = 0.0;  ///< MD from the local x axis (orthotropic parts)
+  Mat18 k_local() const { return local_stiffness(frame.xy, *material, material_angle_rad); }
 };
+/// Element e's material angle in the frame with rows `rotation` (material_angle_rad of
+/// shell_element.hpp with the model's direction); InputError naming the element and its part.
+double element_material_angle(const ShellModel& model, int e, const Eigen::Matrix3d& rotation);
 std::vector<ElementData> element_data(const ShellModel& model);
 
 /// Full DOF indices of element e (18, node-major).

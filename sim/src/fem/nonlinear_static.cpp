@@ -44,12 +44,8 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 std::vector<detail::CorotReference> corotational_references(const ShellModel& model) {
   std::vector<detail::CorotReference> refs;
   refs.reserve(static_cast<size_t>(model.element_count()));
-  for (int e = 0; e < model.element_count(); ++e) {
-    const auto& t = model.element(e);
-    refs.push_back(detail::corotational_reference(model.position(t[0]), model.position(t[1]),
-                                                  model.position(t[2]),
-                                                  model.part(model.element_part(e)).material));
-  }
+  for (int e = 0; e < model.element_count(); ++e)
+    refs.push_back(detail::corotational_reference(model, e));
   return refs;
 }
 

@@ -3,6 +3,8 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "papercraft/common/errors.hpp"
+
 namespace papercraft::sim::fem::detail {
 namespace {
 
@@ -137,7 +139,31 @@ Eigen::Matrix<double, 3, 12> beta_curvature(const AreaDerivatives& a,
 
 }  // namespace
 
-Eigen::Matrix3d membrane_constitutive(const ShellMaterial& m) {
+Eigen::Matrix3d orthotropic_q(const ShellMaterial& m) {
+  // Plane stress in the material axes (1 = MD, 2 = CD), engineering shear strain:
+  // Q11 = E1/(1 − ν12ν21), Q22 = E2/(1 − ν12ν21), Q12 = ν12 E2/(1 − ν12ν21), Q66 = G12
+  // (Jones, Mechanics of Composite Materials, 2nd ed., ch. 2).
+  const double e1 = m.young_modulus_pa, e2 = m.young_modulus_2();
+  const double nu12 = m.poisson_ratio, nu21 = m.poisson_ratio_21();
+  const double den = 1.0 - nu12 * nu21;
+  Eigen::Matrix3d q;
+  q << e1 / den, nu12 * e2 / den, 0.0, nu12 * e2 / den, e2 / den, 0.0, 0.0, 0.0, m.shear_modulus();
+  return q;
+}
+
+Eigen::Matrix3d rotate_constitutive(const Eigen::Matrix3d& q, double material_angle_rad) {
+  // Axis 1 at angle θ from the local x axis: the material strains are ε_m = R ε_local with
+  // ε11 = c²εxx + s²εyy + cs γxy, ε22 = s²εxx + c²εyy − cs γxy,
+  // γ12 = −2cs εxx + 2cs εyy + (c² − s²) γxy, and the energy εᵀQε is the same in both frames, so
+  // Q̄ = Rᵀ Q R (the transformed reduced stiffness of Jones, ch. 2).
+  const double c = std::cos(material_angle_rad), s = std::sin(material_angle_rad);
+  Eigen::Matrix3d r;
+  r << c * c, s * s, c * s, s * s, c * c, -c * s, -2.0 * c * s, 2.0 * c * s, c * c - s * s;
+  return r.transpose() * q * r;
+}
+
+Eigen::Matrix3d membrane_constitutive(const ShellMaterial& m, double material_angle_rad) {
+  if (m.orthotropic()) return rotate_constitutive(orthotropic_q(m), material_angle_rad);
   const double nu = m.poisson_ratio;
   const double c = m.young_modulus_pa / (1.0 - nu * nu);
   Eigen::Matrix3d d;
@@ -145,15 +171,28 @@ Eigen::Matrix3d membrane_constitutive(const ShellMaterial& m) {
   return d;
 }
 
-Eigen::Matrix3d bending_constitutive(const ShellMaterial& m) {
+Eigen::Matrix3d bending_constitutive(const ShellMaterial& m, double material_angle_rad) {
   const double t = m.thickness_m;
-  return membrane_constitutive(m) * (t * t * t / 12.0);
+  return membrane_constitutive(m, material_angle_rad) * (t * t * t / 12.0);
 }
 
-Mat9 membrane_stiffness(const LocalXY& xy, const ShellMaterial& m, double drilling_factor) {
+double material_angle_rad(const ShellMaterial& m, const Eigen::Matrix3d& rotation,
+                          const Eigen::Vector3d& direction, const std::string& where) {
+  if (!m.orthotropic()) return 0.0;
+  const Eigen::Vector3d local = rotation * direction;
+  const double in_plane = std::hypot(local.x(), local.y());
+  if (!(in_plane > 1e-6 * direction.norm()) || !(in_plane > 0.0))
+    throw InputError(where, direction.isZero()
+                                ? "is orthotropic but has no material direction"
+                                : "has a material direction normal to its plane");
+  return std::atan2(local.y(), local.x());
+}
+
+Mat9 membrane_stiffness(const LocalXY& xy, const ShellMaterial& m, double material_angle_rad,
+                        double drilling_factor) {
   const AreaDerivatives a = area_derivatives(xy);
   const Eigen::Matrix<double, 12, 9> t = allman_transformation(xy);
-  const Eigen::Matrix3d d = membrane_constitutive(m) * m.thickness_m;
+  const Eigen::Matrix3d d = membrane_constitutive(m, material_angle_rad) * m.thickness_m;
   Eigen::Matrix<double, 12, 12> k12 = Eigen::Matrix<double, 12, 12>::Zero();
   for (const auto& l : kGauss3) {
     const Eigen::Matrix<double, 3, 12> b = lst_strain(a, l);
@@ -167,7 +206,7 @@ Mat9 membrane_stiffness(const LocalXY& xy, const ShellMaterial& m, double drilli
   const std::array<double, 3> centroid = {1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0};
   Eigen::Matrix<double, 1, 9> g = -lst_rotation(a, centroid) * t;
   for (int i = 0; i < 3; ++i) g(0, 3 * i + 2) += 1.0 / 3.0;
-  const double shear_modulus = m.young_modulus_pa / (2.0 * (1.0 + m.poisson_ratio));
+  const double shear_modulus = m.shear_modulus();
   k.noalias() += drilling_factor * shear_modulus * m.thickness_m * a.area * g.transpose() * g;
   return k;
 }
@@ -178,10 +217,10 @@ Mat3x9 membrane_strain_centroid(const LocalXY& xy) {
   return lst_strain(a, centroid) * allman_transformation(xy);
 }
 
-Mat9 bending_stiffness(const LocalXY& xy, const ShellMaterial& m) {
+Mat9 bending_stiffness(const LocalXY& xy, const ShellMaterial& m, double material_angle_rad) {
   const AreaDerivatives a = area_derivatives(xy);
   const Eigen::Matrix<double, 12, 9> t = dkt_transformation(xy);
-  const Eigen::Matrix3d d = bending_constitutive(m);
+  const Eigen::Matrix3d d = bending_constitutive(m, material_angle_rad);
   Mat9 k = Mat9::Zero();
   for (const auto& l : kGauss3) {
     const Mat3x9 b = beta_curvature(a, l).lazyProduct(t);
@@ -196,9 +235,9 @@ Mat3x9 bending_curvature(const LocalXY& xy, double l0, double l1, double l2) {
   return beta_curvature(a, {l0, l1, l2}) * dkt_transformation(xy);
 }
 
-Mat18 local_stiffness(const LocalXY& xy, const ShellMaterial& m) {
-  const Mat9 km = membrane_stiffness(xy, m);
-  const Mat9 kb = bending_stiffness(xy, m);
+Mat18 local_stiffness(const LocalXY& xy, const ShellMaterial& m, double material_angle_rad) {
+  const Mat9 km = membrane_stiffness(xy, m, material_angle_rad);
+  const Mat9 kb = bending_stiffness(xy, m, material_angle_rad);
   static const std::array<int, 3> kMembraneDofs = {0, 1, 5};  // u, v, θz
   static const std::array<int, 3> kBendingDofs = {2, 3, 4};   // w, θx, θy
   Mat18 k = Mat18::Zero();
@@ -254,8 +293,9 @@ Vec18 vector_to_global(const Vec18& local, const Eigen::Matrix3d& r) {
   return g;
 }
 
-Mat18 global_stiffness(const TriangleFrame& frame, const ShellMaterial& m) {
-  return to_global(local_stiffness(frame.xy, m), frame.rotation);
+Mat18 global_stiffness(const TriangleFrame& frame, const ShellMaterial& m,
+                       double material_angle_rad) {
+  return to_global(local_stiffness(frame.xy, m, material_angle_rad), frame.rotation);
 }
 
 }  // namespace papercraft::sim::fem::detail

@@ -52,7 +52,23 @@ void require_finite(const Eigen::Vector3d& v, const std::string& where) {
 
 }  // namespace
 
+double ShellMaterial::poisson_ratio_21() const {
+  return orthotropic() ? poisson_ratio * young_modulus_2_pa / young_modulus_pa : poisson_ratio;
+}
+
+double ShellMaterial::shear_modulus() const {
+  if (!orthotropic()) return young_modulus_pa / (2.0 * (1.0 + poisson_ratio));
+  if (shear_modulus_pa > 0.0) return shear_modulus_pa;
+  // Huber (1923): G12 = √(E1 E2) / (2 (1 + √(ν12 ν21))), exact for E1 = E2.
+  const double nu_product = poisson_ratio * poisson_ratio_21();
+  return std::sqrt(young_modulus_pa * young_modulus_2_pa) /
+         (2.0 * (1.0 + std::sqrt(std::max(0.0, nu_product))));
+}
+
 double ShellMaterial::bending_stiffness_n_m() const {
+  if (orthotropic())
+    return young_modulus_pa * thickness_m * thickness_m * thickness_m /
+           (12.0 * (1.0 - poisson_ratio * poisson_ratio_21()));
   return young_modulus_pa * thickness_m * thickness_m * thickness_m /
          (12.0 * (1.0 - poisson_ratio * poisson_ratio));
 }
@@ -64,12 +80,29 @@ void ShellMaterial::validate(const std::string& where) const {
   if (!(thickness_m > 0.0) || !std::isfinite(thickness_m))
     throw InputError(where,
                      "thickness_m must be positive and finite, got " + format_double(thickness_m));
-  if (!(poisson_ratio > -1.0 && poisson_ratio < 0.5))
-    throw InputError(where,
-                     "poisson_ratio must lie in (-1, 0.5), got " + format_double(poisson_ratio));
   if (!(density_kg_m3 >= 0.0) || !std::isfinite(density_kg_m3))
     throw InputError(where, "density_kg_m3 must be non-negative and finite, got " +
                                 format_double(density_kg_m3));
+  if (!(young_modulus_2_pa >= 0.0) || !std::isfinite(young_modulus_2_pa))
+    throw InputError(where, "young_modulus_2_pa must be positive and finite (or 0: isotropic), got " +
+                                format_double(young_modulus_2_pa));
+  if (!orthotropic()) {
+    if (!(poisson_ratio > -1.0 && poisson_ratio < 0.5))
+      throw InputError(where,
+                       "poisson_ratio must lie in (-1, 0.5), got " + format_double(poisson_ratio));
+    return;
+  }
+  if (!(shear_modulus_pa >= 0.0) || !std::isfinite(shear_modulus_pa))
+    throw InputError(where, "shear_modulus_pa must be non-negative and finite, got " +
+                                format_double(shear_modulus_pa));
+  // Positive definiteness of the orthotropic plane-stress law: ν12 ν21 = ν12² E2 / E1 < 1.
+  const double nu_product = poisson_ratio * poisson_ratio_21();
+  if (!std::isfinite(poisson_ratio) || !(poisson_ratio > -1.0) || !(nu_product < 1.0))
+    throw InputError(where, "poisson_ratio (nu12) " + format_double(poisson_ratio) +
+                                " with E1 " + format_double(young_modulus_pa) + " and E2 " +
+                                format_double(young_modulus_2_pa) +
+                                " gives nu12 nu21 = " + format_double(nu_product) +
+                                ", which must be below 1");
 }
 
 std::string dof_mask_to_string(DofMask mask) {
@@ -156,6 +189,7 @@ int ShellModel::add_part(const std::string& name, long component_id, const Trian
   for (const auto& t : mesh.triangles) {
     elements_.push_back({t[0] + p.first_node, t[1] + p.first_node, t[2] + p.first_node});
     element_part_.push_back(index);
+    material_direction_.push_back(Eigen::Vector3d::Zero());
   }
   return index;
 }
@@ -341,6 +375,24 @@ int ShellModel::tie_coincident_nodes(double tolerance_m, TieKind kind, const std
     }
   }
   return added;
+}
+
+void ShellModel::set_material_direction(int e, const Eigen::Vector3d& direction) {
+  if (e < 0 || e >= element_count())
+    throw InputError("material direction", "element " + std::to_string(e) + " out of range [0, " +
+                                               std::to_string(element_count()) + ")");
+  require_finite(direction, "material direction of element " + std::to_string(e));
+  material_direction_[static_cast<size_t>(e)] = direction;
+}
+
+void ShellModel::set_part_material_direction(int part_index, const Eigen::Vector3d& direction) {
+  const Part& p = part(part_index);
+  for (int e = p.first_element; e < p.first_element + p.element_count; ++e)
+    set_material_direction(e, direction);
+}
+
+const Eigen::Vector3d& ShellModel::material_direction(int e) const {
+  return material_direction_.at(static_cast<size_t>(e));
 }
 
 void ShellModel::set_gravity(const Eigen::Vector3d& acceleration_m_s2) {

@@ -132,9 +132,9 @@ void postprocess(const ShellModel& model, const DofSystem& dofs,
     }
     ElementResultants& r = result.elements[static_cast<size_t>(e)];
     r.frame = d.frame.rotation;
-    r.membrane_n_m = membrane_constitutive(m) * m.thickness_m *
+    r.membrane_n_m = membrane_constitutive(m, d.material_angle_rad) * m.thickness_m *
                      (membrane_strain_centroid(d.frame.xy) * membrane);
-    r.moment_n = bending_constitutive(m) *
+    r.moment_n = bending_constitutive(m, d.material_angle_rad) *
                  (bending_curvature(d.frame.xy, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0) * bending);
     const double t_m = m.thickness_m;
     const Eigen::Vector3d top = r.membrane_n_m / t_m + 6.0 * r.moment_n / (t_m * t_m);

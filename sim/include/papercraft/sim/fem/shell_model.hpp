@@ -24,21 +24,40 @@
 
 namespace papercraft::sim::fem {
 
-/// Isotropic linear-elastic shell material and its thickness.
+/// Linear-elastic shell material and its thickness: isotropic, or orthotropic in plane stress
+/// (paper: axis 1 the machine direction MD, axis 2 the cross direction CD, docs/fem.md §1).
 struct ShellMaterial {
+  /// E (isotropic) or E1 = E_MD (orthotropic).
   double young_modulus_pa = 0.0;
+  /// ν (isotropic) or ν12 = ν_MD,CD, the contraction along 2 under stress along 1; ν21 follows
+  /// from the reciprocity ν21 = ν12 E2 / E1 (the compliance matrix is symmetric; R. M. Jones,
+  /// *Mechanics of Composite Materials*, 2nd ed., 1999, ch. 2).
   double poisson_ratio = 0.3;
   double thickness_m = 0.0;
   /// Mass density; the self-weight per area is density · thickness · |g| (for paper that is the
   /// grammage times g). Zero means massless.
   double density_kg_m3 = 0.0;
+  /// E2 = E_CD; 0 = isotropic (the element uses the isotropic law, E2 = E1 exactly).
+  double young_modulus_2_pa = 0.0;
+  /// In-plane shear modulus G12 of an orthotropic material; 0 = Huber's approximation
+  /// G12 = √(E1 E2) / (2 (1 + √(ν12 ν21))) (M. T. Huber, "Die Theorie der kreuzweise bewehrten
+  /// Eisenbetonplatte", Der Bauingenieur 4, 1923; the isotropic E / (2 (1 + ν)) when E1 = E2).
+  /// Ignored when isotropic.
+  double shear_modulus_pa = 0.0;
 
-  /// Plate bending stiffness D = E t³ / (12 (1 − ν²)).
+  bool orthotropic() const { return young_modulus_2_pa > 0.0; }
+  /// E2 (= E for isotropic), ν21 (= ν), G12 (given, Huber's, or E / (2 (1 + ν))).
+  double young_modulus_2() const { return orthotropic() ? young_modulus_2_pa : young_modulus_pa; }
+  double poisson_ratio_21() const;
+  double shear_modulus() const;
+  /// Plate bending stiffness D = E t³ / (12 (1 − ν²)) (along axis 1 when orthotropic:
+  /// D11 = E1 t³ / (12 (1 − ν12 ν21))).
   double bending_stiffness_n_m() const;
   /// Mass per area, kg/m² (= grammage).
   double mass_per_area_kg_m2() const { return density_kg_m3 * thickness_m; }
-  /// Throws InputError (prefixed by `where`) unless E > 0, t > 0, −1 < ν < 0.5, density ≥ 0, all
-  /// finite.
+  /// Throws InputError (prefixed by `where`) unless E > 0, t > 0, density ≥ 0, all finite, and
+  /// the plane-stress law is positive definite: −1 < ν < 0.5 (isotropic); E2 > 0, G12 ≥ 0 and
+  /// ν12 ν21 < 1 (orthotropic).
   void validate(const std::string& where) const;
 };
 
@@ -177,6 +196,16 @@ class ShellModel {
   int tie_coincident_nodes(double tolerance_m, TieKind kind = TieKind::Rigid,
                            const std::string& label = "coincident");
 
+  // --- Material directions (orthotropic parts) ---
+  /// The direction of material axis 1 (MD) at element `e`, in global axes; the element uses its
+  /// projection on its plane. Every element of an orthotropic part needs one (an analysis throws
+  /// InputError naming the element otherwise); isotropic parts ignore it.
+  void set_material_direction(int e, const Eigen::Vector3d& direction);
+  /// The same direction for every element of part `part`.
+  void set_part_material_direction(int part, const Eigen::Vector3d& direction);
+  /// Zero where none was set.
+  const Eigen::Vector3d& material_direction(int e) const;
+
   // --- Loads ---
   /// Self-weight of every part: density · thickness · acceleration per area (lumped). Default none.
   void set_gravity(const Eigen::Vector3d& acceleration_m_s2);
@@ -233,6 +262,7 @@ class ShellModel {
   std::vector<std::string> reference_names_;  // by node, empty for mesh nodes
   std::vector<std::array<int, 3>> elements_;
   std::vector<int> element_part_;
+  std::vector<Eigen::Vector3d> material_direction_;  // by element
   std::vector<DofMask> fixed_;
   GroundContact ground_;
   std::vector<Tie> ties_;
