@@ -21,6 +21,7 @@ papercraft_add_module(fab
     src/print/unfold.cpp
     src/print/layout.cpp
     src/print/layout_json.cpp
+    src/print/grain.cpp
     src/print/guides.cpp
     src/print/sheet_output.cpp
     src/print/assembly_order.cpp

@@ -78,11 +78,33 @@ fab::FabricationSettings sheet_settings(const FabricateOptions& options) {
     settings.sheet.paper = fab::parse_paper(options.paper);
     settings.sheet.margin_mm = options.margin_mm;
     settings.sheet.spacing_mm = options.spacing_mm;
+    settings.sheet.grain.sheet = fab::parse_sheet_grain(options.grain);
+    settings.sheet.grain.align = fab::parse_grain_align(options.grain_align);
     (void)fab::guided_printable_area(settings);
   }
   return settings;
 }
 
+
+// Grain (fab/print/grain.hpp): with --grain-align, the pieces turned for their cantilever spans and,
+// one line each, those whose turned boxes did not fit an empty sheet and turned freely.
+void print_grain(const fab::Unfolding& u, const fab::SheetLayout& layout) {
+  if (layout.spec.grain.align == fab::GrainAlign::None) return;
+  int turned = 0, with_span = 0;
+  for (const fab::Piece& p : u.pieces) {
+    const fab::CantileverSpan& c = layout.spans.at(static_cast<std::size_t>(p.id));
+    if (c.face < 0) continue;
+    ++with_span;
+    if (layout.turned_for_grain.at(static_cast<std::size_t>(p.id))) {
+      ++turned;
+    } else {
+      std::printf("  grain: piece %d (%s) not turned for its %.1f mm span: the turned piece does not fit a sheet\n", p.id,
+                  p.source.c_str(), c.span_mm);
+    }
+  }
+  std::printf("grain: MD along the sheets' %s side; %d of %d pieces with a cantilevered face turned for it\n",
+              fab::to_string(layout.spec.grain.sheet).c_str(), turned, with_span);
+}
 
 // Every key view of the supported scene, the supports in white.
 void add_renders(const FabricateOptions& options, const model::Scene& supported, const std::string& stem,
@@ -178,6 +200,7 @@ void write_fabrication(const FabricateOptions& options, const fab::LoadedScene& 
   std::printf("unfolded at scale %g: %zu pieces on %d %s sheets (paper use %.1f %%), %d guide pairs, %zu assembly steps\n",
               f.unfolding.scale, f.unfolding.pieces.size(), f.layout.sheet_count, settings.sheet.paper.name.c_str(),
               100.0 * f.layout.paper_use(f.unfolding), f.guides.pair_count(), f.order.steps.size());
+  print_grain(f.unfolding, f.layout);
 }
 
 }  // namespace

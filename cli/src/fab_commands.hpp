@@ -32,6 +32,8 @@ struct FabricateOptions {
   std::string paper = "letter";  // letter, a4, a3, legal, tabloid or WxHmm (layout.hpp parse_paper)
   double margin_mm = 10.0;
   double spacing_mm = 2.0;
+  std::string grain = "long";        // the sheets' MD: along their long or short side (grain.hpp)
+  std::string grain_align = "none";  // none, or cantilevers: pieces turned for their cantilever spans
   bool render = true;           // renders of every key view with the supports (white)
   bool visibility_png = false;  // Fig. 8's colour-coded renders, one per model and view
   int width_px = 0, height_px = 0;

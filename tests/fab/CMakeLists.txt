@@ -19,6 +19,8 @@ papercraft_add_gtest(test_layout SOURCES print/test_layout.cpp
 if(TARGET papercraft)
   add_dependencies(test_layout papercraft)
 endif()
+papercraft_add_gtest(test_grain SOURCES print/test_grain.cpp
+  LIBS papercraft::fab papercraft::model nlohmann_json::nlohmann_json)
 papercraft_add_gtest(test_guides SOURCES print/test_guides.cpp print/test_assembly_order.cpp
   LIBS papercraft::fab papercraft::model papercraft::sim LABELS integration)
 papercraft_add_gtest(test_sheet_output SOURCES print/test_sheet_output.cpp

@@ -502,8 +502,14 @@ PackedPieces unfold_and_pack(const std::function<Unfolding(const PrintableArea&)
       if (!prepared) break;  // a face does not fit the smaller limit: keep what we have
       PackedPieces& trial = *prepared;
       const auto t = clock::now();
+      // Grain (grain.hpp): each piece's cantilever span, and the turns that put it along the MD.
+      const std::vector<CantileverSpan> spans = cantilever_spans(scene, trial.unfolding);
+      const double md = sheet_md_angle_rad(settings.sheet.paper.width_mm, settings.sheet.paper.height_mm,
+                                           settings.sheet.grain.sheet);
       trial.layout = layout_pieces(trial.unfolding, settings.sheet,
-                                   with_guides ? guide_attachments(trial.unfolding, trial.guides) : PieceAttachments{});
+                                   with_guides ? guide_attachments(trial.unfolding, trial.guides) : PieceAttachments{},
+                                   grain_turns(spans, md, settings.sheet.grain));
+      trial.layout.spans = spans;
       trial.layout_seconds = since(t);
       const int sheets = trial.layout.sheet_count;
       if (limit == 1.0) {

@@ -109,6 +109,12 @@ Vector2d Placement::apply(const Vector2d& p) const {
   return detail::rotate(p, std::cos(rotation_rad), std::sin(rotation_rad)) + translation_mm;
 }
 
+double SheetLayout::md_in_piece_rad(int piece) const {
+  double a = std::fmod(md_on_sheet_rad - placements[static_cast<std::size_t>(piece)].rotation_rad, std::numbers::pi);
+  if (a < 0.0) a += std::numbers::pi;
+  return a;
+}
+
 double SheetLayout::paper_use(const Unfolding& u) const {
   if (sheet_count == 0) return 0.0;
   const PrintableArea a = spec.printable();
@@ -275,6 +281,18 @@ std::vector<Candidate> candidates(const Piece& p, const Polygons& extras, double
     const Candidate c = turned_box(pts, x.angle_rad);
     if (c.w + 2 * detail::kPlacementInsetMm <= width &&
         c.h + 2 * detail::kPlacementInsetMm <= height)
+      out.push_back(c);
+  }
+  return out;
+}
+
+// Grain (grain.hpp): the boxes at `turns` that fit an empty sheet (none if none does).
+std::vector<Candidate> turned_candidates(const Piece& p, const Polygons& extras, const std::vector<double>& turns,
+                                         const PrintableArea& area) {
+  std::vector<Candidate> out;
+  for (const double angle : turns) {
+    const Candidate c = turned_box(footprint_points(p, extras), angle);
+    if (c.w + 2 * detail::kPlacementInsetMm <= area.width_mm && c.h + 2 * detail::kPlacementInsetMm <= area.height_mm)
       out.push_back(c);
   }
   return out;
@@ -640,16 +658,26 @@ Trial pack_boxes(const Unfolding& u, const std::vector<std::vector<Candidate>>& 
 
 }  // namespace
 
-SheetLayout layout_pieces(const Unfolding& u, const SheetSpec& spec, const PieceAttachments& attachments) {
+SheetLayout layout_pieces(const Unfolding& u, const SheetSpec& spec, const PieceAttachments& attachments,
+                          const std::vector<std::vector<double>>& turns) {
   const PrintableArea area = spec.printable();
   PAPERCRAFT_ASSERT(attachments.empty() || attachments.size() == u.pieces.size(),
                     "layout: attachments must be given for every piece or none");
+  PAPERCRAFT_ASSERT(turns.empty() || turns.size() == u.pieces.size(),
+                    "layout: grain turns must be given for every piece or none");
   std::vector<std::vector<Candidate>> cands;
   std::vector<double> paper;  // faces and attachments, per piece
+  std::vector<bool> turned(u.pieces.size(), false);
   for (const Piece& p : u.pieces) {
     const Polygons& extras = extras_of(attachments, p.id);
     paper.push_back(p.area_mm2 + extras_area(extras));
     cands.push_back(candidates(p, extras, area.width_mm, area.height_mm));
+    // Grain (grain.hpp): only the turns asked for, where one of them fits an empty sheet.
+    if (!turns.empty() && !turns[static_cast<std::size_t>(p.id)].empty()) {
+      std::vector<Candidate> grain = turned_candidates(p, extras, turns[static_cast<std::size_t>(p.id)], area);
+      turned[static_cast<std::size_t>(p.id)] = !grain.empty();
+      if (!grain.empty()) cands.back() = std::move(grain);
+    }
     if (cands.back().empty()) {
       const detail::Orientation c = detail::min_area_orientation(
           extras.empty() ? p.hull_mm : detail::convex_hull(footprint_points(p, extras)));
@@ -773,6 +801,8 @@ SheetLayout layout_pieces(const Unfolding& u, const SheetSpec& spec, const Piece
   }
   for (std::vector<int>& s : best.sheets) std::sort(s.begin(), s.end());
   best.sheet_count = static_cast<int>(best.sheets.size());
+  best.md_on_sheet_rad = sheet_md_angle_rad(spec.paper.width_mm, spec.paper.height_mm, spec.grain.sheet);
+  best.turned_for_grain = std::move(turned);
   return best;
 }
 

@@ -136,6 +136,17 @@ void write_piece(JsonText& j, const Piece& p, const SheetLayout& layout) {
   j.field("sheet", std::to_string(pl.sheet));
   j.field("rotation_deg", J::number(pl.rotation_rad * 180.0 / std::numbers::pi));
   j.field("translation_mm", J::point(pl.translation_mm));
+  j.field("md_in_piece_deg", J::number(layout.md_in_piece_rad(p.id) * 180.0 / std::numbers::pi));
+  if (static_cast<std::size_t>(p.id) < layout.spans.size() && layout.spans[static_cast<std::size_t>(p.id)].face >= 0) {
+    const CantileverSpan& c = layout.spans[static_cast<std::size_t>(p.id)];
+    j.field("cantilever", "{\"face\": " + std::to_string(c.source.value) + ", \"span_mm\": " + J::number(c.span_mm) +
+                              ", \"direction_in_piece_deg\": " + J::number(c.direction_rad * 180.0 / std::numbers::pi) +
+                              ", \"turned_for_grain\": " +
+                              (static_cast<std::size_t>(p.id) < layout.turned_for_grain.size() &&
+                                       layout.turned_for_grain[static_cast<std::size_t>(p.id)]
+                                   ? "true"
+                                   : "false") + "}");
+  }
   j.field("area_mm2", J::number(p.area_mm2));
   j.key("vertices");
   j.open('[');
@@ -224,6 +235,12 @@ std::string layout_to_json(const Unfolding& u, const SheetLayout& layout,
   j.field("height_mm", J::number(layout.spec.paper.height_mm));
   j.field("margin_mm", J::number(layout.spec.margin_mm));
   j.field("spacing_mm", J::number(layout.spec.spacing_mm));
+  j.close('}');
+  j.key("grain");
+  j.open('{');
+  j.field("sheet_md", J::string(to_string(layout.spec.grain.sheet)));
+  j.field("md_on_sheet_deg", J::number(layout.md_on_sheet_rad * 180.0 / std::numbers::pi));
+  j.field("align", J::string(to_string(layout.spec.grain.align)));
   j.close('}');
   std::size_t cuts = 0;
   for (const Piece& p : u.pieces) cuts += p.cut_edges.size();

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "papercraft/fab/print/grain.hpp"
 #include "papercraft/fab/print/unfold.hpp"
 
 namespace papercraft::fab {
@@ -31,6 +32,8 @@ struct SheetSpec {
   Paper paper = {"letter", 215.9, 279.4};
   double margin_mm = 10.0;  // on every side: nothing is printed there
   double spacing_mm = 2.0;  // between pieces, room to cut
+  /// The sheets' machine direction and whether pieces turn for it (grain.hpp).
+  GrainOptions grain;
   /// The sheet minus its margins. InputError (naming the values) if the margins leave nothing.
   PrintableArea printable() const;
   /// The same less `tab_room_mm` more on every side (where pieces must fit so that they still fit
@@ -64,6 +67,14 @@ struct SheetLayout {
   /// Pieces on each sheet, by id.
   std::vector<std::vector<int>> sheets;
   std::string heuristic;  // the packing order and rule that won (docs/unfolding.md)
+  /// Grain (grain.hpp): the sheets' MD from the sheet's x axis; per piece, its cantilever span
+  /// and whether the turns asked for it were used (false: they did not fit an empty sheet, the
+  /// piece turned freely).
+  double md_on_sheet_rad = 0.0;
+  std::vector<CantileverSpan> spans;
+  std::vector<bool> turned_for_grain;
+  /// The angle of the MD in piece `piece`'s own frame (MD on the sheet minus its turn, in [0, π)).
+  double md_in_piece_rad(int piece) const;
   /// Area of the pieces and their attachments over the printable area of the sheets used (the
   /// paper-use figure of the Blender comparison, bench/blender).
   double paper_use(const Unfolding& unfolding) const;
@@ -88,8 +99,12 @@ struct SheetLayout {
 ///   check_layout() passes.
 /// Deterministic. InputError if a piece does not fit on an empty sheet (unfold with the same
 /// printable area to avoid it). `attachments` (empty, or one entry per piece) go with their pieces.
+/// `turns` (empty, or one entry per piece): the only turns a piece may take (grain.hpp's
+/// grain_turns; an empty entry leaves it free); a piece none of whose turns fits an empty sheet
+/// turns freely and SheetLayout::turned_for_grain says so.
 SheetLayout layout_pieces(const Unfolding& unfolding, const SheetSpec& spec,
-                          const PieceAttachments& attachments = {});
+                          const PieceAttachments& attachments = {},
+                          const std::vector<std::vector<double>>& turns = {});
 
 /// Checks a layout exactly: every piece placed once, every vertex (and attachment corner) inside
 /// the printable area, and no two pieces on a sheet touching (faces and attachments tested
