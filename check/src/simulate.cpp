@@ -111,15 +111,66 @@ std::vector<SimSupport> sim_supports(const SupportResult& result, const std::vec
   return out;
 }
 
+GrainDefault parse_grain_default(const std::string& text) {
+  if (text == "material-x") return GrainDefault::MaterialX;
+  if (text == "material-y") return GrainDefault::MaterialY;
+  throw InputError("grain default '" + text + "'", "must be material-x or material-y");
+}
+
+std::string to_string(GrainDefault grain) { return grain == GrainDefault::MaterialX ? "material-x" : "material-y"; }
+
+namespace {
+
+bool orthotropic_paper(const sim::PaperType& paper, const SimulateOptions& options) {
+  return !options.isotropic && !options.young_modulus_pa && paper.young_modulus_md_pa && paper.young_modulus_cd_pa;
+}
+
+}  // namespace
+
+std::string material_model_text(const sim::PaperType& paper, const SimulateOptions& options) {
+  if (orthotropic_paper(paper, options)) {
+    return "orthotropic: E_MD " + format_double(paper.young_modulus_md_pa->value) + " Pa, E_CD " +
+           format_double(paper.young_modulus_cd_pa->value) + " Pa (the paper type's), G12 by Huber's approximation";
+  }
+  std::string why;
+  if (options.young_modulus_pa) {
+    why = "--young-modulus";
+  } else if (options.isotropic) {
+    why = "asked for (--isotropic)";
+  } else if (paper.young_modulus_md_pa || paper.young_modulus_cd_pa) {
+    why = std::string("the paper type gives only E_") + (paper.young_modulus_md_pa ? "MD" : "CD");
+  } else {
+    why = "the paper type gives no E_MD and E_CD";
+  }
+  return "isotropic (" + why + "): E " +
+         format_double(options.young_modulus_pa ? *options.young_modulus_pa : paper.young_modulus_pa()) + " Pa";
+}
+
 fem::ShellMaterial paper_material(const sim::PaperType& paper, const SimulateOptions& options, std::string* source) {
   fem::ShellMaterial m;
   std::ostringstream why;
-  m.young_modulus_pa = options.young_modulus_pa ? *options.young_modulus_pa : paper.young_modulus_pa();
-  why << "E " << format_double(m.young_modulus_pa) << " Pa: "
-      << (options.young_modulus_pa ? std::string("--young-modulus") : paper.young_modulus_bending_pa.source) << "; ";
+  const bool ortho = orthotropic_paper(paper, options);
+  if (ortho) {
+    m.young_modulus_pa = paper.young_modulus_md_pa->value;
+    m.young_modulus_2_pa = paper.young_modulus_cd_pa->value;
+    why << "E_MD " << format_double(m.young_modulus_pa) << " Pa: " << paper.young_modulus_md_pa->source << "; E_CD "
+        << format_double(m.young_modulus_2_pa) << " Pa: " << paper.young_modulus_cd_pa->source << "; ";
+  } else {
+    m.young_modulus_pa = options.young_modulus_pa ? *options.young_modulus_pa : paper.young_modulus_pa();
+    why << "E " << format_double(m.young_modulus_pa) << " Pa: "
+        << (options.young_modulus_pa ? std::string("--young-modulus") : paper.young_modulus_bending_pa.source) << "; ";
+  }
   if (options.poisson_ratio) {
     m.poisson_ratio = *options.poisson_ratio;
     why << "nu " << format_double(m.poisson_ratio) << ": --poisson; ";
+  } else if (ortho) {
+    // ν12 = ν_MD,CD; ν21 follows from reciprocity (ShellMaterial), not from the file's CD-MD value.
+    m.poisson_ratio = paper.poisson_ratio_md_cd ? paper.poisson_ratio_md_cd->value : 0.3;
+    why << "nu_MD,CD " << format_double(m.poisson_ratio) << ": "
+        << (paper.poisson_ratio_md_cd ? paper.poisson_ratio_md_cd->source
+                                      : std::string("paper MD-CD, docs/references.md (Niskanen, Paper Physics)"))
+        << " (nu_CD,MD = nu_MD,CD E_CD / E_MD = " << format_double(m.poisson_ratio_21()) << " by reciprocity); G12 "
+        << format_double(m.shear_modulus()) << " Pa: Huber 1923, sqrt(E_MD E_CD) / (2 (1 + sqrt(nu12 nu21))); ";
   } else if (paper.poisson_ratio_md_cd && paper.poisson_ratio_cd_md) {
     m.poisson_ratio = std::sqrt(paper.poisson_ratio_md_cd->value * paper.poisson_ratio_cd_md->value);
     why << "nu " << format_double(m.poisson_ratio) << ": geometric mean of the paper type's MD-CD "
@@ -173,6 +224,40 @@ fem::PolygonSurface surface_of(const model::Component& c, double scale, std::vec
     s.face_ids.push_back(static_cast<long>(f.index()));
   }
   return s;
+}
+
+// Orthotropic paper (docs/verify.md "Orthotropic paper"): the MD of every triangle of `part`, its
+// face's from options.face_md (a layout) or else the default, turned by `turn` (the buckling
+// model's rotation). Counts the faces of each kind into *from_layout and *by_default.
+void set_grain(fem::ShellModel& model, int part, const model::SceneComponent& sc, const fem::SurfaceMesh& mesh,
+               const SimulateOptions& options, const Eigen::Matrix3d& turn, long* from_layout, long* by_default) {
+  if (!model.part(part).material.orthotropic()) return;
+  const model::Component& c = sc.component;
+  const auto listed = options.face_md.find(sc.name);
+  std::map<long, Vector3d> md;
+  for (std::size_t t = 0; t < mesh.mesh.triangles.size(); ++t) {
+    const long f = mesh.triangle_face_id[t];
+    auto it = md.find(f);
+    if (it == md.end()) {
+      Vector3d d;
+      if (listed != options.face_md.end() && listed->second.count(f)) {
+        d = listed->second.at(f);
+        ++*from_layout;
+      } else {
+        const model::FaceId id(static_cast<std::uint32_t>(f));
+        if (c.has_sheet()) {
+          const model::FaceFrame frame = c.face_frame(id);
+          d = options.grain_default == GrainDefault::MaterialX ? frame.axis_u : frame.axis_v;
+        } else {
+          const std::vector<model::VertexId>& v = c.face(id).vertices;
+          d = c.position(v[1]) - c.position(v[0]);
+        }
+        ++*by_default;
+      }
+      it = md.emplace(f, turn * d).first;
+    }
+    model.set_material_direction(model.part(part).first_element + static_cast<int>(t), it->second);
+  }
 }
 
 // Mesh-local nodes of the triangles of face `face_id`, ascending.
@@ -476,6 +561,8 @@ SupportBuckling buckle_support(const model::Scene& scene, int component, const S
   auto solve = [&](bool glued_seam, bool closed_ends, double* critical) -> std::optional<std::string> {
     fem::ShellModel model;
     const int part = model.add_part(sc.name, component, mesh.mesh, material);
+    long from_layout = 0, by_default = 0;  // counted for the scene model, not again here
+    set_grain(model, part, sc, mesh, options, R, &from_layout, &by_default);
     std::set<int> foot, top;
     for (long f : foot_faces) {
       for (int v : face_nodes(mesh, f)) foot.insert(model.node(part, v));
@@ -623,6 +710,8 @@ std::vector<int> mesh_parts(const model::Scene& scene, const std::vector<SimSupp
       check_size("", "shell model nodes with the components before it",
                  static_cast<std::size_t>(out.model.node_count()) + part.mesh.mesh.vertices.size(), kMaxShellNodes, why);
       part.part = out.model.add_part(sc.name, static_cast<long>(ci), part.mesh.mesh, out.material);
+      set_grain(out.model, part.part, sc, part.mesh, options, Eigen::Matrix3d::Identity(),
+                &out.grain_from_layout_faces, &out.grain_default_faces);
     } catch (const InputError& e) {
       throw e.within("component '" + sc.name + "'");
     }
@@ -967,9 +1056,11 @@ SupportBuckling support_load(const model::Scene& scene, const SimulationResult& 
   b.axial_load_n = -reaction.dot(axis);
   const double area = mesh_area(part->mesh.mesh);
   b.self_weight_n = area * out.material.mass_per_area_kg_m2() * sim::standard_gravity_m_s2;
-  b.euler_paper_n =
-      sim::check_prism_column(out.material.young_modulus_pa, sup.side_m, out.material.thickness_m, sup.length_m)
-          .paper_euler_load_n;
+  // §5.3's column with the paper's one modulus (orthotropic: √(E_MD E_CD), docs/physics.md §1).
+  const double e = out.material.orthotropic()
+                       ? std::sqrt(out.material.young_modulus_pa * out.material.young_modulus_2_pa)
+                       : out.material.young_modulus_pa;
+  b.euler_paper_n = sim::check_prism_column(e, sup.side_m, out.material.thickness_m, sup.length_m).paper_euler_load_n;
   if (!options.buckling) {
     b.status = BucklingStatus::NotComputed;
     return b;
@@ -1055,6 +1146,7 @@ SimulationResult simulate_scene(const model::Scene& scene, const sim::PaperType&
   SimulationResult out;
   out.supports = supports;
   out.material = paper_material(paper, options, &out.material_source);
+  out.material_model = material_model_text(paper, options);
   const GroundFaces ground = ground_faces(scene, options.ground_options);
   const std::vector<int> part_of = mesh_parts(scene, supports, ground, options, out);
   out.mesh_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -1133,7 +1225,12 @@ std::vector<DeformationRow> compare_deformation(const SimulationResult& sim, con
                                                 const SupportProblem& problem, const SupportResult& result) {
   // Eq. 4 with the simulation's own material (its paper type with any overrides), so both sides
   // see the same paper.
-  const sim::SheetStiffness sheet = sim::sheet_stiffness(sim.material.young_modulus_pa, sim.material.thickness_m,
+  // Orthotropic: Eq. 4's one modulus is the paper's conventional bending figure √(E_MD E_CD)
+  // (docs/physics.md §1).
+  const double e = sim.material.orthotropic()
+                       ? std::sqrt(sim.material.young_modulus_pa * sim.material.young_modulus_2_pa)
+                       : sim.material.young_modulus_pa;
+  const sim::SheetStiffness sheet = sim::sheet_stiffness(e, sim.material.thickness_m,
                                                          sim.material.mass_per_area_kg_m2());
   std::vector<DeformationRow> rows;
   const std::vector<Candidate>& pool = problem.candidates();

@@ -914,7 +914,8 @@ fab::Json model_json(const Verification& v, const ModelCheck& mc) {
           {"centre_of_mass_m", vec(mc.centre_of_mass)},
           {"support_polygon_margin_m", finite_or_null(mc.support_polygon_margin_m)},
           {"mechanism", mechanism},
-          {"components_moving_over_d_m", moving}};
+          {"components_moving_over_d_m", moving},
+          {"material_model", v.result.material.orthotropic() ? "orthotropic" : "isotropic"}};
 }
 
 }  // namespace
@@ -957,7 +958,16 @@ fab::Json verification_json(const fab::LoadedScene& loaded, const Verification& 
             {"young_modulus_pa", sim.material.young_modulus_pa},
             {"poisson_ratio", sim.material.poisson_ratio},
             {"thickness_m", sim.material.thickness_m},
-            {"sources", sim.material_source}}},
+            {"sources", sim.material_source},
+            {"material_model", sim.material_model},
+            {"young_modulus_cd_pa",
+             sim.material.orthotropic() ? fab::Json(sim.material.young_modulus_2_pa) : fab::Json(nullptr)},
+            {"shear_modulus_pa",
+             sim.material.orthotropic() ? fab::Json(sim.material.shear_modulus()) : fab::Json(nullptr)},
+            {"grain",
+             {{"faces_md_from_layout", sim.grain_from_layout_faces},
+              {"faces_md_by_default", sim.grain_default_faces},
+              {"default", to_string(options.shell.grain_default)}}}}},
           {"options",
            {{"supports_placed", v.placed},
             {"mesh_size_m", options.shell.mesh_size_m},
@@ -990,6 +1000,13 @@ std::string verification_markdown(const fab::LoadedScene& loaded, const Verifica
      << (v.placed ? "placed by the paper's search (§6.1)" : "as the scene holds them") << ", "
      << v.supports.size() << " in all.\n\n"
      << "Analysis: " << v.analysis << ".\n\n"
+     << "Paper: " << v.result.material_model
+     << (v.result.material.orthotropic()
+             ? "; MD of " + std::to_string(v.result.grain_from_layout_faces) +
+                   " faces from the layout, " + std::to_string(v.result.grain_default_faces) +
+                   " by the default"
+             : std::string())
+     << ".\n\n"
      << "## Models\n\n| model | verdict | largest sag | samples over d_m | lowest buckling factor "
         "| why |\n"
      << "|---|---|---|---|---|---|\n";

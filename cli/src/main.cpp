@@ -208,6 +208,11 @@ void add_fabricate_command(CLI::App& app, int& status) {
   fabricate_cmd->add_option("--paper", fabricate->paper, "letter (default), a4, a3, legal, tabloid, or WxHmm (e.g. 300x400mm)");
   fabricate_cmd->add_option("--margin-mm", fabricate->margin_mm, "Margin on every side of the sheet, mm (default 10)");
   fabricate_cmd->add_option("--spacing-mm", fabricate->spacing_mm, "Gap between pieces and their tabs, mm (default 2)");
+  fabricate_cmd->add_option("--grain", fabricate->grain, "The sheets' machine direction: along their long (default) or short side")
+      ->check(CLI::IsMember({"long", "short"}));
+  fabricate_cmd->add_option("--grain-align", fabricate->grain_align,
+                            "none (default) or cantilevers: turn pieces so cantilevered faces span along the machine direction")
+      ->check(CLI::IsMember({"none", "cantilevers"}));
   add_support_flags(fabricate_cmd, fabricate->flags);
   fabricate_cmd->add_flag("!--no-render", fabricate->render, "Do not render the key views (no X display needed)");
   fabricate_cmd->add_flag("--visibility-png", fabricate->visibility_png, "Also write Fig. 8's colour-coded renders (model black, supports white)");
@@ -342,6 +347,13 @@ void add_verify_command(CLI::App& app, int& status) {
   verify_cmd->add_option("--young-modulus", verify->young_modulus_pa, "Override the paper type's bending modulus, Pa");
   verify_cmd->add_option("--poisson", verify->poisson_ratio, "Override Poisson's ratio");
   verify_cmd->add_option("--thickness", verify->thickness_m, "Override the paper thickness, metres (the grammage stays)");
+  verify_cmd->add_flag("--isotropic", verify->isotropic, "Isotropic paper even where the paper type gives E_MD and E_CD");
+  verify_cmd->add_option("--layout", verify->layout, "fabricate's layout.json: each face's machine direction from its sheet")
+      ->check(CLI::ExistingFile);
+  verify_cmd->add_option("--grain-default", verify->grain_default,
+                         "Faces the layout does not give (or no --layout): MD along the component's material-x (default) or "
+                         "material-y axis")
+      ->check(CLI::IsMember({"material-x", "material-y"}));
   verify_cmd->add_flag("!--no-render", verify->render, "Do not render (no X display needed)");
   verify_cmd->add_option("--view", verify->render_views, "Render only these key views (repeatable)");
   verify_cmd->add_option("--width", verify->width_px, "Render width in pixels (default: each view's)");

@@ -9,6 +9,7 @@
 #include "papercraft/common/errors.hpp"
 #include "papercraft/common/files.hpp"
 #include "papercraft/common/format.hpp"
+#include "papercraft/fab/print/grain.hpp"
 #include "papercraft/viz/field_render.hpp"
 #include "papercraft/viz/render.hpp"
 #include "simulate_command.hpp"
@@ -65,6 +66,8 @@ check::VerifyOptions verify_options(const VerifyCommandOptions& options) {
   vo.shell.young_modulus_pa = options.young_modulus_pa;
   vo.shell.poisson_ratio = options.poisson_ratio;
   vo.shell.thickness_m = options.thickness_m;
+  vo.shell.isotropic = options.isotropic;
+  vo.shell.grain_default = check::parse_grain_default(options.grain_default);
   vo.shell.buckling_threads = options.threads;
   vo.nonlinear = check::parse_nonlinear_mode(options.nonlinear);
   vo.min_buckling_factor = options.min_buckling_factor;
@@ -102,13 +105,16 @@ void print_summary(const check::Verification& v, const std::string& name,
 
 int run_verify(const VerifyCommandOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  const check::VerifyOptions vo = verify_options(options);
+  check::VerifyOptions vo = verify_options(options);
   check_support_flags(options.flags);
   if (options.scale && (!(*options.scale > 0.0) || !std::isfinite(*options.scale))) {
     throw InputError("--scale " + format_double(*options.scale), "must be a positive number");
   }
-  const fab::LoadedScene loaded =
-      fab::load_for_fabrication(options.scene, options.flags, options.scale);
+  const fab::LoadedScene loaded = fab::load_for_fabrication(options.scene, options.flags, options.scale);
+  if (!options.layout.empty()) {
+    vo.shell.face_md =
+        fab::face_grain_from_layout(read_text_file(options.layout), options.layout.string(), loaded.scene);
+  }
   check::paper_material(loaded.paper, vo.shell);  // bad material values fail here, before any work
   if (options.render) viz::require_display("pass --no-render");
   for (const std::string& view : options.render_views)

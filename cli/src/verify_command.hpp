@@ -30,6 +30,11 @@ struct VerifyCommandOptions {
   /// The supports' buckling analyses side by side (the same results for any count).
   int threads = 2;
   std::optional<double> young_modulus_pa, poisson_ratio, thickness_m;
+  /// Orthotropic paper (docs/verify.md "Orthotropic paper"): isotropic anyway; the layout that
+  /// gives each face's MD; the default for the faces it does not give.
+  bool isotropic = false;
+  std::filesystem::path layout;
+  std::string grain_default = "material-x";
   // Outputs.
   bool render = true;
   std::vector<std::string> render_views;  ///< empty: every key view

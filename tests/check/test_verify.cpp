@@ -18,6 +18,7 @@
 #include "papercraft/model/scene_io.hpp"
 #include "papercraft/sim/cantilever.hpp"
 #include "papercraft/sim/column.hpp"
+#include "papercraft/sim/paper_type.hpp"
 
 namespace {
 
@@ -90,6 +91,47 @@ TEST(Verify, CantileveredStripSagsByEq4AndALittleMoreNonlinearly) {
   EXPECT_EQ(json["samples_over_d_m"].get<int>(), over);
   EXPECT_EQ(json["models"][0]["verdict"], "sags");
   EXPECT_EQ(json["models"][0]["name"], "strip");
+}
+
+TEST(Verify, OrthotropicStripSagsByTheModulusAlongItsSpan) {
+  // The same strip in data/papers/printer-80gsm-orthotropic.json (E_MD = 2.3 GPa·√2, E_CD =
+  // 2.3 GPa/√2, docs/verify.md "Orthotropic paper"), linear, its MD along each material axis in
+  // turn (no layout): along the span the sag is the isotropic one over √2, across it times √2 (a
+  // beam's sag goes as 1/E; within 3 % for the plate effect at the clamp).
+  fab::LoadedScene loaded = fab::load_for_fabrication(kScenes + "cantilever_strip.json");
+  const check::VerifyOptions iso_options = quiet(0.004, check::NonlinearMode::Never);
+  const check::Verification iso = verify(loaded, false, iso_options);
+  EXPECT_FALSE(iso.result.material.orthotropic());
+  EXPECT_EQ(check::verification_json(loaded, iso, iso_options)["paper"]["material_model"],
+            "isotropic (the paper type gives no E_MD and E_CD): E 2.3e+09 Pa");
+  loaded.paper = sim::resolve_paper_type("printer-80gsm-orthotropic");
+  double sag[2] = {0.0, 0.0};
+  for (int axis = 0; axis < 2; ++axis) {
+    check::VerifyOptions o = iso_options;
+    o.shell.grain_default = axis == 0 ? check::GrainDefault::MaterialX : check::GrainDefault::MaterialY;
+    const check::Verification v = verify(loaded, false, o);
+    ASSERT_TRUE(v.result.material.orthotropic());
+    EXPECT_GT(v.result.grain_default_faces, 0);
+    EXPECT_EQ(v.result.grain_from_layout_faces, 0);
+    sag[axis] = v.models.front().largest_sag_m;
+    const fab::Json json = check::verification_json(loaded, v, o);
+    EXPECT_EQ(json["models"][0]["material_model"], "orthotropic");
+    EXPECT_EQ(json["paper"]["young_modulus_cd_pa"].get<double>(), 1.6263e9);
+  }
+  const double iso_sag = iso.models.front().largest_sag_m;
+  EXPECT_NEAR(std::min(sag[0], sag[1]) / iso_sag, 1.0 / std::numbers::sqrt2, 0.03) << sag[0] << " " << sag[1];
+  EXPECT_NEAR(std::max(sag[0], sag[1]) / iso_sag, std::numbers::sqrt2, 0.05) << sag[0] << " " << sag[1];
+  // A layout's direction wins over the default: every face of the strip given the span's MD.
+  check::VerifyOptions o = iso_options;
+  o.shell.grain_default = sag[0] < sag[1] ? check::GrainDefault::MaterialY : check::GrainDefault::MaterialX;
+  const model::Component& c = loaded.scene.component("strip").component;
+  for (model::FaceId f : c.live_faces()) {
+    const model::FaceFrame frame = c.face_frame(f);
+    o.shell.face_md["strip"][static_cast<long>(f.index())] = sag[0] < sag[1] ? frame.axis_u : frame.axis_v;
+  }
+  const check::Verification v = verify(loaded, false, o);
+  EXPECT_EQ(v.result.grain_default_faces, 0);
+  EXPECT_NEAR(v.models.front().largest_sag_m / std::min(sag[0], sag[1]), 1.0, 1e-9);
 }
 
 TEST(Verify, AutoNonlinearStopsOnceTheStripSagsMoreThanDm) {

@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 #include <limits>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -44,6 +45,21 @@ using fab::SupportResult;
 using GroundHold = sim::fem::GroundContactKind;
 /// "glued" or "sticking" (sim::fem::parse_ground_contact); InputError naming the value otherwise.
 GroundHold parse_ground_hold(const std::string& text);
+
+/// Where a face's paper machine direction (MD) lies when no layout gives it (docs/verify.md,
+/// "Orthotropic paper"): along the component's material (sheet) x or y axis; a face of a
+/// component without a sheet takes its first edge.
+enum class GrainDefault {
+  MaterialX,  ///< "material-x"
+  MaterialY,  ///< "material-y"
+};
+/// "material-x" or "material-y"; InputError naming the value otherwise.
+GrainDefault parse_grain_default(const std::string& text);
+std::string to_string(GrainDefault grain);
+
+/// Each face's MD in the scene's axes, by component name and face id (fab/print/grain.hpp reads
+/// it from a layout).
+using FaceGrain = std::map<std::string, std::map<long, Eigen::Vector3d>>;
 
 struct SimulateOptions {
   /// Upper bound on the triangles' edges of the components, metres (ours: 1 cm resolves the
@@ -77,8 +93,15 @@ struct SimulateOptions {
   /// one stays what the comparison with Eq. 4 (also linear) uses; the nonlinear one says how far a
   /// floppy part really sags. Its outcome is a status (a limit point ends it), not an error.
   bool nonlinear = false;
-  /// Material overrides (what-if studies); unset: the paper type's values.
+  /// Material overrides (what-if studies); unset: the paper type's values. An E override makes
+  /// the material isotropic.
   std::optional<double> young_modulus_pa, poisson_ratio, thickness_m;
+  /// The paper orthotropic (E_MD, E_CD, ν_MD,CD, G12 by Huber) where the paper type gives both
+  /// E_MD and E_CD, unless this is set; else isotropic with its bending modulus.
+  bool isotropic = false;
+  /// Orthotropic: each face's MD from here (a layout), the others by grain_default.
+  FaceGrain face_md;
+  GrainDefault grain_default = GrainDefault::MaterialX;
   bool show_progress = true;
   /// InputError naming the bad value.
   void validate() const;
@@ -97,12 +120,17 @@ struct SimSupport {
 };
 std::vector<SimSupport> sim_supports(const SupportResult& result, const std::vector<AddedSupport>& added);
 
-/// The paper's isotropic shell material for a paper type (and the overrides): E the bending
-/// modulus of Eq. 4, ν the geometric mean √(ν_MD,CD ν_CD,MD) where both are known (an isotropic
+/// The paper's shell material for a paper type (and the overrides). Orthotropic where the paper
+/// type gives E_MD and E_CD (and neither `isotropic` nor an E override is set): E1 = E_MD,
+/// E2 = E_CD, ν12 = ν_MD,CD (else 0.3), G12 by Huber's approximation. Otherwise isotropic: E the
+/// bending modulus of Eq. 4, ν the geometric mean √(ν_MD,CD ν_CD,MD) where both are known (an isotropic
 /// stand-in that respects ν₁₂/E₁ = ν₂₁/E₂ for E₁ ≈ E₂), else the one given, else 0.3; density =
 /// grammage / thickness. `source` says where each value came from.
 sim::fem::ShellMaterial paper_material(const sim::PaperType& paper, const SimulateOptions& options,
                                        std::string* source = nullptr);
+/// Which material model paper_material gives and why, for a person: "orthotropic (E_MD ..., E_CD
+/// ...)" or "isotropic: the paper type gives no E_MD and E_CD" and the like.
+std::string material_model_text(const sim::PaperType& paper, const SimulateOptions& options);
 
 /// One part of the model: a component of the supported scene.
 struct SimPart {
@@ -168,6 +196,10 @@ struct SimulationResult {
   sim::fem::ShellModel model;
   sim::fem::ShellMaterial material;
   std::string material_source;
+  std::string material_model;  ///< material_model_text
+  /// Orthotropic: faces (of the scene model) whose MD came from SimulateOptions::face_md, and
+  /// from grain_default.
+  long grain_from_layout_faces = 0, grain_default_faces = 0;
   std::vector<SimPart> parts;
   std::vector<SimSupport> supports;
   sim::fem::ShellStaticResult statics;
