@@ -13,6 +13,7 @@
 #include "fab_commands.hpp"
 #include "gesture_commands.hpp"
 #include "mesh_commands.hpp"
+#include "print3d_command.hpp"
 #include "papercraft/common/errors.hpp"
 #include "papercraft/common/limits.hpp"
 #include "scene_commands.hpp"
@@ -374,6 +375,30 @@ int report(const std::exception& e) {
   return 1;
 }
 
+// The scene 3D printed, beside the paper build (docs/print3d.md).
+void add_print3d_command(CLI::App& app, int& status) {
+  auto p = std::make_shared<cli::Print3dCommandOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "print3d", "Compare with 3D printing (PaperCraft3D section 7.3): a printable solid of the scene (sheets "
+                 "thickened, components united: STL, 3MF), its printability (thin features, overhangs, the "
+                 "printer's volume, islands), PrusaSlicer's time and material, and the paper way's time fitted "
+                 "to the paper's Table 2: print3d.json, print3d.md");
+  cmd->add_option("scene", p->scene, "Scene file (JSON)")->required();
+  cmd->add_option("-o,--output", p->output_dir, "Output directory")->required();
+  cmd->add_option("--scale", p->scale, "Printed size over the paper build's, e.g. 1:6 (default: the largest that fits)");
+  cmd->add_option("--fit-printer", p->fit_printer, "WxDxH in mm: the printer, printed at the largest scale that fits");
+  cmd->add_option("--printer", p->printer, "WxDxH in mm: the printer volume (default 200x200x200)");
+  cmd->add_option("--nozzle-mm", p->nozzle_mm, "Nozzle width, mm (default 0.4); the smallest wall is two widths");
+  cmd->add_option("--wall-mm", p->wall_mm, "The sheets' printed wall, mm (default: two nozzle widths)");
+  cmd->add_option("--overhang-deg", p->overhang_deg, "Overhangs below this from the horizontal need supports (default 45)");
+  cmd->add_flag("!--no-slice", p->slice, "Do not run PrusaSlicer");
+  cmd->add_option("--slicer", p->slicer, "The slicer's executable (default prusa-slicer, Debian package prusa-slicer)");
+  cmd->add_option("--price-per-kg", p->price_per_kg, "Filament price per kg for the cost (default 20)");
+  cmd->add_flag("!--no-paper-time", p->paper_time, "Do not fit the paper way's time to Table 2");
+  cmd->add_flag("!--no-times", p->times, "Write no wall times, so reruns give identical files");
+  cmd->callback([p, &status] { status = cli::run_print3d(*p); });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -387,7 +412,7 @@ int main(int argc, char** argv) {
   int status = 0;
   for (auto* add : {add_build_command, add_render_command, add_info_command, add_replay_command, add_import_command,
                     add_export_command, add_calibrate_command, add_fabricate_command, add_sweep_command,
-                    add_unfold_command, add_simulate_command, add_verify_command}) {
+                    add_unfold_command, add_simulate_command, add_verify_command, add_print3d_command}) {
     add(app, status);
   }
   try {
