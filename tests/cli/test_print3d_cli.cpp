@@ -36,10 +36,11 @@ TEST(Print3dCli, PlanarDemoIsSlicedWithTimeMassAndEveryFile) {
   EXPECT_TRUE(j["paper_time_h"].is_number());
   EXPECT_EQ(j["solid"]["edge_uses"]["boundary"], 0);
   EXPECT_NE(read(dir / "print3d.md").find(j["slicing"]["slicer_version"].get<std::string>()), std::string::npos);
-  // Rerun: the same bytes (the G-code included: the slicer is deterministic on the same input).
+  // Rerun: the same solid, byte for byte (PrusaSlicer slices on several threads, and its G-code's
+  // last digits can differ between runs of the same input).
   const fs::path again = scratch("print3d_demo_again");
   ASSERT_EQ(run("print3d " + planar_demo_scene() + " -o " + again.string() + " --scale 0.4 --no-times").status, 0);
-  for (const char* f : {"print3d.json", "planar_demo_print.stl", "planar_demo_print.3mf"})
+  for (const char* f : {"planar_demo_print.stl", "planar_demo_print.3mf", "planar_demo_slicer.ini"})
     EXPECT_EQ(read(dir / f), read(again / f)) << f;
 }
 

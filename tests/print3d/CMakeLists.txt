@@ -1,5 +1,5 @@
 # print3d/: the printable solid, printability, PrusaSlicer runs (the real program; CI installs it
 # with scripts/install-deps) and the Table 2 fit.
 papercraft_add_gtest(test_print3d SOURCES test_print3d.cpp LIBS papercraft::print3d LABELS unit)
-# The three example scenes' solids (the jungle's union takes a while).
-papercraft_add_gtest(test_print3d_scenes SOURCES test_print3d_scenes.cpp LIBS papercraft::print3d LABELS slow)
+# The three example scenes' solids (a few seconds).
+papercraft_add_gtest(test_print3d_scenes SOURCES test_print3d_scenes.cpp LIBS papercraft::print3d LABELS unit)

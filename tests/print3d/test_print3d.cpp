@@ -65,7 +65,9 @@ TEST(Solid, CrossedSheetsUniteIntoOneClosedSolidOfTheUnionVolume) {
   EXPECT_FALSE(u.self_intersecting);
   EXPECT_EQ(u.shells, 1);
   EXPECT_TRUE(u.repairs.empty());
-  EXPECT_NEAR(u.solid.volume_m3(), 0.02 * 0.01 * w + 0.01 * 0.01 * w - w * 0.01 * w, 1e-14);
+  // The union rounds vertices to a 2^-20 m grid: the volume moves by at most half a cell times
+  // the surface's area (about 6.6 cm² here).
+  EXPECT_NEAR(u.solid.volume_m3(), 0.02 * 0.01 * w + 0.01 * 0.01 * w - w * 0.01 * w, 6.6e-4 * std::ldexp(1.0, -21));
   EXPECT_TRUE(count_edge_uses(u.solid).closed_manifold());
   int shells = 0;
   shell_labels(u.solid, &shells);
@@ -78,7 +80,7 @@ TEST(Solid, SeparateSheetsDoNotTouchAndStayTwoShells) {
   EXPECT_TRUE(touching_pairs({a.mesh, b.mesh}).empty());
   const UnionReport u = unite_solids({a.mesh, b.mesh}, {"low", "high"});
   EXPECT_EQ(u.shells, 2);
-  EXPECT_NEAR(u.solid.volume_m3(), 2 * 1e-4 * 1e-3, 1e-15);
+  EXPECT_NEAR(u.solid.volume_m3(), 2 * 1e-4 * 1e-3, 2 * 2.4e-4 * std::ldexp(1.0, -21));  // the 2^-20 m grid
 }
 
 TEST(Solid, AClosedTubeOffsetsIntoItsWallVolume) {
