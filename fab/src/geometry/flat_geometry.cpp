@@ -162,21 +162,81 @@ Orientation min_area_orientation(const std::vector<Vector2d>& hull) {
   return best;
 }
 
+namespace {
+// How much a box of w x h overfills a width x height area: the larger of the two ratios.
+double fill_ratio(double w, double h, double width, double height) {
+  const double inf = std::numeric_limits<double>::infinity();
+  return std::max(w > 0.0 ? w / width : (w < 0.0 ? inf : 0.0), h > 0.0 ? h / height : (h < 0.0 ? inf : 0.0));
+}
+}  // namespace
+
+Orientation best_fit_orientation(const std::vector<Vector2d>& hull, double width, double height) {
+  const double quarter = std::numbers::pi / 2;
+  // The angles at which an edge lies along an axis, in [0, pi): the caliper events.
+  std::vector<double> events = {0.0, quarter};
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    const Vector2d d = hull[(i + 1) % hull.size()] - hull[i];
+    if (d.isZero(0.0)) continue;
+    double a = std::fmod(-std::atan2(d.y(), d.x()), quarter);
+    if (a < 0.0) a += quarter;
+    if (a >= quarter) a -= quarter;
+    events.push_back(a);
+    events.push_back(a + quarter);
+  }
+  std::sort(events.begin(), events.end());
+  events.erase(std::unique(events.begin(), events.end()), events.end());
+  std::vector<double> tried = events;
+  // Inside each interval the extreme vertices are fixed: with d = x-extent vector and e =
+  // y-extent vector (unturned), width(t) = d.x cos t - d.y sin t, height(t) = e.x sin t + e.y cos t.
+  // The scaled sides are equal where (d.x/W - e.y/H) cos t = (d.y/W + e.x/H) sin t.
+  for (std::size_t k = 0; k < events.size() && hull.size() >= 2; ++k) {
+    const double t0 = events[k], t1 = k + 1 < events.size() ? events[k + 1] : std::numbers::pi;
+    const double mid = 0.5 * (t0 + t1), c = std::cos(mid), s = std::sin(mid);
+    std::size_t xmin = 0, xmax = 0, ymin = 0, ymax = 0;
+    for (std::size_t i = 1; i < hull.size(); ++i) {
+      const Vector2d q = rotate(hull[i], c, s);
+      if (q.x() < rotate(hull[xmin], c, s).x()) xmin = i;
+      if (q.x() > rotate(hull[xmax], c, s).x()) xmax = i;
+      if (q.y() < rotate(hull[ymin], c, s).y()) ymin = i;
+      if (q.y() > rotate(hull[ymax], c, s).y()) ymax = i;
+    }
+    const Vector2d d = hull[xmax] - hull[xmin], e = hull[ymax] - hull[ymin];
+    const double a = d.x() / width - e.y() / height, b = d.y() / width + e.x() / height;
+    if (a == 0.0 && b == 0.0) continue;
+    double t = std::atan2(a, b);  // a cos t - b sin t = 0
+    for (int turn = -2; turn <= 2; ++turn) {
+      const double u = t + turn * std::numbers::pi;
+      if (u > t0 && u < t1) tried.push_back(u);
+    }
+  }
+  std::sort(tried.begin(), tried.end());
+  Orientation best;
+  double ratio = std::numeric_limits<double>::infinity();
+  for (double t : tried) {
+    const Orientation o = oriented_box(hull, t);
+    const double r = fill_ratio(o.width, o.height, width, height);
+    if (r < ratio) {
+      ratio = r;
+      best = o;
+    }
+  }
+  return best;
+}
+
 bool fits(const std::vector<Vector2d>& hull, double width, double height) {
-  for (const Orientation& o : orientations(hull)) {
+  // Most hulls that fit do so as they lie or turned a quarter: a linear test before the search.
+  for (const double angle : {0.0, std::numbers::pi / 2}) {
+    const Orientation o = oriented_box(hull, angle);
     if (o.width <= width && o.height <= height) return true;
   }
-  return false;
+  const Orientation o = best_fit_orientation(hull, width, height);
+  return o.width <= width && o.height <= height;
 }
 
 double largest_fit_factor(const std::vector<Vector2d>& hull, double width, double height) {
-  double best = 0.0;
-  for (const Orientation& o : orientations(hull)) {
-    best = std::max(
-        best, std::min(o.width > 0 ? width / o.width : std::numeric_limits<double>::infinity(),
-                       o.height > 0 ? height / o.height : std::numeric_limits<double>::infinity()));
-  }
-  return best;
+  const Orientation o = best_fit_orientation(hull, width, height);
+  const double r = fill_ratio(o.width, o.height, width, height);
+  return r > 0.0 ? 1.0 / r : std::numeric_limits<double>::infinity();
 }
 
 double signed_area(const std::vector<Eigen::Vector2d>& p) {

@@ -57,10 +57,20 @@ std::vector<Orientation> orientations(const std::vector<Eigen::Vector2d>& hull);
 /// The smallest-area orientation (ties: the smaller angle).
 Orientation min_area_orientation(const std::vector<Eigen::Vector2d>& hull);
 
-/// Does the hull fit in a width x height rectangle at one of its orientations?
+/// The turn, over every angle, at which the hull fits a width x height rectangle best: the one
+/// that minimises max(box width / width, box height / height) (ties: the smaller angle, in
+/// [0, pi)). Rotating calipers: between two consecutive angles at which a hull edge is axis-aligned
+/// the box's width and height are each a fixed sinusoid of the angle (the same extreme vertices),
+/// concave where positive, so the minimum of their maximum lies at an interval's end or where the
+/// two scaled sides are equal; those angles are all tried. A 300 x 31 mm rectangle fits a
+/// 195.9 x 259.4 mm area only near its diagonal, which this finds.
+Orientation best_fit_orientation(const std::vector<Eigen::Vector2d>& hull, double width, double height);
+
+/// Does the hull fit in a width x height rectangle at some turn (best_fit_orientation)?
 bool fits(const std::vector<Eigen::Vector2d>& hull, double width, double height);
 
-/// The largest factor by which the hull can be scaled and still fit (at one of its orientations).
+/// The largest factor by which the hull can be scaled and still fit at some turn
+/// (best_fit_orientation): every other turn fits at this factor or less.
 double largest_fit_factor(const std::vector<Eigen::Vector2d>& hull, double width, double height);
 
 inline Eigen::Vector2d rotate(const Eigen::Vector2d& p, double c, double s) {

@@ -260,10 +260,25 @@ Candidate turned_box(const std::vector<Vector2d>& pts, double angle) {
   return c;
 }
 
+// The turn at which the footprint fits the printable area best, over every angle
+// (detail::best_fit_orientation): a long thin piece that fits only along the sheet's diagonal is
+// placed there. Added after the box orientations, unless one of them has the same angle; nothing if
+// it does not fit either.
+void add_best_fit_turn(const std::vector<Vector2d>& pts, const std::vector<Vector2d>& hull, double width,
+                       double height, std::vector<Candidate>& out) {
+  const double inset = detail::kPlacementInsetMm;
+  const detail::Orientation best = detail::best_fit_orientation(hull, width - 2 * inset, height - 2 * inset);
+  for (const Candidate& c : out) {
+    if (c.angle == best.angle_rad) return;
+  }
+  const Candidate c = turned_box(pts, best.angle_rad);
+  if (c.w + 2 * inset <= width && c.h + 2 * inset <= height) out.push_back(c);
+}
+
 std::vector<Candidate> candidates(const Piece& p, const Polygons& extras, double width, double height) {
   const std::vector<Vector2d> pts = footprint_points(p, extras);
-  std::vector<detail::Orientation> o =
-      detail::orientations(extras.empty() ? p.hull_mm : detail::convex_hull(pts));
+  const std::vector<Vector2d> hull = extras.empty() ? p.hull_mm : detail::convex_hull(pts);
+  std::vector<detail::Orientation> o = detail::orientations(hull);
   std::stable_sort(o.begin(), o.end(),
                    [](const detail::Orientation& a, const detail::Orientation& b) {
                      return a.width * a.height < b.width * b.height;
@@ -277,6 +292,7 @@ std::vector<Candidate> candidates(const Piece& p, const Polygons& extras, double
         c.h + 2 * detail::kPlacementInsetMm <= height)
       out.push_back(c);
   }
+  add_best_fit_turn(pts, hull, width, height, out);
   return out;
 }
 

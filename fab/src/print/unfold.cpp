@@ -84,6 +84,15 @@ std::string format_scale_down(double s) {
   return format_significant(down, 4);
 }
 
+// The size test of a hull against the printable area, at any turn (detail::fits), with the
+// placement inset on both sides and a margin for rounding far below it, so that what fits here
+// fits the layout's own test of the same points (layout.cpp, add_best_fit_turn).
+bool fits_printable(const std::vector<Vector2d>& hull, const PrintableArea& printable) {
+  constexpr double kRoundingMm = 1e-9;
+  return detail::fits(hull, printable.width_mm - 2 * detail::kPlacementInsetMm - kRoundingMm,
+                      printable.height_mm - 2 * detail::kPlacementInsetMm - kRoundingMm);
+}
+
 // The surface being unfolded, with dense indices.
 struct Surface {
   bool sheet = false;
@@ -506,8 +515,7 @@ class Unfolder {
     for (const Vector2d& p : B.hull)
       pts.push_back(s_.sheet ? p : Vector2d(detail::rotate(p, m.c, m.sn) + m.t));
     std::vector<Vector2d> hull = convex_hull(pts);
-    if (!detail::fits(hull, o_.printable.width_mm - 2 * detail::kPlacementInsetMm,
-                      o_.printable.height_mm - 2 * detail::kPlacementInsetMm)) {
+    if (!fits_printable(hull, o_.printable)) {
       reason_[static_cast<std::size_t>(e)] = CutReason::Size;
       ++stats_.rejected_size;
       return;
@@ -589,23 +597,48 @@ std::vector<std::vector<int>> boundary_loops(const Piece& piece,
   return loops;
 }
 
-void check_faces_fit(const Surface& s, const std::string& name, const UnfoldOptions& o) {
+// The largest factor by which face k of the surface could grow and still fit (at any turn).
+double face_fit_factor(const Surface& s, std::size_t k, const PrintableArea& printable) {
+  return detail::largest_fit_factor(convex_hull(s.flat[k]), printable.width_mm - 2 * detail::kPlacementInsetMm,
+                                    printable.height_mm - 2 * detail::kPlacementInsetMm);
+}
+
+// The first face of the surface that does not fit, or -1.
+int first_face_too_large(const Surface& s, const PrintableArea& printable) {
   for (std::size_t k = 0; k < s.face_ids.size(); ++k) {
-    const std::vector<Vector2d> hull = convex_hull(s.flat[k]);
-    const double w = o.printable.width_mm - 2 * detail::kPlacementInsetMm;
-    const double h = o.printable.height_mm - 2 * detail::kPlacementInsetMm;
-    if (detail::fits(hull, w, h)) continue;
-    const detail::Orientation best = detail::min_area_orientation(hull);
-    const double factor = detail::largest_fit_factor(hull, w, h);
-    throw InputError(
-        "component '" + name + "'",
-        "face " + model::to_string(s.face_ids[k]) + " is " +
-            format_fixed(std::max(best.width, best.height), 1) + " x " +
-            format_fixed(std::min(best.width, best.height), 1) + " mm at scale " + format_significant(o.scale, 6) +
-            " and does not fit on the printable area (" + o.printable.description +
-            "); it has no edge to divide along. The largest scale at which it fits is " +
-            format_scale_down(o.scale * factor));
+    if (!fits_printable(convex_hull(s.flat[k]), printable)) return static_cast<int>(k);
   }
+  return -1;
+}
+
+// §6.3: a face is the smallest unit a piece can be; one larger than the printable area (at every
+// turn) cannot be printed at this scale. The message names the face, its size and the largest
+// scale at which every face of what is unfolded fits (`limit`, rounded down so that it fits).
+[[noreturn]] void refuse_face_too_large(const Surface& s, int k, const std::string& name, const UnfoldOptions& o,
+                                        const ScaleLimit& limit) {
+  const std::vector<Vector2d> hull = convex_hull(s.flat[static_cast<std::size_t>(k)]);
+  const detail::Orientation best = detail::min_area_orientation(hull);
+  const bool other = limit.component != name || limit.face != s.face_ids[static_cast<std::size_t>(k)];
+  throw InputError(
+      "component '" + name + "'",
+      "face " + model::to_string(s.face_ids[static_cast<std::size_t>(k)]) + " is " +
+          format_fixed(std::max(best.width, best.height), 1) + " x " + format_fixed(std::min(best.width, best.height), 1) +
+          " mm at scale " + format_significant(o.scale, 6) + " and does not fit on the printable area (" +
+          o.printable.description + ") at any turn; it has no edge to divide along. The largest scale at which every face fits is " +
+          format_scale_down(limit.scale) +
+          (other ? " (limited by face " + model::to_string(limit.face) + " of '" + limit.component + "')" : std::string()));
+}
+
+void check_faces_fit(const Surface& s, const std::string& name, const UnfoldOptions& o) {
+  const int k = first_face_too_large(s, o.printable);
+  if (k < 0) return;
+  ScaleLimit limit;
+  limit.scale = std::numeric_limits<double>::infinity();
+  for (std::size_t f = 0; f < s.face_ids.size(); ++f) {
+    const double scale = o.scale * face_fit_factor(s, f, o.printable);
+    if (scale < limit.scale) limit = {scale, name, s.face_ids[f]};
+  }
+  refuse_face_too_large(s, k, name, o, limit);
 }
 
 }  // namespace
@@ -752,6 +785,25 @@ Unfolding unfold_component(const model::Component& component, const std::string&
   return out;
 }
 
+namespace {
+
+// Every selected component's faces against the printable area before any is unfolded, so that the
+// scale a refusal suggests is one at which every face of the scene fits, not only the component's.
+void refuse_faces_too_large(const model::Scene& scene, const UnfoldOptions& options,
+                            const std::vector<std::string>& only) {
+  for (const model::SceneComponent& sc : scene.components()) {
+    if (!only.empty() && std::find(only.begin(), only.end(), sc.name) == only.end()) continue;
+    if (sc.component.empty()) continue;
+    const Surface s = build_surface(sc.component, sc.name, options);
+    const int k = first_face_too_large(s, options.printable);
+    if (k < 0) continue;
+    ScaleLimit limit = largest_fitting_scale(scene, options.printable, only);
+    refuse_face_too_large(s, k, sc.name, options, limit);
+  }
+}
+
+}  // namespace
+
 Unfolding unfold_scene(const model::Scene& scene, const UnfoldOptions& options,
                        const std::vector<std::string>& only) {
   for (const std::string& n : only) {
@@ -770,6 +822,7 @@ Unfolding unfold_scene(const model::Scene& scene, const UnfoldOptions& options,
   std::size_t faces = 0;
   for (const model::SceneComponent& c : comps) faces += selected(c) ? c.component.live_face_count() : 0;
   check_size("scene '" + scene.name + "'", "faces to unfold", faces, kMaxUnfoldFaces, kUnfoldBoundWhy);
+  refuse_faces_too_large(scene, options, only);
   for (std::size_t i = 0; i < comps.size(); ++i) {
     if (!selected(comps[i])) continue;
     if (comps[i].component.empty()) continue;
@@ -818,6 +871,28 @@ ScaleLimit largest_fitting_scale(const model::Scene& scene, const PrintableArea&
     }
   }
   return best;
+}
+
+double largest_dimension_m(const model::Scene& scene, const std::vector<std::string>& only) {
+  Eigen::AlignedBox3d box;
+  for (const model::SceneComponent& sc : scene.components()) {
+    if (!only.empty() && std::find(only.begin(), only.end(), sc.name) == only.end()) continue;
+    for (FaceId f : sc.component.live_faces()) {
+      for (VertexId v : sc.component.face(f).vertices) box.extend(sc.component.position(v));
+    }
+  }
+  if (box.isEmpty() || !(box.sizes().maxCoeff() > 0.0)) {
+    throw InputError("scene '" + scene.name + "'", "has no faces to measure a size from");
+  }
+  return box.sizes().maxCoeff();
+}
+
+double scale_for_size(const model::Scene& scene, double size_mm, const std::vector<std::string>& only,
+                      const std::string& flag) {
+  if (!(size_mm > 0.0) || !std::isfinite(size_mm)) {
+    throw InputError(flag + " " + format_double(size_mm), "must be a positive number of millimetres");
+  }
+  return size_mm / (1000.0 * largest_dimension_m(scene, only));
 }
 
 std::string check_unfolding(const Unfolding& u) {

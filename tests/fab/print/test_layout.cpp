@@ -521,14 +521,14 @@ TEST(UnfoldCli, BadInputExitsTwoNamingTheProblemAndWritesNothing) {
       {"unfold " + jungle + " -o OUT",
        "jungle.json: component 'ground': face f0 is 820.0 x 730.0 mm at scale 1 and does not fit "
        "on the printable area "
-       "(letter (215.9 x 279.4 mm) with 10 mm margins and 6 mm for the tabs: 183.9 x 247.4 mm); it has no "
-       "edge to divide along. The largest scale at which it fits is 0.2519"},
+       "(letter (215.9 x 279.4 mm) with 10 mm margins and 6 mm for the tabs: 183.9 x 247.4 mm) at any turn; it "
+       "has no edge to divide along. The largest scale at which every face fits is 0.2519"},
       {"unfold " + jungle + " -o OUT --no-tabs",
        "jungle.json: component 'ground': face f0 is 820.0 x 730.0 mm at scale 1 and does not fit "
        "on the printable area "
-       "(letter (215.9 x 279.4 mm) with 10 mm margins: 195.9 x 259.4 mm); it has no edge to divide "
-       "along. The largest "
-       "scale at which it fits is 0.2683"},
+       "(letter (215.9 x 279.4 mm) with 10 mm margins: 195.9 x 259.4 mm) at any turn; it has no edge to "
+       "divide along. The largest "
+       "scale at which every face fits is 0.2683"},
       {"unfold " + cube + " -o OUT --scale 0.06 --format pdf,jpg", "--format 'pdf,jpg': 'jpg' is not one of pdf, svg, png"},
       {"unfold " + cube + " -o OUT --scale 0.06 --tab-mm 0.5", "--tab-mm 0.5"},
       {"unfold " + cube + " -o OUT --scale 0.06 --tab-mm 1e308", "--tab-mm 1e+308: must be at most 50 mm"},

@@ -160,8 +160,8 @@ Unfolding unfold_component(const model::Component& component, const std::string&
 Unfolding unfold_scene(const model::Scene& scene, const UnfoldOptions& options,
                        const std::vector<std::string>& only = {});
 
-/// The largest scale at which every face of the components fits on the printable area (at the
-/// orientations layout tries), and the face that limits it.
+/// The largest scale at which every face of the components fits on the printable area (at any
+/// turn: detail::best_fit_orientation), and the face that limits it.
 struct ScaleLimit {
   double scale = 0.0;
   std::string component;
@@ -169,6 +169,16 @@ struct ScaleLimit {
 };
 ScaleLimit largest_fitting_scale(const model::Scene& scene, const PrintableArea& printable,
                                  const std::vector<std::string>& only = {});
+
+/// The largest side of the axis-aligned bounding box of the components' live vertices (every
+/// component, or those named in `only`), in model metres: the "size" of a model, folded.
+/// InputError if there is nothing to measure.
+double largest_dimension_m(const model::Scene& scene, const std::vector<std::string>& only = {});
+
+/// The scale at which that largest side is printed `size_mm` long (`--size-mm`): size_mm /
+/// (1000 x largest_dimension_m). InputError naming `flag` if size_mm is not a positive number.
+double scale_for_size(const model::Scene& scene, double size_mm, const std::vector<std::string>& only = {},
+                      const std::string& flag = "--size-mm");
 
 /// Checks the structure of an unfolding: every cut edge has exactly one partner that points
 /// back, on the same source edge, with the same length; folds join faces of the piece on their
