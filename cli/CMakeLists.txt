@@ -9,6 +9,7 @@ add_executable(papercraft
   src/calibrate_command.cpp
   src/fab_commands.cpp
   src/unfold_command.cpp
+  src/booklet_command.cpp
   src/simulate_command.cpp
   src/verify_command.cpp)
 target_link_libraries(papercraft PRIVATE

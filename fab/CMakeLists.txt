@@ -24,6 +24,7 @@ papercraft_add_module(fab
     src/print/guides.cpp
     src/print/sheet_output.cpp
     src/print/assembly_order.cpp
+    src/print/booklet.cpp
     src/print/fabrication.cpp
     src/fabricate.cpp
   PUBLIC_DEPS papercraft::model papercraft::sim papercraft::common nlohmann_json::nlohmann_json

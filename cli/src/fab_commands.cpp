@@ -1,5 +1,7 @@
 #include "fab_commands.hpp"
 
+#include "booklet_command.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -8,10 +10,12 @@
 #include "papercraft/check/physics.hpp"
 #include "papercraft/common/errors.hpp"
 #include "papercraft/common/files.hpp"
+#include "papercraft/common/format.hpp"
 #include "papercraft/common/progress.hpp"
 #include "papercraft/experiments/sweep.hpp"
 #include "papercraft/fab/print/layout.hpp"
 #include "papercraft/fab/print/sheet_output.hpp"
+#include "papercraft/fab/print/unfold.hpp"
 #include "papercraft/fab/support/visibility.hpp"
 #include "papercraft/model/scene_io.hpp"
 #include "papercraft/viz/render.hpp"
@@ -23,7 +27,9 @@ using fab::Json;
 using fab::ModelSupports;
 
 // The text files the rest of `fabricate` writes beside the sheets, and its summary, written last.
-const char* const kFabricationTexts[] = {"layout.json", "guides.json", "assembly.md", "assembly.json"};
+const char* const kFabricationTexts[] = {"layout.json", "guides.json", "assembly.md", "assembly.json", "booklet.json"};
+// The illustrated booklet, written when the key views are rendered.
+constexpr const char* kBooklet = "booklet.pdf";
 constexpr const char* kFabricationSummary = "fabricate.json";
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
@@ -78,6 +84,8 @@ fab::FabricationSettings sheet_settings(const FabricateOptions& options) {
     settings.sheet.paper = fab::parse_paper(options.paper);
     settings.sheet.margin_mm = options.margin_mm;
     settings.sheet.spacing_mm = options.spacing_mm;
+    settings.guides.min_tab_depth_mm = options.min_tab_mm;
+    settings.single_sided = options.single_sided;
     (void)fab::guided_printable_area(settings);
   }
   return settings;
@@ -141,7 +149,7 @@ void claim_earlier_outputs(OutputSet& out, const std::string& stem) {
     return fab::is_sheet_file_name(file) ||
            std::find(std::begin(kFabricationTexts), std::end(kFabricationTexts), file) !=
                std::end(kFabricationTexts) ||
-           file == kFabricationSummary;
+           file == kFabricationSummary || file == kBooklet;
   });
 }
 
@@ -156,9 +164,18 @@ void write_fabrication(const FabricateOptions& options, const fab::LoadedScene& 
   out.add_text("guides.json", fab::guides_to_json(f.unfolding, f.guides));
   out.add_text("assembly.md", fab::assembly_to_markdown(f.order, "'" + placed.supported.name + "' (" + source + ")"));
   out.add_text("assembly.json", fab::assembly_to_json(f.order));
+  const fab::BookletPlan booklet = fab::plan_booklet(placed.supported, f, loaded.stem() + "_supported.json");
+  out.add_text("booklet.json", fab::booklet_plan_to_json(booklet));
   for (const char* name : kFabricationTexts) files.push_back(name);
+  if (options.render) {
+    const fab::BookletPictures pictures = render_booklet_pictures(placed.supported, booklet, 900, 600);
+    out.add_text(kBooklet, fab::booklet_pdf(booklet, pictures));
+    files.push_back(kBooklet);
+  }
   const auto write_start = std::chrono::steady_clock::now();
-  const fab::SheetOutputFiles written = fab::write_sheets_in_parallel(f.sheets, out);
+  fab::SheetOutputOptions sheet_files;
+  sheet_files.fronts_only = settings.single_sided;
+  const fab::SheetOutputFiles written = fab::write_sheets_in_parallel(f.sheets, out, sheet_files);
   const double write_seconds = seconds_since(write_start);
   for (const auto* list : {&written.png, &written.svg}) {
     for (const std::string& name : *list) files.push_back(name);
@@ -200,7 +217,18 @@ int run_fabricate(const FabricateOptions& options) {
   check_physics_flag(options.physics);
   const fab::FabricationSettings settings = sheet_settings(options);
   check_support_flags(options.flags);
-  const fab::LoadedScene loaded = fab::load_for_fabrication(options.scene, options.flags, options.scale);
+  std::optional<double> scale = options.scale;
+  if (options.size_mm) {
+    if (options.scale) throw InputError("--scale, --size-mm", "give at most one of them");
+    try {
+      scale = fab::scale_for_size(model::load_scene(options.scene), *options.size_mm);
+    } catch (const InputError& e) {
+      throw e.within(options.scene.string());
+    }
+    std::printf("--size-mm %s: scale %s\n", format_significant(*options.size_mm, 6).c_str(),
+                format_significant(*scale, 6).c_str());
+  }
+  const fab::LoadedScene loaded = fab::load_for_fabrication(options.scene, options.flags, scale);
   const fab::SupportOptions support_options = fab::resolve_support_options(loaded.scene, options.flags);
   if (options.render) viz::require_display("pass --no-render");
   // --physics, else the scene's settings.supports.physics (scene_io checks the file's value).

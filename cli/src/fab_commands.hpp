@@ -29,9 +29,14 @@ struct FabricateOptions {
   /// Printed size over model size; unset: the scene's settings.physical_scale. Set, it is the
   /// scene's physical scale for the supports too (they are placed for the printed size).
   std::optional<double> scale;
+  /// Instead of --scale: the scene's largest side (its bounding box, every component) printed this
+  /// long, mm; the supports are placed for that size.
+  std::optional<double> size_mm;
   std::string paper = "letter";  // letter, a4, a3, legal, tabloid or WxHmm (layout.hpp parse_paper)
   double margin_mm = 10.0;
   double spacing_mm = 2.0;
+  bool single_sided = false;    // every guide and label on the front; no backs written
+  double min_tab_mm = 3.0;      // glue tabs at least this deep (fab::GuideOptions::min_tab_depth_mm)
   bool render = true;           // renders of every key view with the supports (white)
   bool visibility_png = false;  // Fig. 8's colour-coded renders, one per model and view
   int width_px = 0, height_px = 0;

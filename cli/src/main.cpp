@@ -9,6 +9,7 @@
 #include <memory>
 #include <new>
 
+#include "booklet_command.hpp"
 #include "calibrate_command.hpp"
 #include "fab_commands.hpp"
 #include "gesture_commands.hpp"
@@ -205,9 +206,15 @@ void add_fabricate_command(CLI::App& app, int& status) {
   fabricate_cmd->add_flag("--supports-only", fabricate->supports_only, "Stop after the supports (no guides, unfolding, sheets or order)");
   fabricate_cmd->add_option("--scale", fabricate->scale, "Printed size over model size (default: the scene's physical scale); "
                                                         "the supports are placed for this size too");
+  fabricate_cmd->add_option("--size-mm", fabricate->size_mm,
+                            "Instead of --scale: print the scene's largest side (bounding box) this long, mm");
   fabricate_cmd->add_option("--paper", fabricate->paper, "letter (default), a4, a3, legal, tabloid, or WxHmm (e.g. 300x400mm)");
   fabricate_cmd->add_option("--margin-mm", fabricate->margin_mm, "Margin on every side of the sheet, mm (default 10)");
   fabricate_cmd->add_option("--spacing-mm", fabricate->spacing_mm, "Gap between pieces and their tabs, mm (default 2)");
+  fabricate_cmd->add_option("--min-tab-mm", fabricate->min_tab_mm,
+                            "Glue tabs at least this deep, mm (default 3); an edge with no room for one is taped from behind");
+  fabricate_cmd->add_flag("--single-sided", fabricate->single_sided,
+                          "Every guide, number and piece label on the front; no backs (for single-sided printing)");
   add_support_flags(fabricate_cmd, fabricate->flags);
   fabricate_cmd->add_flag("!--no-render", fabricate->render, "Do not render the key views (no X display needed)");
   fabricate_cmd->add_flag("--visibility-png", fabricate->visibility_png, "Also write Fig. 8's colour-coded renders (model black, supports white)");
@@ -254,11 +261,19 @@ void add_unfold_command(CLI::App& app, int& status) {
       ->required();
   unfold_cmd->add_option("-o,--output", unfold->output_dir, "Output directory")->required();
   unfold_cmd->add_option("--scale", unfold->scale, "Printed size over model size (default: the scene's physical scale; meshes 1)");
+  unfold_cmd->add_option("--size-mm", unfold->size_mm,
+                         "Instead of --scale: print the model's largest side (bounding box) this long, mm");
+  unfold_cmd->add_option("--fit-sheets", unfold->fit_sheets,
+                         "Instead of --scale: the largest scale found at which the pieces fit this many sheets");
   unfold_cmd->add_option("--paper", unfold->paper, "letter (default), a4, a3, legal, tabloid, or WxHmm (e.g. 300x400mm)");
   unfold_cmd->add_option("--margin-mm", unfold->margin_mm, "Margin on every side of the sheet, mm (default 10)");
   unfold_cmd->add_option("--spacing-mm", unfold->spacing_mm, "Gap between pieces, mm (default 2)");
   unfold_cmd->add_option("--tab-mm", unfold->tab_mm, "Glue tabs at most this wide, mm (default 6; narrowed where they would overlap)");
+  unfold_cmd->add_option("--min-tab-mm", unfold->min_tab_mm,
+                         "Glue tabs at least this deep, mm (default 3); an edge with no room for one is taped from behind");
   unfold_cmd->add_flag("--no-tabs", unfold->no_tabs, "Pieces only: no tabs or guides");
+  unfold_cmd->add_flag("--single-sided", unfold->single_sided,
+                       "Every guide, number and piece label on the front; no backs (for single-sided printing)");
   unfold_cmd->add_option("--flat-weight", unfold->flat_weight,
                          "Meshes: how much more a flat edge costs to cut than a sharp one (default 2; docs/unfolding.md)");
   unfold_cmd->add_option("--concave-weight", unfold->concave_weight,
@@ -267,6 +282,18 @@ void add_unfold_command(CLI::App& app, int& status) {
   unfold_cmd->add_option("--component", unfold->components, "Scenes: unfold only this component (repeatable)");
   unfold_cmd->add_flag("-q,--quiet", unfold->quiet, "Print nothing on success");
   unfold_cmd->callback([unfold, &status] { status = cli::run_unfold(*unfold); });
+}
+
+// The illustrated assembly booklet of a fabricated folder (docs/booklet.md).
+void add_booklet_command(CLI::App& app, int& status) {
+  auto booklet = std::make_shared<cli::BookletCommandOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "booklet", "Write DIR/booklet.pdf, the illustrated assembly booklet, from a folder `fabricate` wrote (its booklet.json "
+                 "and supported scene); renders, so needs an X display (xvfb-run -a)");
+  cmd->add_option("dir", booklet->dir, "A folder written by papercraft fabricate")->required()->check(CLI::ExistingDirectory);
+  cmd->add_option("--width", booklet->width_px, "Picture width in pixels (default 900)");
+  cmd->add_option("--height", booklet->height_px, "Picture height in pixels (default 600)");
+  cmd->callback([booklet, &status] { status = cli::run_booklet(*booklet); });
 }
 
 // The shell model of a fabricated scene (docs/fem.md).
@@ -387,7 +414,7 @@ int main(int argc, char** argv) {
   int status = 0;
   for (auto* add : {add_build_command, add_render_command, add_info_command, add_replay_command, add_import_command,
                     add_export_command, add_calibrate_command, add_fabricate_command, add_sweep_command,
-                    add_unfold_command, add_simulate_command, add_verify_command}) {
+                    add_unfold_command, add_simulate_command, add_verify_command, add_booklet_command}) {
     add(app, status);
   }
   try {

@@ -61,6 +61,7 @@ fab::FabricationSettings unfold_settings(const UnfoldCommandOptions& o) {
   settings.sheet.paper = fab::parse_paper(o.paper);
   settings.sheet.margin_mm = o.margin_mm;
   settings.sheet.spacing_mm = o.spacing_mm;
+  settings.single_sided = o.single_sided;
   (void)settings.sheet.printable();  // validates
   // A printed size beyond kMaxUnfoldScale times the model's fits no paper, and its areas overflow.
   if (o.scale && !(*o.scale > 0.0 && *o.scale <= kMaxUnfoldScale)) {
@@ -68,11 +69,23 @@ fab::FabricationSettings unfold_settings(const UnfoldCommandOptions& o) {
                      "must be a positive number, at most " + format_significant(kMaxUnfoldScale, 6) +
                          " (printed size over model size)");
   }
+  const int sizes = (o.scale ? 1 : 0) + (o.size_mm ? 1 : 0) + (o.fit_sheets ? 1 : 0);
+  if (sizes > 1) throw InputError("--scale, --size-mm, --fit-sheets", "give at most one of them");
+  if (o.fit_sheets) {
+    fab::SheetFitOptions fit;
+    fit.sheets = *o.fit_sheets;
+    fit.validate();
+  }
   if (!o.no_tabs) {
     settings.guides.width_mm = o.tab_mm;
+    settings.guides.min_tab_depth_mm = o.min_tab_mm;
     if (!(o.tab_mm >= settings.guides.min_width_mm) || !std::isfinite(o.tab_mm)) {
       throw InputError("--tab-mm " + format_significant(o.tab_mm, 6),
                        "must be at least " + format_significant(settings.guides.min_width_mm, 6) + " mm (or use --no-tabs)");
+    }
+    if (!(o.min_tab_mm > 0.0) || !std::isfinite(o.min_tab_mm) || o.min_tab_mm > o.tab_mm) {
+      throw InputError("--min-tab-mm " + format_significant(o.min_tab_mm, 6),
+                       "must be positive and at most the tab width (--tab-mm " + format_significant(o.tab_mm, 6) + ")");
     }
     // The guides' own bound (GuideOptions::validate), named by the flag that set it.
     if (o.tab_mm > kMaxTabMm) {
@@ -159,7 +172,7 @@ WriteTimes write_outputs(const UnfoldCommandOptions& o, const model::Scene& scen
   try {
     if (formats.png || formats.pdf || formats.svg) {
       const std::vector<fab::SheetDrawing> sheets =
-          fab::draw_sheets(scene, unfolding, layout, guides, settings.label_height_mm);
+          fab::draw_sheets(scene, unfolding, layout, guides, settings.label_height_mm, settings.single_sided);
       written = fab::write_sheets_in_parallel(sheets, out, formats);
     }
     times.sheets = since(t);
@@ -193,10 +206,17 @@ void print_summary(const UnfoldCommandOptions& o, const fab::PackedPieces& packe
       unfolding.stats.cuts_development);
   if (!o.no_tabs) {
     const fab::GuideOverlapCount overlaps = fab::count_guide_overlaps(unfolding, guides);
+    const fab::GuideStats& g = guides.stats;
     std::printf("%d guide pairs (%zu on cut edges, %zu fold), %zu tabs and guide faces: %zu over a face of their piece, "
-                "%zu over another tab; %zu edges with no room for a tab, taped from behind\n",
-                guides.pair_count(), guides.stats.cut_edge_pairs, guides.stats.fold_pairs, overlaps.outward,
-                overlaps.over_faces, overlaps.over_guides, guides.stats.taped_behind);
+                "%zu over another tab\n",
+                guides.pair_count(), g.cut_edge_pairs, g.fold_pairs, overlaps.outward, overlaps.over_faces,
+                overlaps.over_guides);
+    std::printf("glue tabs at least %s mm deep: %zu tabs (median depth %.1f mm, least %.1f mm; %zu on the partner's side, "
+                "%zu with steep ends, %zu under the minimum); %zu edges taped from behind instead (%zu too short for "
+                "such a tab, %zu with no room for one)\n",
+                format_significant(guides.options.min_tab_depth_mm, 6).c_str(), g.tabs, g.tab_depth_median_mm,
+                g.tab_depth_min_mm, g.tabs_on_partner_side, g.tabs_steep_ends, g.tabs_under_min_depth,
+                g.taped_behind, g.taped_behind_too_small, g.taped_behind_no_room);
   }
   std::string tried;
   for (const auto& [limit, sheets] : packed.trials) {
@@ -223,7 +243,8 @@ void print_summary(const UnfoldCommandOptions& o, const fab::PackedPieces& packe
 int run_unfold(const UnfoldCommandOptions& o) {
   const auto start = clock_type::now();
   const fab::FabricationSettings settings = unfold_settings(o);
-  const fab::SheetOutputOptions formats = parse_formats(o.formats);
+  fab::SheetOutputOptions formats = parse_formats(o.formats);
+  formats.fronts_only = o.single_sided;
   std::string ext = o.input.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
@@ -238,16 +259,26 @@ int run_unfold(const UnfoldCommandOptions& o) {
   const double read_seconds = since(start);
 
   fab::PackedPieces packed;
+  std::optional<fab::SheetFit> fit;
   try {
-    packed = fab::unfold_and_pack(
-        [&](const fab::PrintableArea& area) {
-          fab::UnfoldOptions limited = uo;
-          limited.printable = area;
-          if (is_scene) return fab::unfold_scene(scene, limited, o.components);
-          return fab::unfold_component(scene.components().front().component, scene.components().front().name, 0,
-                                       limited);
-        },
-        scene, settings, !o.no_tabs);
+    if (o.size_mm) uo.scale = fab::scale_for_size(scene, *o.size_mm, o.components);
+    auto unfold_at = [&](double scale, const fab::PrintableArea& area) {
+      fab::UnfoldOptions limited = uo;
+      limited.scale = scale;
+      limited.printable = area;
+      if (is_scene) return fab::unfold_scene(scene, limited, o.components);
+      return fab::unfold_component(scene.components().front().component, scene.components().front().name, 0,
+                                   limited);
+    };
+    if (o.fit_sheets) {
+      fab::SheetFitOptions fit_options;
+      fit_options.sheets = *o.fit_sheets;
+      fit = fab::largest_scale_for_sheets(unfold_at, scene, o.components, settings, fit_options, !o.no_tabs);
+      packed = std::move(fit->packed);
+    } else {
+      packed = fab::unfold_and_pack([&](const fab::PrintableArea& area) { return unfold_at(uo.scale, area); }, scene,
+                                    settings, !o.no_tabs);
+    }
   } catch (const InputError& e) {
     throw e.within(o.input.string());
   }
@@ -256,6 +287,21 @@ int run_unfold(const UnfoldCommandOptions& o) {
   const WriteTimes times = write_outputs(o, scene, packed, settings, formats, written, removed_message);
   const double seconds = since(start);
   if (!o.quiet) {
+    if (o.size_mm) {
+      std::printf("--size-mm %s: the largest side (%s m in the model) printed at %s mm, scale %s\n",
+                  format_significant(*o.size_mm, 6).c_str(),
+                  format_significant(fab::largest_dimension_m(scene, o.components), 6).c_str(),
+                  format_significant(uo.scale * 1000.0 * fab::largest_dimension_m(scene, o.components), 6).c_str(),
+                  format_significant(uo.scale, 6).c_str());
+    }
+    if (fit) {
+      std::string tried;
+      for (const auto& [scale, sheets] : fit->tried) {
+        tried += (tried.empty() ? "" : ", ") + format_significant(scale, 4) + " -> " + std::to_string(sheets);
+      }
+      std::printf("--fit-sheets %d: scale %s (%s; scales tried: %s)\n", *o.fit_sheets,
+                  format_significant(fit->scale, 4).c_str(), fit->reason.c_str(), tried.c_str());
+    }
     print_summary(o, packed, settings.sheet.printable(), written, removed_message, read_seconds, times, seconds);
   }
   return 0;

@@ -14,13 +14,19 @@ struct UnfoldCommandOptions {
   std::filesystem::path input;  // .obj .off .ply .stl mesh, or a scene .json
   std::filesystem::path output_dir;
   std::optional<double> scale;   // printed size over model size; unset: the scene's (meshes: 1)
+  /// Instead of a scale: the largest side of the model's bounding box printed this long (mm).
+  std::optional<double> size_mm;
+  /// Instead of a scale: the largest scale found at which the pieces fit this many sheets.
+  std::optional<int> fit_sheets;
   std::string paper = "letter";  // letter, a4, a3, legal, tabloid, WxHmm
   double margin_mm = 10.0;
   double spacing_mm = 2.0;
   double tab_mm = 6.0;           // glue tabs (tape guides) at most this wide
+  double min_tab_mm = 3.0;       // and at least this deep (else the edge is taped from behind)
   /// Edge weights of meshes without a sheet (docs/unfolding.md); unset: fab::UnfoldOptions's.
   std::optional<double> flat_weight, concave_weight;
   bool no_tabs = false;          // pieces only: no guides, no tabs
+  bool single_sided = false;     // every guide and label on the front; no backs written
   std::string formats = "pdf,svg";  // sheet files: any of pdf, svg, png (300 dpi), or "none"
   std::vector<std::string> components;  // scenes: only these (default all)
   bool quiet = false;

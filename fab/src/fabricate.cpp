@@ -347,7 +347,7 @@ Json fabrication_json(const LoadedScene& loaded, const PlacedSupports& placed, c
           {"scale", f.unfolding.scale},
           {"paper",
            {{"name", sheet.paper.name}, {"width_mm", sheet.paper.width_mm}, {"height_mm", sheet.paper.height_mm},
-            {"margin_mm", sheet.margin_mm}, {"spacing_mm", sheet.spacing_mm}}},
+            {"margin_mm", sheet.margin_mm}, {"spacing_mm", sheet.spacing_mm}, {"single_sided", settings.single_sided}}},
           {"layout",
            {{"margin_mm", f.layout_spec.margin_mm}, {"spacing_mm", f.layout_spec.spacing_mm},
             {"packing", f.layout.heuristic}}},
@@ -367,6 +367,12 @@ Json fabrication_json(const LoadedScene& loaded, const PlacedSupports& placed, c
             {"scene_tape_pairs", g.scene_tape_pairs}, {"pin_pairs", g.pin_pairs}, {"fold_pairs", g.fold_pairs},
             {"textures_transferred", g.textures_transferred}, {"skipped_folds", f.guides.skipped_folds.size()},
             {"skipped_relations", f.guides.skipped_relations.size()}}},
+          {"tabs",
+           {{"min_depth_mm", f.guides.options.min_tab_depth_mm}, {"glued", g.tabs},
+            {"on_partner_side", g.tabs_on_partner_side}, {"steep_ends", g.tabs_steep_ends},
+            {"under_min_depth", g.tabs_under_min_depth}, {"depth_median_mm", g.tab_depth_median_mm},
+            {"depth_min_mm", g.tab_depth_min_mm}, {"taped_behind", g.taped_behind},
+            {"taped_behind_too_small", g.taped_behind_too_small}, {"taped_behind_no_room", g.taped_behind_no_room}}},
           {"steps", f.order.steps.size()},
           {"models", f.order.models.size()}};
 }

@@ -178,7 +178,7 @@ TEST(FabricateFull, AFaceLargerThanTheSheetAtTheScenesScaleNamesTheLargestScale)
       run("fabricate " + std::string(PAPERCRAFT_SOURCE_DIR) + "/data/scenes/stage_set.json --no-render -o " + (dir / "out").string());
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("stage_set.json: component 'floor': face f0"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("largest scale at which it fits is"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("largest scale at which every face fits is"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir / "out"));
 }
 
@@ -199,12 +199,12 @@ TEST(FabricateFull, SupportsOnlyStillStopsAfterTheSupports) {
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_TRUE(fs::exists(out / "supports.json"));
   for (const char* gone : {"fabricate.json", "sheets.pdf", "sheet-01-front.png", "sheet-01-back.svg", "layout.json",
-                           "guides.json", "assembly.md", "assembly.json", "visibility/model_9_front.png",
+                           "guides.json", "assembly.md", "assembly.json", "booklet.json", "visibility/model_9_front.png",
                            "shelf_supported_gone.png"}) {
     EXPECT_FALSE(fs::exists(out / gone)) << gone;
     EXPECT_NE(r.output.find(gone), std::string::npos) << gone << " not named in\n" << r.output;
   }
-  EXPECT_NE(r.output.find("files of an earlier run: assembly.json, assembly.md, fabricate.json, guides.json"), std::string::npos)
+  EXPECT_NE(r.output.find("files of an earlier run: assembly.json, assembly.md, booklet.json, fabricate.json, guides.json"), std::string::npos)
       << r.output;
   EXPECT_TRUE(fs::exists(out / "notes.md"));
 }

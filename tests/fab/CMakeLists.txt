@@ -19,7 +19,7 @@ papercraft_add_gtest(test_layout SOURCES print/test_layout.cpp
 if(TARGET papercraft)
   add_dependencies(test_layout papercraft)
 endif()
-papercraft_add_gtest(test_guides SOURCES print/test_guides.cpp print/test_assembly_order.cpp
+papercraft_add_gtest(test_guides SOURCES print/test_guides.cpp print/test_assembly_order.cpp print/test_booklet.cpp
   LIBS papercraft::fab papercraft::model papercraft::sim LABELS integration)
 papercraft_add_gtest(test_sheet_output SOURCES print/test_sheet_output.cpp
   LIBS papercraft::fab OpenImageIO::OpenImageIO)

@@ -103,7 +103,9 @@ class Builder {
     auto behind_note = [](const std::vector<int>& numbers_behind) {
       if (numbers_behind.empty()) return std::string();
       return std::string(numbers_behind.size() == 1 ? " (guide " : " (guides ") + numbers(numbers_behind) +
-             (numbers_behind.size() == 1 ? " has" : " have") + " no tab: tape those edges together from behind)";
+             (numbers_behind.size() == 1 ? " has" : " have") +
+             " no tab: tape those edges together from behind: hold the two edges side by side and lay tape over the join on "
+             "the unprinted side)";
     };
     auto unique_sorted = [](std::vector<int> v) {
       std::sort(v.begin(), v.end());
@@ -113,8 +115,8 @@ class Builder {
     if (!flat.empty()) {
       flat_pieces = unique_sorted(flat_pieces);
       AssemblyStep& s = add(AssemblyStep::Kind::JoinPieces, name,
-                            "Tape " + where(flat_pieces) + " of **" + name + "** together, flat: tape guides " + numbers(flat) +
-                                behind_note(behind_flat) + ".");
+                            "Join " + where(flat_pieces) + " of **" + name + "** while flat: glue each green tab onto the green "
+                            "strip with the same number (" + numbers(flat) + ")" + behind_note(behind_flat) + ".");
       s.model = model;
       s.pieces = flat_pieces;
       s.sheets = sheets_of(flat_pieces);
@@ -133,7 +135,9 @@ class Builder {
         by_record[{own, r.component, r.record}].push_back({p, &f});
       }
     }
+    int fold_step = 0;
     for (const auto& [key, folds] : by_record) {
+      ++fold_step;
       const int history = std::get<1>(key);
       const std::uint32_t r = std::get<2>(key);
       std::vector<int> fold_pieces;
@@ -161,15 +165,14 @@ class Builder {
       };
       const std::string kinds = valleys > 0 && mountains > 0 ? count(valleys, "valley") + " and " + count(mountains, "mountain")
                                                              : count(valleys, "valley") + count(mountains, "mountain");
-      std::string as;
-      if (!known) {
-        as = "its shape";
-      } else if (history == component) {
-        as = "its operation " + std::to_string(r + 1) + " (" + op + ")";
-      } else {
-        as = "operation " + std::to_string(r + 1) + " (" + op + ") of **" + scene_.components()[static_cast<std::size_t>(history)].name + "**";
-      }
-      std::string text = "Fold **" + name + "** as " + as + " did: " + kinds + " on " + where(fold_pieces);
+      // Plain words: which lines to fold and which way; the history record stays in the JSON.
+      std::string how;
+      if (valleys > 0) how += "dashed lines fold towards you (printed side in)";
+      if (mountains > 0) how += std::string(valleys > 0 ? ", " : "") + "dash-dot lines fold away from you";
+      const std::string which = by_record.size() > 1 ? "Folds " + std::to_string(fold_step) + " of " +
+                                                           std::to_string(by_record.size()) + ", on "
+                                                     : std::string("Fold ");
+      std::string text = which + where(fold_pieces) + " of **" + name + "**: " + kinds + " (" + how + ")";
       if (!fold_guides.empty()) {
         text += fold_guides.size() == 1 ? "; set the angle with fold guide " + numbers(fold_guides) + ", then cut it off"
                                         : "; set the angles with fold guides " + numbers(fold_guides) + ", then cut them off";
@@ -187,8 +190,9 @@ class Builder {
     if (!folded.empty()) {
       folded_pieces = unique_sorted(folded_pieces);
       AssemblyStep& s = add(AssemblyStep::Kind::TapeFolded, name,
-                            "Close **" + name + "** by taping the edges its folds bring together: tape guides " + numbers(folded) +
-                                " on " + where(folded_pieces) + behind_note(behind_folded) + ".");
+                            "Close **" + name + "**: the folds bring edges together; glue each green tab onto the green strip "
+                            "with the same number (" + numbers(folded) + ") on " + where(folded_pieces) +
+                                behind_note(behind_folded) + ".");
       s.model = model;
       s.pieces = folded_pieces;
       s.sheets = sheets_of(folded_pieces);
@@ -211,7 +215,7 @@ class Builder {
 
   std::string guide_phrase(const std::vector<int>& g) const {
     if (g.empty()) return "";
-    return g.size() == 1 ? " on guide " + numbers(g) : " on guides " + numbers(g);
+    return g.size() == 1 ? ", matching green guide " + numbers(g) : ", matching green guides " + numbers(g);
   }
 
   AssemblyStep& relation_step(AssemblyStep::Kind kind, const std::string& component, const std::string& text,

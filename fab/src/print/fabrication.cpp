@@ -12,6 +12,7 @@
 #include <map>
 #include <filesystem>
 #include <future>
+#include <limits>
 #include <optional>
 #include <thread>
 #include <unistd.h>
@@ -19,6 +20,7 @@
 #include "papercraft/common/errors.hpp"
 #include "papercraft/common/files.hpp"
 #include "papercraft/common/format.hpp"
+#include "papercraft/common/progress.hpp"
 
 namespace papercraft::fab {
 namespace {
@@ -335,24 +337,69 @@ void cut_around_guide(const Polygon& poly, const Vector2d& h0, const Vector2d& h
   if (run.size() >= 2) lines.add(run, false, SheetLine::Cut);
 }
 
+// Guide numbers are printed at least this high (mm): about what a builder reads at arm's length
+// when matching pairs (a legibility choice of this testbed, not a published figure). A guide too
+// small for its number at that size gets the number beside it.
+constexpr double kMinNumberMm = 2.0;
+
+bool inside_convex(const Polygon& ccw, const Vector2d& p) {
+  for (std::size_t i = 0; i < ccw.size(); ++i) {
+    if (cross(ccw[(i + 1) % ccw.size()] - ccw[i], p - ccw[i]) < 0.0) return false;
+  }
+  return true;
+}
+
+// A guide's number (§6.2: "each has a number printed on them"): along the guide's longest side,
+// at a third of the guide's size but at least kMinNumberMm and at most the label height; centred
+// in the guide if its box (about 0.6 em a digit, 1 em high) fits inside, otherwise beside it,
+// just past the guide towards the centre of the face it lies on or is hinged to.
+SheetText guide_number(const Guide& g, const Polygon& poly, const Vector2d& face_centre, double label_height_mm) {
+  SheetText number;
+  number.text = std::to_string(g.number);
+  number.height_mm = std::clamp(std::sqrt(std::max(area(poly), 0.0)) / 3.0, kMinNumberMm, std::max(kMinNumberMm, label_height_mm));
+  std::size_t longest = 0;
+  for (std::size_t i = 1; i < poly.size(); ++i) {
+    if ((poly[(i + 1) % poly.size()] - poly[i]).squaredNorm() > (poly[(longest + 1) % poly.size()] - poly[longest]).squaredNorm())
+      longest = i;
+  }
+  Vector2d along = (poly[(longest + 1) % poly.size()] - poly[longest]).normalized();
+  if (along.x() < -1e-12 || (std::abs(along.x()) <= 1e-12 && along.y() < 0.0)) along = -along;  // never upside down
+  number.rotation_rad = std::atan2(along.y(), along.x());
+  const Vector2d up(-along.y(), along.x());
+  const Vector2d c = centroid(poly);
+  const double half_w = 0.3 * number.height_mm * static_cast<double>(number.text.size()), half_h = 0.5 * number.height_mm;
+  bool fits = true;
+  for (const double sx : {-1.0, 1.0}) {
+    for (const double sy : {-1.0, 1.0}) fits = fits && inside_convex(poly, c + sx * half_w * along + sy * half_h * up);
+  }
+  number.position = c;
+  if (!fits) {
+    Vector2d to_face = face_centre - c;
+    to_face = to_face.norm() > 1e-9 ? Vector2d(to_face.normalized()) : up;
+    double reach = 0.0;
+    for (const Vector2d& q : poly) reach = std::max(reach, (q - c).dot(to_face));
+    // Past the guide by the number's half extent in that direction, and a little more.
+    const double extent = std::abs(to_face.dot(along)) * half_w + std::abs(to_face.dot(up)) * half_h;
+    number.position = c + (reach + extent + 0.3) * to_face;
+  }
+  return number;
+}
+
 // A guide (§6.2): green with the number on the shaded side, the transferred look on the other;
-// an Outward one is cut around.
-void draw_guide(const Guide& g, const Placement& place, double label_height_mm, SheetDrawing& d, PieceLines& lines) {
+// an Outward one is cut around. Single-sided: everything on the front, nothing transferred.
+void draw_guide(const Guide& g, const Placement& place, const Vector2d& face_centre, double label_height_mm,
+                bool single_sided, SheetDrawing& d, PieceLines& lines) {
   const Polygon poly = placed_polygon(place, g.outline_mm);
-  SheetSideDrawing& shaded = d.side(g.shaded);
-  SheetSideDrawing& other = d.side(g.shaded == SheetSide::Front ? SheetSide::Back : SheetSide::Front);
+  const SheetSide side = single_sided ? SheetSide::Front : g.shaded;
+  SheetSideDrawing& shaded = d.side(side);
+  SheetSideDrawing& other = d.side(side == SheetSide::Front ? SheetSide::Back : SheetSide::Front);
   SheetPolygon green;
   green.points = poly;
   green.fill = SheetFill::Guide;
   shaded.polygons.push_back(green);
   shaded.polylines.push_back({poly, true, SheetLine::GuideOutline, 0.0});
-  SheetText number;
-  number.text = std::to_string(g.number);
-  number.position = centroid(poly);
-  // Small guides get smaller numbers: at most a third of the guide's size.
-  number.height_mm = std::clamp(std::sqrt(std::max(area(poly), 0.0)) / 3.0, 0.8, label_height_mm);
-  shaded.texts.push_back(number);
-  if (g.transferred) {
+  shaded.texts.push_back(guide_number(g, poly, face_centre, label_height_mm));
+  if (g.transferred && !single_sided) {
     SheetPolygon look;
     look.points = poly;
     look.colour = g.transfer.colour;
@@ -412,16 +459,20 @@ void draw_folds(const Piece& piece, const Placement& place, PieceLines& lines) {
 // One piece onto its sheet: faces, guides, cut and fold lines, and the label on the back at the
 // centre of the largest face.
 void draw_piece(const model::Scene& scene, const Piece& piece, const Placement& place,
-                const std::vector<const Guide*>& piece_guides, double label_height_mm, SheetDrawing& d) {
+                const std::vector<const Guide*>& piece_guides, double label_height_mm, bool single_sided,
+                SheetDrawing& d) {
   PieceFaces faces = piece_faces(scene, piece, place);
   fill_side(piece, place, faces.fronts, d.front);
-  fill_side(piece, place, faces.backs, d.back);
+  if (!single_sided) fill_side(piece, place, faces.backs, d.back);
   PieceLines lines;
   std::vector<const Guide*> outward;
   for (const Guide* g : piece_guides) {
     if (g->role == GuideRole::Outward) outward.push_back(g);
   }
-  for (const Guide* g : piece_guides) draw_guide(*g, place, label_height_mm, d, lines);
+  for (const Guide* g : piece_guides) {
+    const Vector2d face_centre = centroid(placed_polygon(place, piece.face_polygon(g->face)));
+    draw_guide(*g, place, face_centre, label_height_mm, single_sided, d, lines);
+  }
   draw_outline(piece, place, outward, lines);
   draw_folds(piece, place, lines);
   lines.append_to(d.front);
@@ -429,14 +480,14 @@ void draw_piece(const model::Scene& scene, const Piece& piece, const Placement& 
   label.text = piece_label(piece.id) + (piece.source.empty() ? "" : " " + piece.source);
   label.position = centroid(placed_polygon(place, piece.face_polygon(faces.largest)));
   const double size = std::sqrt(std::max(faces.largest_area, 0.0));
-  label.height_mm = std::clamp(size / 6.0, 0.8, label_height_mm);
-  d.back.texts.push_back(label);
+  label.height_mm = std::clamp(size / 6.0, kMinNumberMm, std::max(kMinNumberMm, label_height_mm));
+  (single_sided ? d.front : d.back).texts.push_back(label);
 }
 
 }  // namespace
 
 std::vector<SheetDrawing> draw_sheets(const model::Scene& scene, const Unfolding& unfolding, const SheetLayout& layout,
-                                      const Guides& guides, double label_height_mm) {
+                                      const Guides& guides, double label_height_mm, bool single_sided) {
   std::vector<SheetDrawing> sheets(static_cast<std::size_t>(layout.sheet_count));
   for (int s = 0; s < layout.sheet_count; ++s) {
     SheetDrawing& d = sheets[static_cast<std::size_t>(s)];
@@ -448,7 +499,7 @@ std::vector<SheetDrawing> draw_sheets(const model::Scene& scene, const Unfolding
   for (const Guide& g : guides.guides) by_piece[static_cast<std::size_t>(g.piece)].push_back(&g);
   for (const Piece& piece : unfolding.pieces) {
     const Placement& place = layout.placements[static_cast<std::size_t>(piece.id)];
-    draw_piece(scene, piece, place, by_piece[static_cast<std::size_t>(piece.id)], label_height_mm,
+    draw_piece(scene, piece, place, by_piece[static_cast<std::size_t>(piece.id)], label_height_mm, single_sided,
                sheets[static_cast<std::size_t>(place.sheet)]);
   }
   return sheets;
@@ -563,6 +614,93 @@ PackedPieces unfold_and_pack(const std::function<Unfolding(const PrintableArea&)
   return best;
 }
 
+void SheetFitOptions::validate() const {
+  if (sheets < 1 || sheets > 10000) {
+    throw InputError("--fit-sheets " + std::to_string(sheets), "must be a whole number of sheets from 1 to 10000");
+  }
+  if (max_trials < 2) throw InputError("max_trials " + std::to_string(max_trials), "must be at least 2");
+  if (!(precision > 0.0 && precision < 0.5)) throw InputError("precision " + format_double(precision), "must lie in (0, 0.5)");
+}
+
+namespace {
+
+// Rounded down to 4 significant digits (the scales the sheet fit tries and reports).
+double round_down_4(double s) {
+  if (!(s > 0.0) || !std::isfinite(s)) return 0.0;
+  const double step = std::pow(10.0, std::floor(std::log10(s)) - 3);
+  const double down = std::floor(s / step * (1 - 1e-12)) * step;
+  return std::stod(format_significant(down, 4));
+}
+
+}  // namespace
+
+SheetFit largest_scale_for_sheets(const std::function<Unfolding(double, const PrintableArea&)>& unfold_at,
+                                  const model::Scene& scene, const std::vector<std::string>& only,
+                                  const FabricationSettings& settings, const SheetFitOptions& options,
+                                  bool with_guides) {
+  options.validate();
+  const PrintableArea area = with_guides ? guided_printable_area(settings) : settings.sheet.printable();
+  const PrintableArea sheet_area = settings.sheet.printable();
+  SheetFit fit;
+  Progress progress("fitting the pieces to " + std::to_string(options.sheets) + " sheets",
+                    static_cast<std::size_t>(options.max_trials));
+  std::optional<PackedPieces> best;  // at the largest scale that fit
+  double lo = 0.0, hi = std::numeric_limits<double>::infinity();
+  double faces_mm2 = 0.0;  // the faces' area at the last scale that did not fit
+  // Packs at scale s; true if it fits the sheets (kept if it is the largest that did).
+  auto attempt = [&](double s) {
+    PackedPieces packed = unfold_and_pack([&](const PrintableArea& a) { return unfold_at(s, a); }, scene, settings,
+                                          with_guides);
+    const int sheets = packed.layout.sheet_count;
+    fit.tried.emplace_back(s, sheets);
+    progress.update(fit.tried.size());
+    if (sheets <= options.sheets) {
+      if (s > lo) {
+        lo = s;
+        best = std::move(packed);
+      }
+      return true;
+    }
+    hi = std::min(hi, s);
+    faces_mm2 = packed.unfolding.total_area_mm2();
+    return false;
+  };
+  const double largest_face = round_down_4(largest_fitting_scale(scene, area, only).scale);
+  if (!(largest_face > 0.0)) throw InputError("--fit-sheets", "the model has no size to scale");
+  if (attempt(largest_face)) {
+    fit.status = SheetFit::Status::LargestFace;
+    fit.reason = "the largest scale at which every face fits the printable area fits " +
+                 std::to_string(options.sheets) + " sheets";
+  } else {
+    // The faces' own area bounds the scale from above (it shrinks as the scale squared): start
+    // there, then go down by 0.7.
+    const double faces = faces_mm2;
+    double s = round_down_4(
+        std::min(0.999 * largest_face,
+                 largest_face * std::sqrt(options.sheets * sheet_area.width_mm * sheet_area.height_mm / faces)));
+    while (static_cast<int>(fit.tried.size()) < options.max_trials && s > 0.0 && !attempt(s)) s = round_down_4(0.7 * s);
+    if (!best) {
+      const auto& [smallest, sheets] = fit.tried.back();
+      throw InputError("--fit-sheets " + std::to_string(options.sheets),
+                       "no scale tried fits: the smallest, " + format_significant(smallest, 4) + ", takes " +
+                           std::to_string(sheets) + " sheets (" + std::to_string(fit.tried.size()) + " tried)");
+    }
+    // Bisection between the largest scale that fit and the smallest that did not.
+    while (static_cast<int>(fit.tried.size()) < options.max_trials && hi - lo > options.precision * hi) {
+      const double mid = round_down_4(0.5 * (lo + hi));
+      if (mid <= lo || mid >= hi) break;
+      attempt(mid);
+    }
+    fit.status = SheetFit::Status::Fits;
+    fit.reason = "scale " + format_significant(lo, 4) + " fits " + std::to_string(options.sheets) +
+                 " sheets; the smallest larger scale tried, " + format_significant(hi, 4) + ", did not";
+  }
+  progress.finish();
+  fit.scale = lo;
+  fit.packed = std::move(*best);
+  return fit;
+}
+
 Fabrication fabricate_supported_scene(const model::Scene& scene, const std::vector<std::string>& ground_components,
                                       const std::vector<AssemblySupport>& supports, const FabricationSettings& settings) {
   using clock = std::chrono::steady_clock;
@@ -589,7 +727,7 @@ Fabrication fabricate_supported_scene(const model::Scene& scene, const std::vect
   out.seconds.guides = packed.guide_seconds;
   out.seconds.layout = packed.layout_seconds;
   auto t = clock::now();
-  out.sheets = draw_sheets(scene, out.unfolding, out.layout, out.guides, settings.label_height_mm);
+  out.sheets = draw_sheets(scene, out.unfolding, out.layout, out.guides, settings.label_height_mm, settings.single_sided);
   out.seconds.sheets = since(t);
   t = clock::now();
   out.order = assembly_order(scene, out.unfolding, out.layout, out.guides, ground_components, supports);

@@ -267,7 +267,10 @@ struct Context {
   // The strip inside the inward face along its edge between parameters t0 < t1, `width` wide,
   // its ends chamfered at min(corner angle / 2, 45 degrees) at the face's corners and 45 degrees
   // elsewhere, clipped to the face.
-  Polygon strip(const TapeSide& in, double t0, double t1, double width) const {
+  // With `steep` ends (for short edges, where 45-degree ends would keep a tab shallower than the
+  // minimum depth) the ends are at 75 degrees to the edge; the strip is clipped to the face all the
+  // same, and its tab is tested for overlaps like any other.
+  Polygon strip(const TapeSide& in, double t0, double t1, double width, bool steep = false) const {
     const Polygon poly = face_polygon(in.face);
     const std::size_t n = poly.size(), k = static_cast<std::size_t>(in.slot);
     const Vector2d a = poly[k], b = poly[(k + 1) % n];
@@ -275,11 +278,23 @@ struct Context {
     const double len = (pb - pa).norm();
     const Vector2d dir = (b - a).normalized(), inward = perp(dir);
     const double half_pi4 = kPi / 4.0;
-    const double ca = 1.0 / std::tan(t0 <= 0.0 ? std::min(0.5 * corner_angle(poly, k), half_pi4) : half_pi4);
-    const double cb = 1.0 / std::tan(t1 >= 1.0 ? std::min(0.5 * corner_angle(poly, (k + 1) % n), half_pi4) : half_pi4);
+    const double steep_end = 75.0 * kPi / 180.0;
+    const double ca = 1.0 / std::tan(steep ? steep_end : t0 <= 0.0 ? std::min(0.5 * corner_angle(poly, k), half_pi4) : half_pi4);
+    const double cb = 1.0 / std::tan(steep ? steep_end : t1 >= 1.0 ? std::min(0.5 * corner_angle(poly, (k + 1) % n), half_pi4) : half_pi4);
     const double h = std::min(width, 0.45 * len / (ca + cb));
     Polygon s{pa, pb, pb + h * inward - h * cb * dir, pa + h * inward + h * ca * dir};
     return clip_convex(s, poly);
+  }
+
+  // How far a strip reaches into its face from the edge of slot `in.slot`: its depth (a tab's is
+  // the same, the tab being the strip's image across the edge).
+  double strip_depth(const TapeSide& in, const Polygon& strip_polygon) const {
+    const Polygon poly = face_polygon(in.face);
+    const Vector2d a = poly[static_cast<std::size_t>(in.slot)], b = poly[(static_cast<std::size_t>(in.slot) + 1) % poly.size()];
+    const Vector2d dir = (b - a).normalized();
+    double depth = 0.0;
+    for (const Vector2d& p : strip_polygon) depth = std::max(depth, cross(dir, p - a));
+    return depth;
   }
 
   // One tape pair: the strip on `in` (between parameters t0, t1 of its edge) and its image on
@@ -287,12 +302,14 @@ struct Context {
   struct TapeCandidate {
     Polygon strip, tab;
     Vector2d hinge_from, hinge_to;  // on the tab's piece
+    double depth = 0.0;
     bool clean = false;
+    bool steep = false;
   };
   TapeCandidate tape_candidate(const TapeSide& in, const TapeSide& out_side, double t0, double t1, const Rigid& map,
-                               double width) const {
+                               double width, bool steep = false) const {
     TapeCandidate c;
-    c.strip = strip(in, t0, t1, width);
+    c.strip = strip(in, t0, t1, width, steep);
     if (c.strip.size() < 3) return c;
     for (const Vector2d& p : c.strip) c.tab.push_back(map.apply(p));
     const Polygon poly = face_polygon(in.face);
@@ -300,6 +317,7 @@ struct Context {
     c.hinge_from = map.apply(a + t0 * (b - a));
     c.hinge_to = map.apply(a + t1 * (b - a));
     if (map.mirror) std::reverse(c.tab.begin(), c.tab.end());
+    c.depth = strip_depth(in, c.strip);
     c.clean = !collides(out_side.face.piece, c.tab);
     return c;
   }
@@ -365,21 +383,34 @@ struct Context {
     // Then, at each width, shortened at one end or both (a tab next to a notch of its piece's
     // outline, where the neighbouring face comes round, clears it once it stops short of the
     // corner), before going narrower: glue area is kept wide rather than long.
+    // A tab must reach the minimum depth to be glued (GuideOptions::min_tab_depth_mm): the widths
+    // tried stop there, and a tab shallower than that is not taken. With 45-degree ends a tab is
+    // at most 0.225 of its edge deep; on short edges the same widths are tried again with steep ends.
     constexpr std::array<std::array<double, 2>, 5> kShorten{{{0.0, 0.0}, {0.3, 0.0}, {0.0, 0.3}, {0.3, 0.3}, {0.45, 0.45}}};
+    const double least = std::max(options.min_width_mm, options.min_tab_depth_mm);
     std::optional<std::pair<Try, TapeCandidate>> chosen, fallback;
-    for (double w = options.width_mm; w >= options.min_width_mm - 1e-12 && !chosen; w *= 0.5) {
-      for (const auto& [cut0, cut1] : kShorten) {
-        if (chosen) break;
-        for (const Try& t : tries) {
-          const double span = t.corr.t1 - t.corr.t0;
-          const double t0 = t.corr.t0 + cut0 * span, t1 = t.corr.t1 - cut1 * span;
-          TapeCandidate c = tape_candidate(t.in, t.out, t0, t1, t.corr.map, w);
-          if (c.strip.size() < 3) continue;
-          if (c.clean) {
-            chosen = std::pair{t, c};
-            break;
+    bool deep_enough = false;  // some tab of the minimum depth exists (clean or not)
+    for (const bool steep : {false, true}) {
+      for (double w = options.width_mm; w >= least - 1e-12 && !chosen; w = w > least ? std::max(0.5 * w, least) : 0.0) {
+        for (const auto& [cut0, cut1] : kShorten) {
+          if (chosen) break;
+          for (std::size_t k = 0; k < tries.size(); ++k) {
+            const Try& t = tries[k];
+            const double span = t.corr.t1 - t.corr.t0;
+            const double t0 = t.corr.t0 + cut0 * span, t1 = t.corr.t1 - cut1 * span;
+            TapeCandidate c = tape_candidate(t.in, t.out, t0, t1, t.corr.map, w, steep);
+            if (c.strip.size() < 3) continue;
+            c.steep = steep;
+            const bool deep = c.depth >= options.min_tab_depth_mm - 1e-9;
+            deep_enough = deep_enough || deep;
+            if (c.clean && deep) {
+              chosen = std::pair{t, c};
+              if (k == 1) ++out.stats.tabs_on_partner_side;
+              break;
+            }
+            // The narrowest full-length one with 45-degree ends, if no strip can be taped from behind.
+            if (!steep && cut0 == 0.0 && cut1 == 0.0) fallback = std::pair{t, c};
           }
-          if (cut0 == 0.0 && cut1 == 0.0) fallback = std::pair{t, c};  // the narrowest full-length one
         }
       }
     }
@@ -409,9 +440,12 @@ struct Context {
           g.hinge_angle_rad = angle_rad;
           g.scene_tape = scene_tape;
         }
+        sides[0].depth_mm = strip_depth(tries[0].in, strips[0]);
+        sides[1].depth_mm = strip_depth(tries[1].in, strips[1]);
         push_pair(std::move(sides[0]), std::move(sides[1]));
         count_tape_pair(scene_tape);
         ++out.stats.taped_behind;
+        ++(deep_enough ? out.stats.taped_behind_no_room : out.stats.taped_behind_too_small);
         return;
       }
     }
@@ -443,6 +477,10 @@ struct Context {
     tab.outline_mm = c.tab;
     tab.shaded = SheetSide::Back;
     tab.overlaps = !clean;
+    in.depth_mm = tab.depth_mm = c.depth;
+    ++out.stats.tabs;
+    out.stats.tabs_steep_ends += c.steep;
+    out.stats.tabs_under_min_depth += c.depth < options.min_tab_depth_mm - 1e-9;
     tab.hinge_from = c.hinge_from;
     tab.hinge_to = c.hinge_to;
     // §6.2: the look of the face under the strip goes on the tab's other side, point for point.
@@ -752,6 +790,10 @@ void GuideOptions::validate() const {
   };
   if (!(width_mm > 0.0) || !std::isfinite(width_mm) || width_mm > 50.0) bad("width_mm", width_mm, "must lie in (0, 50] mm");
   if (!(min_width_mm > 0.0) || !(min_width_mm <= width_mm)) bad("min_width_mm", min_width_mm, "must lie in (0, width_mm]");
+  if (!(min_tab_depth_mm > 0.0) || !(min_tab_depth_mm <= width_mm)) {
+    throw InputError("--min-tab-mm " + format_double(min_tab_depth_mm),
+                     "must be positive and at most the tab width (--tab-mm " + format_double(width_mm) + ")");
+  }
   if (!(min_fold_angle_deg >= 0.0) || !(min_fold_angle_deg < 90.0)) bad("min_fold_angle_deg", min_fold_angle_deg, "must lie in [0, 90)");
   if (!(text_height_mm > 0.0) || !(text_height_mm <= 50.0)) bad("text_height_mm", text_height_mm, "must lie in (0, 50] mm");
 }
@@ -842,6 +884,23 @@ bool is_bend_record(const model::Component& component, std::uint32_t record) {
   return std::holds_alternative<model::Bend>(r.operation);
 }
 
+namespace {
+
+// The median and the smallest depth of the glue tabs (Outward tape guides).
+void summarise_tab_depths(Guides& guides) {
+  std::vector<double> depths;
+  for (const Guide& g : guides.guides) {
+    if (g.kind == GuideKind::Tape && g.role == GuideRole::Outward) depths.push_back(g.depth_mm);
+  }
+  if (depths.empty()) return;
+  std::sort(depths.begin(), depths.end());
+  const std::size_t n = depths.size();
+  guides.stats.tab_depth_median_mm = n % 2 == 1 ? depths[n / 2] : 0.5 * (depths[n / 2 - 1] + depths[n / 2]);
+  guides.stats.tab_depth_min_mm = depths.front();
+}
+
+}  // namespace
+
 Guides add_guides(const model::Scene& scene, const Unfolding& unfolding, const GuideOptions& options) {
   options.validate();
   Context ctx(scene, unfolding, options);
@@ -850,6 +909,7 @@ Guides add_guides(const model::Scene& scene, const Unfolding& unfolding, const G
   ctx.scene_tapes();
   ctx.scene_pins();
   ctx.folds();
+  summarise_tab_depths(ctx.out);
   return std::move(ctx.out);
 }
 
@@ -978,11 +1038,16 @@ std::string guides_to_json(const Unfolding& unfolding, const Guides& guides) {
   json doc = {{"format", "papercraft3d-guides"},
               {"version", 1},
               {"options", {{"width_mm", guides.options.width_mm}, {"min_width_mm", guides.options.min_width_mm},
+                           {"min_tab_depth_mm", guides.options.min_tab_depth_mm},
                            {"min_fold_angle_deg", guides.options.min_fold_angle_deg},
                            {"bend_fold_guides", guides.options.bend_fold_guides}}},
               {"summary", {{"pairs", guides.pair_count()}, {"tape_pairs", s.tape_pairs}, {"cut_edge_pairs", s.cut_edge_pairs},
                            {"scene_tape_pairs", s.scene_tape_pairs}, {"pin_pairs", s.pin_pairs}, {"fold_pairs", s.fold_pairs},
                            {"textures_transferred", s.textures_transferred}, {"overlapping", s.overlapping}, {"taped_behind", s.taped_behind},
+                           {"taped_behind_too_small", s.taped_behind_too_small}, {"taped_behind_no_room", s.taped_behind_no_room},
+                           {"tabs", s.tabs}, {"tabs_on_partner_side", s.tabs_on_partner_side},
+                           {"tabs_steep_ends", s.tabs_steep_ends}, {"tabs_under_min_depth", s.tabs_under_min_depth},
+                           {"tab_depth_median_mm", s.tab_depth_median_mm}, {"tab_depth_min_mm", s.tab_depth_min_mm},
                            {"skipped_folds", guides.skipped_folds.size()}, {"skipped_pins", s.skipped_pins},
                            {"skipped_tapes", s.skipped_tapes}}},
               {"guides", list},

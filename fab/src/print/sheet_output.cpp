@@ -485,7 +485,7 @@ std::string render_svg(const SheetDrawing& sheet, SheetSide side, TextureCache& 
 }
 
 std::string render_pdf(const std::vector<SheetDrawing>& sheets, TextureCache& textures,
-                       const std::string& where) {
+                       const std::string& where, bool fronts_only = false) {
   std::string pdf;
   cairo_surface_t* surface = cairo_pdf_surface_create_for_stream(
       append_to_string, &pdf, sheets[0].width_mm * kPointsPerMm, sheets[0].height_mm * kPointsPerMm);
@@ -501,6 +501,7 @@ std::string render_pdf(const std::vector<SheetDrawing>& sheets, TextureCache& te
   try {
     for (std::size_t i = 0; i < sheets.size(); ++i) {
       for (SheetSide side : {SheetSide::Front, SheetSide::Back}) {
+        if (fronts_only && side == SheetSide::Back) continue;
         cairo_pdf_surface_set_size(surface, sheets[i].width_mm * kPointsPerMm,
                                    sheets[i].height_mm * kPointsPerMm);
         const std::string label = sheet_stem(sheets, i) + " " + side_name(side);
@@ -713,6 +714,7 @@ SheetOutputFiles write_sheets(const std::vector<SheetDrawing>& sheets, OutputSet
   for (std::size_t i = 0; i < sheets.size(); ++i) {
     for (SheetSide side : {SheetSide::Front, SheetSide::Back}) {
       if (!options.write_empty_sides && sheets[i].side(side).empty()) continue;
+      if (options.fronts_only && side == SheetSide::Back) continue;
       const std::string stem = sheet_stem(sheets, i) + "-" + side_name(side);
       if (options.png) {
         const std::string name = stem + ".png";
@@ -728,7 +730,7 @@ SheetOutputFiles write_sheets(const std::vector<SheetDrawing>& sheets, OutputSet
     }
   }
   if (options.pdf) {
-    out.add_text(options.pdf_name, render_pdf(sheets, textures, options.pdf_name));
+    out.add_text(options.pdf_name, render_pdf(sheets, textures, options.pdf_name, options.fronts_only));
     files.pdf = options.pdf_name;
   }
   return files;

@@ -334,7 +334,14 @@ void example_scene(const char* file, bool with_supports) {
   std::size_t tabs = 0, folds = 0;
   EXPECT_LE(tape_fold_error_m(scene, u, g, &tabs), 1e-9);
   EXPECT_LE(fold_guide_error(scene, u, g, &folds), 1e-9);
-  EXPECT_EQ(tabs, g.stats.tape_pairs);
+  // Every tape pair is a tab folded onto its strip, or (no tab of the minimum depth fitting) two
+  // strips taped from behind; every tab at least the minimum depth.
+  EXPECT_EQ(tabs, g.stats.tabs);
+  EXPECT_EQ(tabs + g.stats.taped_behind, g.stats.tape_pairs);
+  EXPECT_EQ(g.stats.tabs_under_min_depth, 0u);
+  if (tabs > 0) {
+    EXPECT_GE(g.stats.tab_depth_min_mm, GuideOptions{}.min_tab_depth_mm - 1e-9);
+  }
   EXPECT_EQ(folds, 2 * g.stats.fold_pairs);
   // Transferred textures: the tab's uvs are the strip's, read from the appearance.
   for (const Guide& x : g.guides) {
@@ -364,10 +371,12 @@ void example_scene(const char* file, bool with_supports) {
   // Deterministic.
   EXPECT_EQ(guides_to_json(u, g), guides_to_json(u, add_guides(scene, u)));
   std::printf("%s%s at scale %g: %zu pieces, %d pairs (%zu cut-edge tapes, %zu scene tapes, %zu pins, %zu folds), %zu "
-              "folds skipped, %zu textures transferred, %zu overlapping\n",
+              "folds skipped, %zu textures transferred, %zu overlapping; %zu tabs (median depth %.2f mm), %zu taped from "
+              "behind (%zu too small)\n",
               file, with_supports ? " with supports" : "", scale, u.pieces.size(), g.pair_count(), g.stats.cut_edge_pairs,
               g.stats.scene_tape_pairs, g.stats.pin_pairs, g.stats.fold_pairs, g.skipped_folds.size(),
-              g.stats.textures_transferred, g.stats.overlapping);
+              g.stats.textures_transferred, g.stats.overlapping, g.stats.tabs, g.stats.tab_depth_median_mm,
+              g.stats.taped_behind, g.stats.taped_behind_too_small);
 }
 
 TEST(Guides, ExampleScenes) {
@@ -389,6 +398,15 @@ TEST(Guides, BadOptionsAreRejected) {
   o = {};
   o.min_width_mm = 10.0;
   EXPECT_THROW(o.validate(), InputError);
+  // The minimum tab depth: positive, and at most the tab width.
+  for (const double depth : {0.0, -1.0, 6.5}) {
+    o = {};
+    o.min_tab_depth_mm = depth;
+    EXPECT_THROW(o.validate(), InputError) << depth;
+  }
+  o = {};
+  o.min_tab_depth_mm = 6.0;
+  EXPECT_NO_THROW(o.validate());
 }
 
 }  // namespace

@@ -7,7 +7,9 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <numbers>
+#include <random>
 
 #include "fold_back.hpp"
 #include "papercraft/common/errors.hpp"
@@ -230,7 +232,7 @@ TEST(UnfoldSheet, FaceLargerThanThePrintableAreaNamesItsSizeAndTheLargestScale) 
     EXPECT_NE(m.find("component 'floor'"), std::string::npos) << m;
     EXPECT_NE(m.find("face f0"), std::string::npos) << m;
     EXPECT_NE(m.find("500.0 x 400.0 mm"), std::string::npos) << m;
-    EXPECT_NE(m.find("largest scale at which it fits is 0.4897"), std::string::npos) << m;
+    EXPECT_NE(m.find("largest scale at which every face fits is 0.4897"), std::string::npos) << m;
   }
   EXPECT_EQ(unfold_component(c, "floor", 0, options(0.4897)).pieces.size(), 1u);
   EXPECT_THROW(unfold_component(c, "floor", 0, options(0.4898)), InputError);
@@ -354,7 +356,7 @@ void unfold_example_scene(const char* file, const char* ground) {
   } catch (const InputError& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("component '" + std::string(ground) + "': face f0"), std::string::npos) << m;
-    EXPECT_NE(m.find("largest scale at which it fits is"), std::string::npos) << m;
+    EXPECT_NE(m.find("largest scale at which every face fits is"), std::string::npos) << m;
   }
   const ScaleLimit limit = largest_fitting_scale(scene, letter());
   EXPECT_EQ(limit.component, ground);
@@ -517,7 +519,7 @@ TEST(DebianMeshes, AHigherConcaveWeightCutsFewerConcaveEdges) {
 
 // `papercraft unfold`'s tabs on real meshes: a tape-guide pair (strip + glue tab) on every cut edge,
 // the tabs packed with their pieces and kept clear of every other piece, no tab over a face of its
-// own piece (tried on both sides, shortened, narrowed to 1.5 mm; where none fits, the edge is
+// own piece (tried on both sides, shortened, narrowed down to a depth of 3 mm; where none fits, the edge is
 // marked on both faces to be taped from behind - those are counted; the Blender add-on's tabs
 // over faces for the same meshes are in bench/blender/README.md).
 TEST(DebianMeshes, EveryCutEdgeGetsATabPackedClearOfTheOtherPieces) {
@@ -528,7 +530,8 @@ TEST(DebianMeshes, EveryCutEdgeGetsATabPackedClearOfTheOtherPieces) {
     double scale;
     std::size_t taped_behind;  // edges with no room for a tab (measured)
   };
-  for (const Case& m : {Case{"sphere.off", 0.15, 0}, Case{"pig.off", 0.15, 25}, Case{"elephant.off", 0.15, 263}}) {
+    // With tabs at least 3 mm deep (GuideOptions::min_tab_depth_mm): measured.
+  for (const Case& m : {Case{"sphere.off", 0.15, 66}, Case{"pig.off", 0.15, 144}, Case{"elephant.off", 0.15, 2564}}) {
     SCOPED_TRACE(m.file);
     const model::Scene scene = mesh_scene(m.file, m.file);
     const FabricationSettings settings = settings_with_tabs_mm(5.0);
@@ -560,6 +563,30 @@ TEST(DebianMeshes, EveryCutEdgeGetsATabPackedClearOfTheOtherPieces) {
     }
     EXPECT_EQ(behind, 2 * m.taped_behind);
     EXPECT_GT(l.attachment_area_mm2(), 0.0);
+    // Every glue tab is at least the minimum depth, measured here from its hinge; the edges that
+    // got none are counted by why.
+    EXPECT_EQ(g.stats.taped_behind, g.stats.taped_behind_too_small + g.stats.taped_behind_no_room);
+    EXPECT_EQ(g.stats.tabs + g.stats.taped_behind, g.stats.cut_edge_pairs);
+    EXPECT_EQ(g.stats.tabs_under_min_depth, 0u);
+    std::size_t tabs = 0;
+    for (const Guide& guide : g.guides) {
+      if (guide.kind != GuideKind::Tape || guide.role != GuideRole::Outward) continue;
+      ++tabs;
+      const Eigen::Vector2d d = (guide.hinge_to - guide.hinge_from).normalized();
+      double depth = 0.0;
+      for (const Eigen::Vector2d& q : guide.outline_mm) {
+        const Eigen::Vector2d r = q - guide.hinge_from;
+        depth = std::max(depth, std::abs(d.x() * r.y() - d.y() * r.x()));
+      }
+      EXPECT_GE(depth, settings.guides.min_tab_depth_mm - 1e-9) << "guide " << guide.number;
+      EXPECT_NEAR(depth, guide.depth_mm, 1e-9) << "guide " << guide.number;
+    }
+    EXPECT_EQ(tabs, g.stats.tabs);
+    std::printf("%s at %g: tabs at least %g mm deep: %zu (median %.2f mm, %zu on the partner's side, %zu steep ends); "
+                "taped from behind %zu (%zu too small, %zu no room)\n",
+                m.file, m.scale, settings.guides.min_tab_depth_mm, g.stats.tabs, g.stats.tab_depth_median_mm,
+                g.stats.tabs_on_partner_side, g.stats.tabs_steep_ends, g.stats.taped_behind, g.stats.taped_behind_too_small,
+                g.stats.taped_behind_no_room);
     std::printf("%s at %g: %zu pieces, %zu tabs, %zu edges taped from behind, %d sheets, paper use %.3f "
                 "(tabs %.0f mm2)\n",
                 m.file, m.scale, u.pieces.size(), n.outward, g.stats.taped_behind, l.sheet_count, l.paper_use(u),
@@ -601,8 +628,9 @@ TEST(DebianMeshes, SmallerPiecesAreTriedWhenTheSheetsExceedTheAreasLowerBound) {
   EXPECT_NEAR(bare.layout.paper_use(bare.unfolding), 6 * 6400.0 / (195.9 * 259.4), 1e-9);
 }
 
-// Edges with no room for a tab (CGAL's pig at 0.15: 25) are taped from behind: the assembly order
-// names each such pair once, in the step that tapes the closed-up edges, and says how.
+// Edges with no room for a tab at least 3 mm deep (CGAL's pig at 0.15: 144) are taped from behind:
+// the assembly order names each such pair once, in the step that tapes the closed-up edges, and
+// says how.
 TEST(DebianMeshes, EdgesTapedFromBehindAreNamedOnceInTheAssemblyOrder) {
   if (!fs::exists(kCgalData)) GTEST_SKIP() << "needs the Debian package libcgal-demo (" << kCgalData << ")";
   const model::Scene scene = mesh_scene("pig.off", "pig");
@@ -612,7 +640,7 @@ TEST(DebianMeshes, EdgesTapedFromBehindAreNamedOnceInTheAssemblyOrder) {
   o.printable = guided_printable_area(settings);
   const Unfolding u = unfold_scene(scene, o);
   const Guides g = add_guides(scene, u, settings.guides);
-  ASSERT_EQ(g.stats.taped_behind, 25u);
+  ASSERT_EQ(g.stats.taped_behind, 144u);  // with tabs at least 3 mm deep
   const SheetLayout l = layout_pieces(u, settings.sheet, guide_attachments(u, g));
   const AssemblyOrder order = assembly_order(scene, u, l, g, {}, {});
   std::map<int, int> steps_of;  // guide number -> steps naming it
@@ -626,7 +654,7 @@ TEST(DebianMeshes, EdgesTapedFromBehindAreNamedOnceInTheAssemblyOrder) {
   for (const Guide& guide : g.guides) {
     if (guide.behind) behind.insert(guide.number);
   }
-  EXPECT_EQ(behind.size(), 25u);
+  EXPECT_EQ(behind.size(), 144u);
   for (int n : behind) EXPECT_EQ(steps_of[n], 1) << "guide " << n;
   for (int n = 1; n <= g.pair_count(); ++n) EXPECT_EQ(steps_of[n], 1) << "guide " << n;
 }
@@ -681,6 +709,273 @@ TEST(UnfoldMesh, APieceWithAHoleIsDrawnAsItsOutlineWithTheHoleCutOut) {
     }
   }
   EXPECT_NO_THROW(validate_sheet(sheets[0]));
+}
+
+
+// --- any turn (the fit check and the message) and the sizes people ask for -------------------
+
+// The largest factor by which a polygon can grow and fit a w x h area, from a sweep of 20,000
+// turns in [0, pi): the test's own figure, apart from fab's rotating calipers.
+double swept_fit_factor(const std::vector<Eigen::Vector2d>& poly, double w, double h) {
+  double best = 0.0;
+  for (int i = 0; i < 20000; ++i) {
+    const double t = i * std::numbers::pi / 20000.0, c = std::cos(t), s = std::sin(t);
+    Eigen::AlignedBox2d box;
+    for (const Eigen::Vector2d& p : poly) box.extend(Eigen::Vector2d(c * p.x() - s * p.y(), s * p.x() + c * p.y()));
+    best = std::max(best, std::min(w / box.sizes().x(), h / box.sizes().y()));
+  }
+  return best;
+}
+
+TEST(AnyTurn, LargestFittingScaleIsTheBestOfEveryTurn) {
+  // Twenty convex polygons (seeded), long and thin to nearly round, each one face of a mesh.
+  std::mt19937 rng(22);
+  auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * (rng() / 4294967296.0); };
+  for (int trial = 0; trial < 20; ++trial) {
+    const double a = uniform(0.2, 0.6), b = uniform(0.01, 0.3), tilt = uniform(0.0, 3.0);
+    std::vector<double> angles;
+    for (int k = 0; k < 7; ++k) angles.push_back(uniform(0.0, 2 * std::numbers::pi));
+    std::sort(angles.begin(), angles.end());
+    std::vector<Eigen::Vector3d> points;
+    std::vector<Eigen::Vector2d> mm;
+    std::vector<std::uint32_t> face;
+    for (double t : angles) {
+      const Eigen::Vector2d q(a * std::cos(t), b * std::sin(t));
+      const Eigen::Vector2d r(std::cos(tilt) * q.x() - std::sin(tilt) * q.y(), std::sin(tilt) * q.x() + std::cos(tilt) * q.y());
+      face.push_back(static_cast<std::uint32_t>(points.size()));
+      points.push_back(Eigen::Vector3d(r.x(), r.y(), 0.0));
+      mm.push_back(1000.0 * r);
+    }
+    model::Scene scene;
+    scene.add_component("polygon").component = mesh(points, {face});
+    const ScaleLimit limit = largest_fitting_scale(scene, letter());
+    const double swept = swept_fit_factor(mm, letter().width_mm, letter().height_mm);
+    // Never below the sweep (but for the 1e-6 mm placement inset), and not above it by more than
+    // the sweep's step can miss.
+    EXPECT_GE(limit.scale, swept * (1 - 1e-7)) << trial;
+    EXPECT_LE(limit.scale, swept * (1 + 2e-3)) << trial;
+    // The limit is one at which the face really fits, and 0.1 % more is one at which it does not.
+    EXPECT_NO_THROW(unfold_scene(scene, options(limit.scale * (1 - 1e-6)))) << trial;
+    EXPECT_THROW(unfold_scene(scene, options(limit.scale * 1.001)), InputError) << trial;
+  }
+}
+
+TEST(AnyTurn, ALongThinFaceFitsLetterAlongItsDiagonal) {
+  // 300 x 31 mm: longer than Letter's 279.4 mm. Inside 5 mm margins (205.9 x 269.4 mm) it fits
+  // turned about 54 degrees (the factor is 1.029 by the test's sweep); inside 10 mm margins
+  // (195.9 x 259.4 mm) it does not (0.98686), and the message says so.
+  Component c;
+  model::apply(c, rectangle(0.300, 0.031));
+  SheetSpec five;
+  five.margin_mm = 5.0;
+  UnfoldOptions o = options(1.0);
+  o.printable = five.printable();
+  const Unfolding u = unfold_component(c, "strip", 0, o);
+  ASSERT_EQ(u.pieces.size(), 1u);
+  const SheetLayout l = layout_pieces(u, five);
+  EXPECT_EQ(l.sheet_count, 1);
+  EXPECT_EQ(check_layout(u, l), "");
+  const double deg = std::fmod(std::abs(l.placements[0].rotation_rad) * 180.0 / std::numbers::pi, 90.0);
+  EXPECT_GT(deg, 30.0) << deg;
+  EXPECT_LT(deg, 60.0) << deg;
+  std::vector<std::vector<Eigen::Vector2d>> on_sheet;
+  for (const Piece& p : u.pieces) on_sheet.push_back(l.placed_vertices(p));
+  EXPECT_LE(fold_back(u, on_sheet, 0, c, 1.0).relative(), 1e-9);
+  try {
+    unfold_component(c, "strip", 0, options(1.0));
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("300.0 x 31.0 mm at scale 1 and does not fit"), std::string::npos) << m;
+    EXPECT_NE(m.find("at any turn"), std::string::npos) << m;
+    EXPECT_NE(m.find("The largest scale at which every face fits is 0.9868"), std::string::npos) << m;
+  }
+  const Unfolding fits = unfold_component(c, "strip", 0, options(0.9868));
+  EXPECT_EQ(check_layout(fits, layout_pieces(fits, SheetSpec{})), "");
+  EXPECT_THROW(unfold_component(c, "strip", 0, options(0.9869)), InputError);
+}
+
+TEST(AnyTurn, TheSuggestedScaleIsOneAtWhichEveryFaceOfTheSceneFits) {
+  // 'a' (300 x 240 mm) fails first, at up to 0.8162 (195.9 / 240); 'b' (600 x 490 mm) needs
+  // 0.3997 (195.9 / 490 = 0.39979).
+  model::Scene scene;
+  model::apply(scene.add_component("a").component, rectangle(0.30, 0.24));
+  model::apply(scene.add_component("b").component, rectangle(0.60, 0.49));
+  std::string m;
+  try {
+    unfold_scene(scene, options(1.0));
+  } catch (const InputError& e) {
+    m = e.what();
+  }
+  EXPECT_NE(m.find("component 'a': face f0 is 300.0 x 240.0 mm"), std::string::npos) << m;
+  EXPECT_NE(m.find("The largest scale at which every face fits is 0.3997 (limited by face f0 of 'b')"), std::string::npos)
+      << m;
+  const Unfolding u = unfold_scene(scene, options(0.3997));
+  EXPECT_EQ(u.pieces.size(), 2u);
+  EXPECT_THROW(unfold_scene(scene, options(0.3999)), InputError);
+  // Only 'a': its own limit.
+  try {
+    unfold_scene(scene, options(1.0), {"a"});
+  } catch (const InputError& e) {
+    m = e.what();
+  }
+  EXPECT_NE(m.find("every face fits is 0.8162"), std::string::npos) << m;
+  EXPECT_EQ(m.find("limited by"), std::string::npos) << m;
+}
+
+// A closed box of w x d x h metres, six quads.
+Component box(double w, double d, double h) {
+  std::vector<Eigen::Vector3d> p;
+  for (int i = 0; i < 8; ++i) p.push_back(Eigen::Vector3d(w * (i & 1), d * ((i >> 1) & 1), h * ((i >> 2) & 1)));
+  return mesh(p, {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}});
+}
+
+TEST(Sizes, SizeMmPrintsTheLargestSideAtThatSize) {
+  model::Scene scene;
+  scene.add_component("box").component = box(0.2, 0.1, 0.05);
+  EXPECT_DOUBLE_EQ(largest_dimension_m(scene), 0.2);
+  const double s = scale_for_size(scene, 150.0);
+  EXPECT_NEAR(s, 0.75, 1e-12);
+  const Unfolding u = unfold_scene(scene, options(s));
+  const SheetLayout l = layout_pieces(u, SheetSpec{});
+  ASSERT_EQ(check_layout(u, l), "");
+  // Measured on the sheet: the longest printed edge is the box's 200 mm side, now 150 mm.
+  double longest = 0.0;
+  for (const Piece& p : u.pieces) {
+    const std::vector<Eigen::Vector2d> v = l.placed_vertices(p);
+    for (const PieceFace& f : p.faces) {
+      for (std::size_t i = 0; i < f.corners.size(); ++i) {
+        longest = std::max(longest, (v[static_cast<std::size_t>(f.corners[i])] -
+                                     v[static_cast<std::size_t>(f.corners[(i + 1) % f.corners.size()])])
+                                        .norm());
+      }
+    }
+  }
+  EXPECT_NEAR(longest, 150.0, 0.1);
+  std::vector<std::vector<Eigen::Vector2d>> on_sheet;
+  for (const Piece& p : u.pieces) on_sheet.push_back(l.placed_vertices(p));
+  EXPECT_LE(fold_back(u, on_sheet, 0, scene.components()[0].component, s).relative(), 1e-9);
+  for (const double bad : {0.0, -5.0, std::numeric_limits<double>::infinity()}) {
+    EXPECT_THROW(scale_for_size(scene, bad), InputError) << bad;
+  }
+  EXPECT_THROW(largest_dimension_m(model::Scene{}), InputError);
+}
+
+TEST(Sizes, FitSheetsFindsALargestScaleThatFitsWhereASlightlyLargerOneDoesNot) {
+  model::Scene scene;
+  scene.add_component("box").component = box(1.0, 0.6, 0.4);
+  FabricationSettings settings;
+  auto unfold_at = [&](double scale, const PrintableArea& area) {
+    UnfoldOptions o;
+    o.scale = scale;
+    o.printable = area;
+    return unfold_scene(scene, o);
+  };
+  double previous = 0.0;
+  for (const int sheets : {1, 2}) {
+    SCOPED_TRACE(sheets);
+    SheetFitOptions fo;
+    fo.sheets = sheets;
+    const SheetFit fit = largest_scale_for_sheets(unfold_at, scene, {}, settings, fo);
+    EXPECT_EQ(fit.status, SheetFit::Status::Fits) << fit.reason;
+    EXPECT_LE(fit.packed.layout.sheet_count, sheets);
+    EXPECT_DOUBLE_EQ(fit.packed.unfolding.scale, fit.scale);
+    EXPECT_GT(fit.scale, previous);
+    previous = fit.scale;
+    // A scale tried just above it (within 1 %) took more sheets, and does so again when packed anew.
+    double above = 0.0;
+    for (const auto& [scale, n] : fit.tried) {
+      if (scale > fit.scale && n > sheets && (above == 0.0 || scale < above)) above = scale;
+    }
+    ASSERT_GT(above, 0.0);
+    EXPECT_LE(above, 1.01 * fit.scale);
+    const PackedPieces again = unfold_and_pack([&](const PrintableArea& a) { return unfold_at(above, a); }, scene, settings);
+    EXPECT_GT(again.layout.sheet_count, sheets);
+    std::printf("--fit-sheets %d: scale %.6g (%zu tried), %.6g takes %d sheets\n", sheets, fit.scale, fit.tried.size(),
+                above, again.layout.sheet_count);
+  }
+  // One face that fits at its largest scale: that scale.
+  model::Scene card;
+  model::apply(card.add_component("card").component, rectangle(0.5, 0.4));
+  SheetFitOptions one;
+  const SheetFit fit = largest_scale_for_sheets(
+      [&](double scale, const PrintableArea& area) {
+        UnfoldOptions o;
+        o.scale = scale;
+        o.printable = area;
+        return unfold_scene(card, o);
+      },
+      card, {}, settings, one);
+  EXPECT_EQ(fit.status, SheetFit::Status::LargestFace);
+  EXPECT_EQ(fit.tried.size(), 1u);
+  SheetFitOptions none;
+  none.sheets = 0;
+  EXPECT_THROW(none.validate(), InputError);
+}
+
+
+// Numbers a builder can read (CGAL's pig at 150 mm, where tabs are small): every guide number is at
+// least 2 mm high, inside its guide where it fits and else beside it, on the face the guide lies on
+// or is hinged to; single-sided, every guide and label is on the front and the backs are empty.
+TEST(DebianMeshes, GuideNumbersAreAtLeastTwoMillimetresAndSingleSidedPutsEverythingOnTheFront) {
+  if (!fs::exists(kCgalData)) GTEST_SKIP() << "needs the Debian package libcgal-demo (" << kCgalData << ")";
+  const model::Scene scene = mesh_scene("pig.off", "pig");
+  FabricationSettings settings;
+  UnfoldOptions o;
+  o.scale = scale_for_size(scene, 150.0);
+  o.printable = guided_printable_area(settings);
+  const Unfolding u = unfold_scene(scene, o);
+  const Guides g = add_guides(scene, u, settings.guides);
+  const SheetLayout l = layout_pieces(u, settings.sheet, guide_attachments(u, g));
+  std::size_t beside = 0;
+  for (const bool single : {false, true}) {
+    SCOPED_TRACE(single);
+    const std::vector<SheetDrawing> sheets = draw_sheets(scene, u, l, g, settings.label_height_mm, single);
+    std::size_t front_texts = 0, back_texts = 0;
+    for (const SheetDrawing& d : sheets) {
+      for (const SheetText& t : d.front.texts) EXPECT_GE(t.height_mm, 2.0) << t.text;
+      for (const SheetText& t : d.back.texts) EXPECT_GE(t.height_mm, 2.0) << t.text;
+      front_texts += d.front.texts.size();
+      back_texts += d.back.texts.size();
+      if (single) {
+        EXPECT_TRUE(d.back.empty());
+      }
+      EXPECT_NO_THROW(validate_sheet(d));
+    }
+    // One number per guide and one label per piece, on the side each is printed on.
+    EXPECT_EQ(front_texts + back_texts, g.guides.size() + u.pieces.size());
+    if (single) {
+      EXPECT_EQ(back_texts, 0u);
+    }
+  }
+  // Where the numbers go, from the sheets: every number of a guide of at most 4 mm2 (too small for
+  // a 2 mm number) lies outside its guide.
+  const std::vector<SheetDrawing> sheets = draw_sheets(scene, u, l, g, settings.label_height_mm, false);
+  for (const Guide& guide : g.guides) {
+    const Placement& pl = l.placements[static_cast<std::size_t>(guide.piece)];
+    std::vector<Eigen::Vector2d> poly;
+    for (const Eigen::Vector2d& q : guide.outline_mm) poly.push_back(pl.apply(q));
+    double area = 0.0;
+    for (std::size_t i = 0; i < poly.size(); ++i) area += 0.5 * (poly[i].x() * poly[(i + 1) % poly.size()].y() - poly[(i + 1) % poly.size()].x() * poly[i].y());
+    if (area > 4.0) continue;
+    const SheetSideDrawing& side = guide.shaded == SheetSide::Front ? sheets[static_cast<std::size_t>(pl.sheet)].front
+                                                                    : sheets[static_cast<std::size_t>(pl.sheet)].back;
+    bool found = false;
+    for (const SheetText& t : side.texts) {
+      if (t.text != std::to_string(guide.number)) continue;
+      found = true;
+      bool inside = true;
+      for (std::size_t i = 0; i < poly.size(); ++i) {
+        const Eigen::Vector2d e = poly[(i + 1) % poly.size()] - poly[i], r = t.position - poly[i];
+        inside = inside && e.x() * r.y() - e.y() * r.x() >= 0.0;
+      }
+      beside += !inside;
+      EXPECT_FALSE(inside) << "guide " << guide.number;
+    }
+    EXPECT_TRUE(found) << "guide " << guide.number;
+  }
+  EXPECT_GT(beside, 0u);
+  std::printf("pig at 150 mm: %zu guides, %zu numbers of small guides printed beside them\n", g.guides.size(), beside);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 // on the other side; back: every face in its component's back colour, the piece label
 // (P<id + 1> and the component) at the centre of its largest face.
 
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <utility>
@@ -32,6 +33,9 @@ struct FabricationSettings {
   double scale = 1.0;   // printed size over model size
   GuideOptions guides;
   double label_height_mm = 3.0;
+  /// Single-sided printing: every guide (green, with its number) and every piece label on the
+  /// front, no backs (no transferred looks); `--single-sided`.
+  bool single_sided = false;
 };
 
 struct FabricationTimes {
@@ -81,6 +85,40 @@ struct PackedPieces {
 PackedPieces unfold_and_pack(const std::function<Unfolding(const PrintableArea&)>& unfold, const model::Scene& scene,
                              const FabricationSettings& settings, bool with_guides = true);
 
+/// `--fit-sheets N`: the largest scale at which the pieces, with their tabs, are packed on at most
+/// `sheets` sheets.
+struct SheetFitOptions {
+  int sheets = 1;
+  int max_trials = 24;  // unfold-and-pack runs at most (each one a full unfold_and_pack)
+  /// The search stops once the scales that fit and do not fit are closer than this, relative.
+  double precision = 0.002;
+  void validate() const;  // InputError naming --fit-sheets or the bad value
+};
+
+struct SheetFit {
+  enum class Status : std::uint8_t {
+    Fits,         // `scale` fits; the next larger scale tried did not (or none fits better)
+    LargestFace,  // the largest scale at which every face fits already fits the sheets
+  };
+  Status status = Status::Fits;
+  std::string reason;
+  double scale = 0.0;  // rounded down to 4 significant digits
+  PackedPieces packed;  // at `scale`
+  std::vector<std::pair<double, int>> tried;  // (scale, sheets), in the order tried
+};
+
+/// Searches the scale (`unfold_at(scale, area)` unfolds at a scale for a printable area, as
+/// unfold_and_pack's `unfold`): starts at the largest scale at which every face fits
+/// (largest_fitting_scale), then the scale at which the faces alone would fill the sheets, then
+/// down by 0.7 until one fits, then bisects between the largest that fit and the smallest that did
+/// not, on scales rounded down to 4 significant digits (deterministic). Sheet counts are not
+/// strictly monotonic in the scale, so this is the largest found, not a proof that no larger one
+/// fits. InputError if no scale tried fits (naming the smallest tried and its sheets).
+SheetFit largest_scale_for_sheets(const std::function<Unfolding(double, const PrintableArea&)>& unfold_at,
+                                  const model::Scene& scene, const std::vector<std::string>& only,
+                                  const FabricationSettings& settings, const SheetFitOptions& options,
+                                  bool with_guides = true);
+
 /// Unfolds, lays out, guides, draws and orders `scene` (with its supports as components).
 /// Runs check_unfolding, check_layout and check_guides (InvariantError if one fails).
 /// InputError from the unfolding (a face too large at this scale names itself and the largest
@@ -89,8 +127,10 @@ Fabrication fabricate_supported_scene(const model::Scene& scene, const std::vect
                                       const std::vector<AssemblySupport>& supports, const FabricationSettings& settings);
 
 /// The drawings of every sheet of a layout (names sheet_name(k)).
+/// Guide numbers are at least 2 mm high, inside their guide where they fit and beside it (on the
+/// face it lies on or is hinged to) where not. `single_sided`: FabricationSettings::single_sided.
 std::vector<SheetDrawing> draw_sheets(const model::Scene& scene, const Unfolding& unfolding, const SheetLayout& layout,
-                                      const Guides& guides, double label_height_mm = 3.0);
+                                      const Guides& guides, double label_height_mm = 3.0, bool single_sided = false);
 
 /// write_sheets (sheet_output.hpp) with the 300 dpi PNGs rasterised on `threads` threads (0: one per
 /// core) while the PDF and SVGs are drawn: the same files, byte for byte, staged into `out`. The PNGs

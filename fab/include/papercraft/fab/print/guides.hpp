@@ -97,6 +97,8 @@ struct Guide {
   /// its piece, both guides are Inward strips on their own faces, shaded on the back, to be taped
   /// across from behind (their outlines need not match).
   bool behind = false;
+  /// Tape guides: how far the outline reaches from its edge (its hinge, for a tab), mm.
+  double depth_mm = 0.0;
   /// The relation it comes from: Tape guides of a cut edge name no scene relation (-1); scene
   /// tapes and pins give their index in Scene::tapes / Scene::pins.
   int scene_tape = -1, scene_pin = -1;
@@ -112,6 +114,11 @@ struct SkippedFold {
 struct GuideOptions {
   double width_mm = 6.0;        // tape strips and tabs: at most this wide; fold guides: this long
   double min_width_mm = 1.5;    // tabs are narrowed (halved) down to this to avoid overlaps
+  /// A glue tab shallower than this (its depth: how far it reaches from its hinge) is too small
+  /// to glue by hand: such an edge gets its tab on the partner's side, or else is taped from
+  /// behind (counted in GuideStats). 3 mm: the tab depth this testbed takes as the least a person
+  /// glues reliably (an assumption, not a published figure; `--min-tab-mm` sets it).
+  double min_tab_depth_mm = 3.0;
   double min_fold_angle_deg = 5.0;  // folds flatter than this need no guide
   /// Fold guides for the strips of bends (§4.1 bends; their shape is set by curvature supports,
   /// §5.1, so the paper's guides are for plain folds). Off by default.
@@ -126,6 +133,16 @@ struct GuideStats {
   std::size_t textures_transferred = 0;
   std::size_t overlapping = 0;  // guides kept although they overlap (Guide::overlaps)
   std::size_t taped_behind = 0;  // tape pairs with no room for a tab, taped from behind (Guide::behind)
+  /// Of those: edges where no tab of the minimum depth can be made on either side (the edge too
+  /// short even with steep ends, or the face under the strip too narrow), and edges where one can
+  /// but every such tab would overlap the piece or another tab.
+  std::size_t taped_behind_too_small = 0, taped_behind_no_room = 0;
+  std::size_t tabs = 0;                // glue tabs of tape pairs (Outward tape guides)
+  std::size_t tabs_on_partner_side = 0;  // of those, on the side the pair's order names second
+  std::size_t tabs_steep_ends = 0;     // of those, with ends steepened to reach the minimum depth
+  std::size_t tabs_under_min_depth = 0;  // tabs kept although shallower (only with `overlapping`)
+  double tab_depth_median_mm = 0.0;    // median depth of the tabs (0 with none)
+  double tab_depth_min_mm = 0.0;       // smallest depth of a tab (0 with none)
   std::size_t skipped_pins = 0, skipped_tapes = 0;
 };
 

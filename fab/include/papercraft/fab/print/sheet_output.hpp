@@ -24,6 +24,8 @@ struct SheetOutputOptions {
   /// Empty sides are still written (a duplex printer needs every back page to keep the pairing);
   /// set false to skip the PNG/SVG files of sides with nothing on them (the PDF keeps them).
   bool write_empty_sides = true;
+  /// Single-sided printing: only the fronts are written, and the PDF has one page per sheet.
+  bool fronts_only = false;
   void validate() const;
 };
 

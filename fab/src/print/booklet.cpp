@@ -1,0 +1,490 @@
+// The illustrated assembly booklet (PaperCraft3D §6.4); see booklet.hpp and docs/booklet.md.
+#include "papercraft/fab/print/booklet.hpp"
+
+#include <cairo-ft.h>
+#include <cairo-pdf.h>
+#include <cairo.h>
+#include <ft2build.h>
+#include FT_FREETYPE_H
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "papercraft/common/errors.hpp"
+
+namespace papercraft::fab {
+namespace {
+
+using Json = nlohmann::json;
+
+// Markdown's emphasis out: the booklet prints plain text.
+std::string plain(std::string text) {
+  text.erase(std::remove(text.begin(), text.end(), '*'), text.end());
+  return text;
+}
+
+std::string numbers_text(const std::vector<int>& n) {
+  std::string out;
+  for (std::size_t i = 0; i < n.size(); ++i) out += (i == 0 ? "" : i + 1 == n.size() ? " and " : ", ") + std::to_string(n[i]);
+  return out;
+}
+
+std::string labels_text(const std::vector<int>& pieces) {
+  std::vector<int> ids;
+  for (int p : pieces) ids.push_back(p + 1);
+  std::string out;
+  for (std::size_t i = 0; i < ids.size(); ++i) out += (i == 0 ? "P" : i + 1 == ids.size() ? " and P" : ", P") + std::to_string(ids[i]);
+  return (pieces.size() == 1 ? "piece " : "pieces ") + out;
+}
+
+// The group a step belongs to: its component (a model's mount: the model), and what kind of work.
+BookletGroup::Kind kind_of(AssemblyStep::Kind k) {
+  switch (k) {
+    case AssemblyStep::Kind::PlaceGround: return BookletGroup::Kind::Ground;
+    case AssemblyStep::Kind::PlaceSupport: return BookletGroup::Kind::Support;
+    case AssemblyStep::Kind::MountModel: return BookletGroup::Kind::Mount;
+    case AssemblyStep::Kind::CurvatureSupport: return BookletGroup::Kind::Curvature;
+    default: return BookletGroup::Kind::Build;
+  }
+}
+
+// Where each guide number sits in the scene (model metres): a tape guide at the middle of its edge,
+// a pin guide at its face's centre, a fold guide at its vertex. The pair's first guide decides.
+std::map<int, Eigen::Vector3d> guide_anchors(const model::Scene& scene, const Fabrication& f) {
+  std::map<int, Eigen::Vector3d> out;
+  for (const Guide& g : f.guides.guides) {
+    if (out.count(g.number)) continue;
+    const Piece& piece = f.unfolding.pieces[static_cast<std::size_t>(g.piece)];
+    if (piece.component < 0) continue;
+    const model::Component& c = scene.components()[static_cast<std::size_t>(piece.component)].component;
+    if (g.kind == GuideKind::Tape && g.edge.valid()) {
+      const model::Edge& e = c.edge(g.edge);
+      out[g.number] = 0.5 * (c.position(e.vertices[0]) + c.position(e.vertices[1]));
+    } else if (g.kind == GuideKind::Fold && g.vertex.valid()) {
+      out[g.number] = c.position(g.vertex);
+    } else {
+      out[g.number] = c.face_centroid(piece.faces[static_cast<std::size_t>(g.face)].source);
+    }
+  }
+  return out;
+}
+
+// The plain-language line of a group, from its steps.
+std::string group_line(const BookletGroup& g, const std::vector<const AssemblyStep*>& steps) {
+  std::vector<int> join, close, attach;
+  bool folds = false, stands = false;
+  for (const AssemblyStep* s : steps) {
+    switch (s->kind) {
+      case AssemblyStep::Kind::JoinPieces: join.insert(join.end(), s->guides.begin(), s->guides.end()); break;
+      case AssemblyStep::Kind::Fold: folds = true; break;
+      case AssemblyStep::Kind::TapeFolded: close.insert(close.end(), s->guides.begin(), s->guides.end()); break;
+      default:
+        attach.insert(attach.end(), s->guides.begin(), s->guides.end());
+        stands = stands || (s->kind == AssemblyStep::Kind::PlaceSupport && s->guides.empty());
+        break;
+    }
+  }
+  std::vector<std::string> parts;
+  if (!join.empty()) parts.push_back("glue its pieces together, green tab onto green strip, at " + numbers_text(join));
+  if (folds) parts.push_back("fold it along the dashed (towards you) and dash-dot (away) lines");
+  if (!close.empty()) parts.push_back("close it with tab" + std::string(close.size() == 1 ? " " : "s ") + numbers_text(close));
+  switch (g.kind) {
+    case BookletGroup::Kind::Ground: parts.push_back("lay it flat where the picture shows it"); break;
+    case BookletGroup::Kind::Support:
+      parts.push_back(stands ? "stand it on the bare ground where the picture shows it"
+                             : "glue it onto the ground, matching number" + std::string(attach.size() == 1 ? " " : "s ") +
+                                   numbers_text(attach));
+      break;
+    case BookletGroup::Kind::Mount:
+      parts.push_back(attach.empty() ? "set it in its place"
+                                     : "glue it onto its supports and the ground, matching number" +
+                                           std::string(attach.size() == 1 ? " " : "s ") + numbers_text(attach));
+      break;
+    case BookletGroup::Kind::Curvature: parts.push_back("glue it between the end strips of its bend at " + numbers_text(attach)); break;
+    case BookletGroup::Kind::Build:
+      if (!attach.empty()) parts.push_back("glue it to the parts already built at " + numbers_text(attach));
+      break;
+  }
+  std::string line = g.pieces.empty() ? std::string("Take the finished parts") : "Take " + labels_text(g.pieces);
+  for (std::size_t i = 0; i < parts.size(); ++i) line += (i == 0 ? ": " : i + 1 == parts.size() ? ", then " : ", ") + parts[i];
+  return line + ".";
+}
+
+std::string group_title(BookletGroup::Kind kind, const std::string& component) {
+  switch (kind) {
+    case BookletGroup::Kind::Ground: return "Lay the ground part '" + component + "'";
+    case BookletGroup::Kind::Support: return "Build and glue the support '" + component + "'";
+    case BookletGroup::Kind::Mount: return "Attach the model '" + component + "'";
+    case BookletGroup::Kind::Curvature: return "Brace the bend with '" + component + "'";
+    case BookletGroup::Kind::Build: break;
+  }
+  return "Build '" + component + "'";
+}
+
+}  // namespace
+
+std::string to_string(BookletGroup::Kind kind) {
+  switch (kind) {
+    case BookletGroup::Kind::Ground: return "ground";
+    case BookletGroup::Kind::Support: return "support";
+    case BookletGroup::Kind::Build: return "build";
+    case BookletGroup::Kind::Mount: return "mount";
+    case BookletGroup::Kind::Curvature: return "curvature";
+  }
+  return "?";
+}
+
+BookletPlan plan_booklet(const model::Scene& scene, const Fabrication& f, const std::string& scene_file) {
+  BookletPlan plan;
+  plan.title = scene.name;
+  plan.scene_file = scene_file;
+  for (const model::Camera& v : scene.views) plan.views.push_back(v.name);
+  plan.sheet_count = f.layout.sheet_count;
+  for (const Piece& p : f.unfolding.pieces) {
+    plan.pieces.push_back({piece_label(p.id), p.source, f.layout.placements[static_cast<std::size_t>(p.id)].sheet + 1});
+  }
+  for (const AssemblySupport& s : f.order.supports) plan.supports.push_back(s.component);
+  for (const AssemblyStep& s : f.order.steps) plan.step_texts.push_back(plain(s.text));
+  const std::map<int, Eigen::Vector3d> anchors = guide_anchors(scene, f);
+  std::map<std::string, std::vector<std::string>> model_components;
+  for (const AssemblyModel& m : f.order.models) model_components[m.name] = m.components;
+  std::set<std::string> built;
+  std::size_t k = 0;
+  while (k < f.order.steps.size()) {
+    const AssemblyStep& first = f.order.steps[k];
+    if (first.kind == AssemblyStep::Kind::CutOut) {
+      plan.cut_text = plain(first.text);
+      ++k;
+      continue;
+    }
+    // Consecutive steps on the same component; a mount alone.
+    std::vector<const AssemblyStep*> steps;
+    BookletGroup g;
+    g.kind = BookletGroup::Kind::Build;
+    for (; k < f.order.steps.size(); ++k) {
+      const AssemblyStep& s = f.order.steps[k];
+      const bool mount = s.kind == AssemblyStep::Kind::MountModel;
+      if (!steps.empty() && (s.component != first.component || mount != (first.kind == AssemblyStep::Kind::MountModel))) break;
+      steps.push_back(&s);
+      if (kind_of(s.kind) != BookletGroup::Kind::Build) g.kind = kind_of(s.kind);
+    }
+    std::set<int> pieces, numbers;
+    for (const AssemblyStep* s : steps) {
+      g.steps.push_back(s->number);
+      pieces.insert(s->pieces.begin(), s->pieces.end());
+      numbers.insert(s->guides.begin(), s->guides.end());
+    }
+    // Every piece of what the group builds (a flat one-piece component has no step of its own).
+    const std::vector<std::string> owners =
+        first.kind == AssemblyStep::Kind::MountModel && model_components.count(first.component)
+            ? model_components[first.component]
+            : std::vector<std::string>{first.component};
+    for (const Piece& p : f.unfolding.pieces) {
+      if (std::find(owners.begin(), owners.end(), p.source) != owners.end()) pieces.insert(p.id);
+    }
+    g.pieces.assign(pieces.begin(), pieces.end());
+    if (g.kind == BookletGroup::Kind::Mount) {
+      g.added = model_components.count(first.component) ? model_components[first.component] : std::vector<std::string>{};
+      built.insert(g.added.begin(), g.added.end());  // a flat one-piece component has no build step before
+    } else {
+      g.added = {first.component};
+      built.insert(first.component);
+    }
+    for (const model::SceneComponent& c : scene.components()) {
+      if (built.count(c.name)) g.built.push_back(c.name);
+    }
+    for (int n : numbers) {
+      if (const auto it = anchors.find(n); it != anchors.end()) g.anchors.push_back({n, it->second});
+    }
+    g.title = group_title(g.kind, first.component);
+    g.line = group_line(g, steps);
+    plan.groups.push_back(std::move(g));
+  }
+  return plan;
+}
+
+std::string booklet_plan_to_json(const BookletPlan& plan) {
+  Json pieces = Json::array();
+  for (const BookletPiece& p : plan.pieces) pieces.push_back({{"label", p.label}, {"component", p.component}, {"sheet", p.sheet}});
+  Json groups = Json::array();
+  for (const BookletGroup& g : plan.groups) {
+    Json anchors = Json::array();
+    for (const BookletGroup::Anchor& a : g.anchors) anchors.push_back({{"number", a.number}, {"world_m", {a.world.x(), a.world.y(), a.world.z()}}});
+    groups.push_back({{"kind", to_string(g.kind)}, {"title", g.title}, {"line", g.line}, {"steps", g.steps}, {"pieces", g.pieces},
+                      {"added", g.added}, {"built", g.built}, {"anchors", anchors}});
+  }
+  const Json doc = {{"format", "papercraft3d-booklet"}, {"version", 1}, {"title", plan.title}, {"scene_file", plan.scene_file},
+                    {"views", plan.views}, {"cut_text", plan.cut_text}, {"sheet_count", plan.sheet_count},
+                    {"pieces", pieces}, {"supports", plan.supports}, {"groups", groups}, {"step_texts", plan.step_texts}};
+  return doc.dump(1) + "\n";
+}
+
+BookletPlan booklet_plan_from_json(const std::string& text, const std::string& where) {
+  BookletPlan plan;
+  try {
+    const Json doc = Json::parse(text);
+    if (doc.at("format") != "papercraft3d-booklet" || doc.at("version") != 1) {
+      throw InputError(where, "is not a booklet plan (format papercraft3d-booklet, version 1)");
+    }
+    plan.title = doc.at("title").get<std::string>();
+    plan.scene_file = doc.at("scene_file").get<std::string>();
+    plan.views = doc.at("views").get<std::vector<std::string>>();
+    plan.cut_text = doc.at("cut_text").get<std::string>();
+    plan.sheet_count = doc.at("sheet_count").get<int>();
+    for (const Json& p : doc.at("pieces")) plan.pieces.push_back({p.at("label"), p.at("component"), p.at("sheet")});
+    plan.supports = doc.at("supports").get<std::vector<std::string>>();
+    plan.step_texts = doc.at("step_texts").get<std::vector<std::string>>();
+    const std::map<std::string, BookletGroup::Kind> kinds = {
+        {"ground", BookletGroup::Kind::Ground}, {"support", BookletGroup::Kind::Support}, {"build", BookletGroup::Kind::Build},
+        {"mount", BookletGroup::Kind::Mount},   {"curvature", BookletGroup::Kind::Curvature}};
+    for (const Json& j : doc.at("groups")) {
+      BookletGroup g;
+      const auto kind = kinds.find(j.at("kind").get<std::string>());
+      if (kind == kinds.end()) throw InputError(where, "group kind '" + j.at("kind").get<std::string>() + "' is unknown");
+      g.kind = kind->second;
+      g.title = j.at("title");
+      g.line = j.at("line");
+      g.steps = j.at("steps").get<std::vector<int>>();
+      g.pieces = j.at("pieces").get<std::vector<int>>();
+      g.added = j.at("added").get<std::vector<std::string>>();
+      g.built = j.at("built").get<std::vector<std::string>>();
+      for (const Json& a : j.at("anchors")) {
+        const std::vector<double> w = a.at("world_m").get<std::vector<double>>();
+        if (w.size() != 3) throw InputError(where, "an anchor's world_m must have 3 numbers");
+        g.anchors.push_back({a.at("number").get<int>(), Eigen::Vector3d(w[0], w[1], w[2])});
+      }
+      plan.groups.push_back(std::move(g));
+    }
+  } catch (const Json::exception& e) {
+    throw InputError(where, std::string("is not a booklet plan: ") + e.what());
+  }
+  return plan;
+}
+
+// --- the PDF -------------------------------------------------------------------------------------
+
+namespace {
+
+constexpr double kPageW = 612.0, kPageH = 792.0;  // US Letter in points
+constexpr double kMargin = 40.0;
+constexpr const char* kFontFile = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";  // fonts-dejavu-core
+
+// DejaVu Sans straight from its file (as the sheets read it), or through fontconfig without it.
+cairo_font_face_t* booklet_font_face() {
+  static cairo_font_face_t* const face = []() -> cairo_font_face_t* {
+    FT_Library library = nullptr;
+    FT_Face ft_face = nullptr;
+    if (FT_Init_FreeType(&library) == 0 && FT_New_Face(library, kFontFile, 0, &ft_face) == 0) {
+      cairo_font_face_t* f = cairo_ft_font_face_create_for_ft_face(ft_face, 0);
+      if (cairo_font_face_status(f) == CAIRO_STATUS_SUCCESS) return f;
+      cairo_font_face_destroy(f);
+    }
+    return cairo_toy_font_face_create("DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  }();
+  return face;
+}
+
+cairo_status_t append_bytes(void* closure, const unsigned char* data, unsigned int length) {
+  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+  return CAIRO_STATUS_SUCCESS;
+}
+
+// Writes `text` from (x, y) (the first baseline), wrapped to `width`; returns the y below it.
+double wrapped(cairo_t* cr, const std::string& text, double x, double y, double width, double size) {
+  cairo_set_font_size(cr, size);
+  std::string line, word;
+  auto flush = [&] {
+    cairo_move_to(cr, x, y);
+    cairo_show_text(cr, line.c_str());
+    y += 1.3 * size;
+    line.clear();
+  };
+  std::size_t i = 0;
+  while (i <= text.size()) {
+    const std::size_t j = std::min(text.find(' ', i), text.size());
+    word = text.substr(i, j - i);
+    const std::string trial = line.empty() ? word : line + " " + word;
+    cairo_text_extents_t ext;
+    cairo_text_extents(cr, trial.c_str(), &ext);
+    if (ext.x_advance > width && !line.empty()) {
+      flush();
+      line = word;
+    } else {
+      line = trial;
+    }
+    i = j + 1;
+  }
+  if (!line.empty()) flush();
+  return y;
+}
+
+// A picture scaled into the box (x, y, w, h), centred, with its guide numbers in circles.
+void draw_picture(cairo_t* cr, const BookletPicture& p, double x, double y, double w, double h) {
+  if (p.width <= 0 || p.height <= 0) return;
+  cairo_surface_t* img = cairo_image_surface_create(CAIRO_FORMAT_RGB24, p.width, p.height);
+  cairo_surface_flush(img);
+  unsigned char* data = cairo_image_surface_get_data(img);
+  const int stride = cairo_image_surface_get_stride(img);
+  for (int r = 0; r < p.height; ++r) {
+    for (int c = 0; c < p.width; ++c) {
+      const std::size_t s = (static_cast<std::size_t>(r) * static_cast<std::size_t>(p.width) + static_cast<std::size_t>(c)) * 3;
+      auto* px = reinterpret_cast<std::uint32_t*>(data + r * stride + c * 4);
+      *px = (std::uint32_t{p.rgb[s]} << 16) | (std::uint32_t{p.rgb[s + 1]} << 8) | std::uint32_t{p.rgb[s + 2]};
+    }
+  }
+  cairo_surface_mark_dirty(img);
+  const double scale = std::min(w / p.width, h / p.height);
+  const double ox = x + 0.5 * (w - scale * p.width), oy = y + 0.5 * (h - scale * p.height);
+  cairo_save(cr);
+  cairo_translate(cr, ox, oy);
+  cairo_scale(cr, scale, scale);
+  cairo_set_source_surface(cr, img, 0, 0);
+  cairo_paint(cr);
+  cairo_restore(cr);
+  cairo_surface_destroy(img);
+  cairo_set_line_width(cr, 0.8);
+  cairo_set_font_size(cr, 8.0);
+  for (const auto& [number, at] : p.numbers) {
+    const double cx = ox + scale * at.x(), cy = oy + scale * at.y();
+    if (cx < x || cx > x + w || cy < y || cy > y + h) continue;
+    const std::string t = std::to_string(number);
+    cairo_text_extents_t ext;
+    cairo_text_extents(cr, t.c_str(), &ext);
+    const double r = std::max(6.0, 0.5 * ext.width + 3.0);
+    cairo_new_path(cr);  // no line from the text drawn before
+    cairo_arc(cr, cx, cy, r, 0, 2 * std::numbers::pi);
+    cairo_set_source_rgb(cr, 0.33, 0.72, 0.33);  // the guides' green
+    cairo_fill_preserve(cr);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_stroke(cr);
+    cairo_move_to(cr, cx - ext.x_bearing - 0.5 * ext.width, cy - ext.y_bearing - 0.5 * ext.height);
+    cairo_show_text(cr, t.c_str());
+  }
+  cairo_set_source_rgb(cr, 0, 0, 0);
+}
+
+void cover_page(cairo_t* cr, const BookletPlan& plan, const BookletPictures& pictures) {
+  cairo_set_font_size(cr, 22.0);
+  cairo_move_to(cr, kMargin, kMargin + 22.0);
+  cairo_show_text(cr, plan.title.c_str());
+  double y = wrapped(cr, "Assembly booklet: " + std::to_string(plan.pieces.size()) + " pieces on " +
+                             std::to_string(plan.sheet_count) + " sheets, " + std::to_string(plan.groups.size()) +
+                             " steps. The finished scene from each key view:",
+                     kMargin, kMargin + 48.0, kPageW - 2 * kMargin, 11.0);
+  const std::size_t n = pictures.cover.size();
+  const int cols = n <= 1 ? 1 : 2;
+  const int rows = static_cast<int>((n + static_cast<std::size_t>(cols) - 1) / static_cast<std::size_t>(cols));
+  const double cell_w = (kPageW - 2 * kMargin) / cols, cell_h = rows > 0 ? std::min(300.0, (kPageH - y - kMargin) / rows) : 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double cx = kMargin + static_cast<double>(i % static_cast<std::size_t>(cols)) * cell_w;
+    const double cy = y + static_cast<double>(i / static_cast<std::size_t>(cols)) * cell_h;
+    draw_picture(cr, pictures.cover[i], cx + 4, cy, cell_w - 8, cell_h - 16);
+    cairo_set_font_size(cr, 9.0);
+    cairo_move_to(cr, cx + 4, cy + cell_h - 5);
+    cairo_show_text(cr, (i < plan.views.size() ? "view '" + plan.views[i] + "'" : std::string()).c_str());
+  }
+}
+
+// The parts list: sheets with their pieces, then the supports. Returns the pages it took.
+int parts_pages(cairo_t* cr, const BookletPlan& plan) {
+  int pages = 1;
+  double y = kMargin + 18.0;
+  cairo_set_font_size(cr, 16.0);
+  cairo_move_to(cr, kMargin, y);
+  cairo_show_text(cr, "Parts");
+  y = wrapped(cr, plan.cut_text, kMargin, y + 22.0, kPageW - 2 * kMargin, 10.0) + 6.0;
+  auto line = [&](const std::string& text, double size) {
+    if (y > kPageH - kMargin) {
+      cairo_show_page(cr);
+      ++pages;
+      y = kMargin + 12.0;
+    }
+    y = wrapped(cr, text, kMargin, y, kPageW - 2 * kMargin, size);
+  };
+  for (int s = 1; s <= plan.sheet_count; ++s) {
+    std::string text = "Sheet " + std::to_string(s) + ":";
+    std::map<std::string, std::vector<std::string>> by_component;
+    for (const BookletPiece& p : plan.pieces) {
+      if (p.sheet == s) by_component[p.component].push_back(p.label);
+    }
+    line(text, 11.0);
+    for (const auto& [component, labels] : by_component) {
+      std::string l = "    " + component + ": ";
+      for (std::size_t i = 0; i < labels.size(); ++i) l += (i ? ", " : "") + labels[i];
+      line(l, 9.0);
+    }
+  }
+  if (!plan.supports.empty()) {
+    std::string l = "Supports (" + std::to_string(plan.supports.size()) + "): ";
+    for (std::size_t i = 0; i < plan.supports.size(); ++i) l += (i ? ", " : "") + plan.supports[i];
+    line(l, 10.0);
+  }
+  line("Green shapes with the same number go together: glue each green tab onto the green strip or face with its number.",
+       10.0);
+  return pages;
+}
+
+void group_page(cairo_t* cr, const BookletPlan& plan, std::size_t k, const BookletPicture& picture) {
+  const BookletGroup& g = plan.groups[k];
+  cairo_set_font_size(cr, 15.0);
+  cairo_move_to(cr, kMargin, kMargin + 15.0);
+  cairo_show_text(cr, ("Step " + std::to_string(k + 1) + " of " + std::to_string(plan.groups.size()) + ": " + g.title).c_str());
+  const double top = kMargin + 26.0, h = 380.0;
+  draw_picture(cr, picture, kMargin, top, kPageW - 2 * kMargin, h);
+  double y = wrapped(cr, g.line, kMargin, top + h + 20.0, kPageW - 2 * kMargin, 11.0) + 6.0;
+  for (int n : g.steps) {
+    if (y > kPageH - kMargin) break;
+    const std::size_t i = static_cast<std::size_t>(n - 1);
+    if (i < plan.step_texts.size()) y = wrapped(cr, std::to_string(n) + ". " + plan.step_texts[i], kMargin + 10.0, y, kPageW - 2 * kMargin - 10.0, 8.5);
+  }
+}
+
+}  // namespace
+
+std::string booklet_pdf(const BookletPlan& plan, const BookletPictures& pictures, int* pages, int* first_group_page) {
+  if (pictures.cover.size() != plan.views.size() || pictures.groups.size() != plan.groups.size()) {
+    throw InputError("booklet", "needs one picture per key view (" + std::to_string(plan.views.size()) + ") and per group (" +
+                                    std::to_string(plan.groups.size()) + "), got " + std::to_string(pictures.cover.size()) +
+                                    " and " + std::to_string(pictures.groups.size()));
+  }
+  for (const BookletPicture& p : pictures.groups) {
+    if (p.rgb.size() != static_cast<std::size_t>(p.width) * static_cast<std::size_t>(p.height) * 3) {
+      throw InputError("booklet", "a picture's pixels do not match its size");
+    }
+  }
+  std::string pdf;
+  cairo_surface_t* surface = cairo_pdf_surface_create_for_stream(append_bytes, &pdf, kPageW, kPageH);
+  // No dates: the same plan and pictures give the same bytes (as the sheets, docs/sheets.md).
+  cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_CREATE_DATE, "");
+  cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_MOD_DATE, "");
+  cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_TITLE, ("Assembly booklet: " + plan.title).c_str());
+  cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_CREATOR, "papercraft");
+  cairo_t* cr = cairo_create(surface);
+  cairo_set_font_face(cr, booklet_font_face());
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  int count = 1;
+  cover_page(cr, plan, pictures);
+  cairo_show_page(cr);
+  count += parts_pages(cr, plan);
+  cairo_show_page(cr);
+  const int first = count + 1;
+  for (std::size_t k = 0; k < plan.groups.size(); ++k) {
+    group_page(cr, plan, k, pictures.groups[k]);
+    cairo_show_page(cr);
+    ++count;
+  }
+  cairo_destroy(cr);
+  cairo_surface_finish(surface);
+  const cairo_status_t status = cairo_surface_status(surface);
+  cairo_surface_destroy(surface);
+  if (status != CAIRO_STATUS_SUCCESS) throw InputError("booklet.pdf", std::string("Cairo: ") + cairo_status_to_string(status));
+  if (pages) *pages = count;
+  if (first_group_page) *first_group_page = first;
+  return pdf;
+}
+
+}  // namespace papercraft::fab

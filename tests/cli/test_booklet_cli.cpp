@@ -1,0 +1,64 @@
+// `papercraft fabricate` writes the illustrated booklet (booklet.json, booklet.pdf) and `papercraft
+// booklet DIR` writes it again from the folder; renders, so it runs under xvfb.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cli_helpers.hpp"
+
+namespace papercraft::cli::testing {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::size_t count_of(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+TEST(BookletCli, FabricateWritesTheBookletAndTheCommandWritesItAgain) {
+  const fs::path dir = scratch("booklet");
+  const fs::path out = dir / "shelf";
+  const CommandResult r = run("fabricate " + std::string(PAPERCRAFT_SOURCE_DIR) +
+                              "/tests/fab/scenes/shelf.json --no-times --width 320 --height 240 -o " + out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const json plan = json::parse(slurp(out / "booklet.json"));
+  EXPECT_EQ(plan["format"], "papercraft3d-booklet");
+  const std::size_t groups = plan["groups"].size();
+  ASSERT_GT(groups, 0u);
+  const json summary = json::parse(slurp(out / "fabricate.json"));
+  bool listed = false;
+  for (const auto& f : summary["files"]) listed = listed || f == "booklet.pdf";
+  EXPECT_TRUE(listed);
+  const std::string pdf = slurp(out / "booklet.pdf");
+  ASSERT_EQ(pdf.compare(0, 5, "%PDF-"), 0);
+  // A cover, one parts page (the shelf's fit one), one page per group, each with its picture.
+  EXPECT_EQ(count_of(pdf, "/Type /Page") - count_of(pdf, "/Type /Pages"), groups + 2);
+  EXPECT_GE(count_of(pdf, "/Subtype /Image"), groups + plan["views"].size());
+  // Again from the folder alone.
+  fs::remove(out / "booklet.pdf");
+  const CommandResult again = run("booklet " + out.string());
+  ASSERT_EQ(again.status, 0) << again.output;
+  EXPECT_NE(again.output.find(std::to_string(groups + 2) + " pages"), std::string::npos) << again.output;
+  const std::string second = slurp(out / "booklet.pdf");
+  EXPECT_EQ(count_of(second, "/Type /Page") - count_of(second, "/Type /Pages"), groups + 2);
+  // A folder without a plan.
+  const CommandResult bad = run("booklet " + dir.string());
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_NE(bad.output.find("booklet.json: no such file"), std::string::npos) << bad.output;
+}
+
+}  // namespace
+}  // namespace papercraft::cli::testing
