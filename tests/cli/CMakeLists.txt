@@ -22,6 +22,6 @@ add_dependencies(test_verify_cli papercraft)
 # `papercraft fabricate --physics shell`: the placement verified and extended until it passes.
 papercraft_add_gtest(test_physics_cli SOURCES test_physics_cli.cpp LIBS nlohmann_json::nlohmann_json LABELS integration)
 add_dependencies(test_physics_cli papercraft)
-# `papercraft booklet` and the booklet `fabricate` writes; renders, so under xvfb.
-papercraft_add_gtest(test_booklet_cli SOURCES test_booklet_cli.cpp LIBS nlohmann_json::nlohmann_json XVFB LABELS integration)
+# `papercraft booklet` and the booklet `fabricate` writes; renders, so under xvfb (20-40 s: slow).
+papercraft_add_gtest(test_booklet_cli SOURCES test_booklet_cli.cpp LIBS nlohmann_json::nlohmann_json XVFB LABELS slow)
 add_dependencies(test_booklet_cli papercraft)
