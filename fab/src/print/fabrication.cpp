@@ -731,6 +731,15 @@ Fabrication fabricate_supported_scene(const model::Scene& scene, const std::vect
   out.seconds.sheets = since(t);
   t = clock::now();
   out.order = assembly_order(scene, out.unfolding, out.layout, out.guides, ground_components, supports);
+  if (settings.single_sided) {
+    // Single-sided sheets have nothing on the back: the first step says so.
+    for (AssemblyStep& step : out.order.steps) {
+      const std::string duplex = "on both sides (long-edge duplex)";
+      if (const auto at = step.text.find(duplex); step.kind == AssemblyStep::Kind::CutOut && at != std::string::npos) {
+        step.text.replace(at, duplex.size(), "on one side only");
+      }
+    }
+  }
   out.seconds.order = since(t);
   return out;
 }
