@@ -521,18 +521,23 @@ TEST(UnfoldCli, BadInputExitsTwoNamingTheProblemAndWritesNothing) {
       {"unfold " + jungle + " -o OUT",
        "jungle.json: component 'ground': face f0 is 820.0 x 730.0 mm at scale 1 and does not fit "
        "on the printable area "
-       "(letter (215.9 x 279.4 mm) with 10 mm margins and 6 mm for the tabs: 183.9 x 247.4 mm); it has no "
-       "edge to divide along. The largest scale at which it fits is 0.2519"},
+       "(letter (215.9 x 279.4 mm) with 10 mm margins and 6 mm for the tabs: 183.9 x 247.4 mm) at any turn; it "
+       "has no edge to divide along. The largest scale at which every face fits is 0.2519"},
       {"unfold " + jungle + " -o OUT --no-tabs",
        "jungle.json: component 'ground': face f0 is 820.0 x 730.0 mm at scale 1 and does not fit "
        "on the printable area "
-       "(letter (215.9 x 279.4 mm) with 10 mm margins: 195.9 x 259.4 mm); it has no edge to divide "
-       "along. The largest "
-       "scale at which it fits is 0.2683"},
+       "(letter (215.9 x 279.4 mm) with 10 mm margins: 195.9 x 259.4 mm) at any turn; it has no edge to "
+       "divide along. The largest "
+       "scale at which every face fits is 0.2683"},
       {"unfold " + cube + " -o OUT --scale 0.06 --format pdf,jpg", "--format 'pdf,jpg': 'jpg' is not one of pdf, svg, png"},
       {"unfold " + cube + " -o OUT --scale 0.06 --tab-mm 0.5", "--tab-mm 0.5"},
       {"unfold " + cube + " -o OUT --scale 0.06 --tab-mm 1e308", "--tab-mm 1e+308: must be at most 50 mm"},
       {"unfold " + cube + " -o OUT --scale 0.06 --flat-weight -1", "--flat-weight -1: must be finite and not negative"},
+      {"unfold " + cube + " -o OUT --scale 0.06 --size-mm 150", "--scale, --size-mm, --fit-sheets: give at most one of them"},
+      {"unfold " + cube + " -o OUT --size-mm 0", "--size-mm 0: must be a positive number of millimetres"},
+      {"unfold " + cube + " -o OUT --fit-sheets 0", "--fit-sheets 0: must be a whole number of sheets from 1 to 10000"},
+      {"unfold " + cube + " -o OUT --scale 0.06 --min-tab-mm 8",
+       "--min-tab-mm 8: must be positive and at most the tab width (--tab-mm 6)"},
       {"unfold " + cube + " -o OUT --scale 0.06 --concave-weight inf", "--concave-weight inf: must be finite and not negative"},
       {"unfold " + (dir / "fin.off").string() + " -o OUT",
        "fin.off: the edge between vertices 0 and 1"},
