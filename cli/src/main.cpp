@@ -178,6 +178,11 @@ void add_support_flags(CLI::App* cmd, cli::SupportFlags& f) {
   cmd->add_option("--thicknesses", f.thicknesses_m, "Support prism sides, metres (default 0.008,0.012,0.016)")->delimiter(',');
   cmd->add_option("--resolution", f.resolution_px, "Visibility render size, pixels along the longer side (default 512)");
   cmd->add_flag("--geodesic", f.geodesic_distance, "D with distances along the surface instead of straight lines");
+  cmd->add_option("--fold-rule", f.fold_rule, "Which folds are line supports in D (§5.3): paper (every fold of the "
+                                             "model, default) or supported_far_side (a fold holds the samples on one "
+                                             "side only when its far side rests on the ground or is pinned or taped "
+                                             "to another component)")
+    ->check(CLI::IsMember({"paper", "supported_far_side"}));
   cmd->add_option("--max-supports", f.max_supports_per_model, "Most supports per model (default 60)");
   cmd->add_flag("--no-pair-step", f.no_pair_step,
                 "Only the paper's one-support steps: when no single candidate lowers S, stop (pool_exhausted) "

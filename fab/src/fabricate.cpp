@@ -116,6 +116,7 @@ SupportOptions resolve_support_options(const model::Scene& scene, const SupportO
   if (!flags.thicknesses_m.empty()) o.thicknesses_m = flags.thicknesses_m;
   if (flags.resolution_px) o.resolution_px = *flags.resolution_px;
   if (flags.geodesic_distance) o.geodesic_distance = true;
+  if (!flags.fold_rule.empty()) o.fold_rule = parse_fold_rule(flags.fold_rule);
   if (flags.max_supports_per_model) o.max_supports_per_model = *flags.max_supports_per_model;
   if (flags.no_pair_step) o.pair_when_stuck = false;
   if (flags.no_retry) o.retry_failed_first = false;
@@ -246,6 +247,7 @@ Json support_options_json(const SupportOptions& o) {
           {"thicknesses_m", o.thicknesses_m},
           {"resolution_px", o.resolution_px},
           {"geodesic_distance", o.geodesic_distance},
+          {"fold_rule", to_string(o.fold_rule)},
           {"steep_deg", o.steep_deg},
           {"tab_max_height_m", o.tab_max_height_m},
           {"tab_max_mass_kg", o.tab_max_mass_kg},

@@ -973,6 +973,12 @@ void read_support_settings(const json& supports, const std::string& source, Supp
       o.fail("physics", "must be \"none\" or \"shell\", not \"" + *ss.physics + "\"");
     }
   }
+  if (o.has("fold_rule")) {
+    ss.fold_rule = o.string("fold_rule");
+    if (*ss.fold_rule != "paper" && *ss.fold_rule != "supported_far_side") {
+      o.fail("fold_rule", "must be \"paper\" or \"supported_far_side\", not \"" + *ss.fold_rule + "\"");
+    }
+  }
   o.finish();
 }
 
@@ -1260,6 +1266,7 @@ std::string serialize_scene(const Scene& scene) {
     if (sup.resolution_px) o["resolution_px"] = *sup.resolution_px;
     if (sup.geodesic_distance) o["geodesic_distance"] = *sup.geodesic_distance;
     if (sup.physics) o["physics"] = *sup.physics;
+    if (sup.fold_rule) o["fold_rule"] = *sup.fold_rule;
     settings["supports"] = o;
   }
   root["settings"] = settings;

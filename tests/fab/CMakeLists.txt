@@ -5,6 +5,8 @@
 # (Fig. 10, §5.4 many views) on the example scenes, and the Embree visibility engine (Eq. 7).
 papercraft_add_gtest(test_supports SOURCES support/test_supports.cpp
   LIBS papercraft::fab papercraft::model papercraft::sim)
+papercraft_add_gtest(test_fold_rule SOURCES support/test_fold_rule.cpp
+  LIBS papercraft::fab papercraft::model papercraft::sim)
 papercraft_add_gtest(test_support_studies SOURCES support/test_support_studies.cpp
   LIBS papercraft::fab papercraft::model papercraft::sim LABELS integration)
 papercraft_add_gtest(test_visibility SOURCES support/test_visibility.cpp

@@ -81,6 +81,7 @@ struct SupportProblem::Impl {
   double l_m(double tilt_rad) const;
   void make_samples();
   void make_baseline();
+  std::vector<std::vector<double>> fold_baseline(SupportOptions::FoldRule rule) const;
   void make_reach();
   std::vector<double> along_surface(const Candidate& c, const std::vector<double>& straight) const;
   std::vector<std::pair<int, double>> loads(int m, const std::vector<int>& supports) const;

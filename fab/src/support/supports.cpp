@@ -56,6 +56,16 @@ SupportOptions::Base parse_base(const std::string& text) {
   throw InputError("base '" + text + "'", "must be support_polygon or contact_area");
 }
 
+const char* to_string(SupportOptions::FoldRule rule) {
+  return rule == SupportOptions::FoldRule::Paper ? "paper" : "supported_far_side";
+}
+
+SupportOptions::FoldRule parse_fold_rule(const std::string& text) {
+  if (text == "paper") return SupportOptions::FoldRule::Paper;
+  if (text == "supported_far_side") return SupportOptions::FoldRule::SupportedFarSide;
+  throw InputError("fold rule '" + text + "'", "must be paper or supported_far_side");
+}
+
 bool SupportResult::all_stable() const {
   return std::all_of(models.begin(), models.end(),
                      [](const ModelSupports& m) { return m.status == ModelSupports::Status::Stable; });
@@ -96,6 +106,9 @@ void SupportOptions::validate() const {
   if (!(fold_support_min_deg > 0.0 && fold_support_min_deg <= 180.0)) {
     bad("fold support angle", "must be in (0, 180] degrees, not " + format_double(fold_support_min_deg));
   }
+  if (fold_rule != FoldRule::Paper && fold_rule != FoldRule::SupportedFarSide) {
+    bad("fold rule", "must be paper or supported_far_side, not " + std::to_string(static_cast<int>(fold_rule)));
+  }
   if (!(load_safety_factor >= 1.0)) bad("load safety factor", "must be at least 1, not " + format_double(load_safety_factor));
   if (max_supports_per_model < 0) bad("max supports", "must be non-negative, not " + std::to_string(max_supports_per_model));
   ground.validate();
@@ -116,6 +129,7 @@ SupportOptions apply_scene_settings(const model::SupportSettings& settings, Supp
   if (settings.thicknesses_m) base.thicknesses_m = *settings.thicknesses_m;
   if (settings.resolution_px) base.resolution_px = *settings.resolution_px;
   if (settings.geodesic_distance) base.geodesic_distance = *settings.geodesic_distance;
+  if (settings.fold_rule) base.fold_rule = parse_fold_rule(*settings.fold_rule);
   return base;
 }
 
@@ -329,6 +343,7 @@ void check_pool_settings_unchanged(const SupportOptions& options, const SupportO
       a.steep_deg != b.steep_deg || a.curvature_supports != b.curvature_supports ||
       a.sample_spacing_factor != b.sample_spacing_factor || a.tab_max_height_m != b.tab_max_height_m ||
       a.fold_supports != b.fold_supports || a.fold_support_min_deg != b.fold_support_min_deg ||
+      a.fold_rule != b.fold_rule ||
       a.tab_max_mass_kg != b.tab_max_mass_kg) {
     throw InputError("solve", "these settings change the candidate pool; build a new SupportProblem for them");
   }

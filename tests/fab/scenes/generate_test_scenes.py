@@ -98,6 +98,19 @@ def main():
                                          "on the ground, with nothing under it.",
                                          [g.view("close", (0.12, 0.02, 0.06), (0.01, 0.1, 0.005), size=(512, 384))],
                                          [strip], [])
+    # A leaf on a stalk (synthetic): a 20 mm strip with a 60 mm flap on the ground, a 30 mm stalk
+    # rising at 60 degrees from it (fold 1, along y = 0.06, z = 0) and a 40 mm leaf folded back
+    # down by 50 degrees at the stalk's top (fold 2, along y = 0.075, z = 0.025981), so rising at
+    # 10 degrees. The leaf is cantilevered from fold 2; what holds fold 2 is the stalk, held by
+    # fold 1 and the flap. D's fold rules differ on the stalk: fold 2's far side from the stalk is
+    # the free leaf (docs/supports.md, "Folds as line supports").
+    leaf = g.component("leaf", [g.rect(0.02, 0.13), g.crease((0, 0.06), (0.02, 0.06)), g.crease((0, 0.09), (0.02, 0.09)),
+                                g.fold((0.01, 0.06), 60, moving=(0.01, 0.08)),
+                                g.fold((0.01, 0.09), -50, moving=(0.01, 0.11))], color=(0.3, 0.7, 0.3))
+    out["leaf_on_stalk.json"] = scene("leaf_on_stalk", "Test scene: a leaf folded off a stalk that rises from a flap "
+                                      "on the ground (synthetic).",
+                                      [g.view("side", (0.3, 0.07, 0.05), (0.01, 0.07, 0.02), size=(512, 384))],
+                                      [leaf], [])
     for file_name, data in out.items():
         path = os.path.join(HERE, file_name)
         text = json.dumps(data, indent=1) + "\n"

@@ -33,6 +33,7 @@ struct SupportOverrides {
   std::vector<double> thicknesses_m;   ///< empty: the scene's setting or the default
   std::optional<int> resolution_px;
   bool geodesic_distance = false;
+  std::string fold_rule;               ///< which folds hold in D: paper or supported_far_side
   std::optional<int> max_supports_per_model;
   bool no_pair_step = false;  ///< the paper's one-support step only (SupportOptions::pair_when_stuck)
   bool no_retry = false;      ///< one pass in the scene's order (SupportOptions::retry_failed_first)

@@ -51,6 +51,7 @@ struct SupportSettings {
   std::optional<int> resolution_px;
   std::optional<bool> geodesic_distance;
   std::optional<std::string> physics;                 // "none" or "shell": fabricate --physics
+  std::optional<std::string> fold_rule;               // "paper" or "supported_far_side" (D's fold supports)
   bool operator==(const SupportSettings&) const = default;
 };
 

@@ -62,6 +62,19 @@ struct SupportOptions {
   /// box's top needs prisms within l_m of every point.
   bool fold_supports = true;
   double fold_support_min_deg = 30.0;   ///< ours: a shallower fold (a bend's strips) is not stiff
+  /// Which folds count as line supports for which samples (docs/supports.md, "Folds as line
+  /// supports").
+  enum class FoldRule {
+    /// As the paper's §5.3 reads ("if a large face is supported at its edges"): every fold of the
+    /// model, for every sample of the model, by straight distance. Default.
+    Paper,
+    /// Ours: a fold holds the samples of its own component on one side only if its far side is
+    /// held: the faces reached from the fold's other face without crossing the fold's line
+    /// include one resting on the ground or one pinned or taped to another component (the
+    /// ground's included). A strip cantilevered from a fold does not hold the fold.
+    SupportedFarSide,
+  };
+  FoldRule fold_rule = FoldRule::Paper;
   double sample_spacing_factor = 1.0 / 3.0;  ///< sample points every factor × l_m (§5.3)
   double load_safety_factor = 2.0;      ///< a support is overloaded above critical / this
   int max_supports_per_model = 60;
@@ -186,9 +199,12 @@ class SupportProblem {
   /// The §5.3 sample points of a model (physical metres) and each one's l_m(v).
   std::vector<Eigen::Vector3d> sample_points(int model) const;
   std::vector<double> sample_reach_m(int model) const;
-  /// Each sample's Eq. 6 value before any support: for the nearest fold line with fold supports,
-  /// 1 otherwise.
+  /// Each sample's Eq. 6 value before any support: for the nearest fold line that holds it
+  /// (SupportOptions::fold_rule) with fold supports, 1 otherwise.
   std::vector<double> sample_baseline(int model) const;
+  /// The same under `rule` (the problem's other options), for comparing the two rules on one
+  /// placement.
+  std::vector<double> sample_baseline(int model, SupportOptions::FoldRule rule) const;
   /// Eq. 7 for model m with the given supports of it, from the key views of this problem.
   double visibility(int model, const std::vector<int>& supports) const;
   /// The key views this problem uses (after SupportOptions::views).
@@ -227,6 +243,10 @@ const char* to_string(SupportOptions::Base base);
 /// "support_polygon" or "contact_area"; InputError naming the value otherwise.
 SupportOptions::Base parse_base(const std::string& text);
 const char* to_string(ModelSupports::Status status);
+/// "paper" or "supported_far_side".
+const char* to_string(SupportOptions::FoldRule rule);
+/// "paper" or "supported_far_side"; InputError naming the value otherwise.
+SupportOptions::FoldRule parse_fold_rule(const std::string& text);
 
 /// Eq. 6, d_D: l / l_m(v) - 1 for a sample `distance_m` from the nearest contact when that is
 /// within 2 l_m(v), else 1 (from -1, at a contact, to 1, too far from any).
