@@ -16,3 +16,10 @@ target_link_libraries(papercraft-synthesize-cantilever PRIVATE
   papercraft::experiments papercraft::warnings)
 set_target_properties(papercraft-synthesize-cantilever PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+# One run of the support study (docs/verify.md, "Study"); scripts/support-study runs them all.
+add_executable(papercraft-support-study tools/support_study.cpp)
+target_link_libraries(papercraft-support-study PRIVATE
+  papercraft::experiments papercraft::check papercraft::fab papercraft::warnings)
+set_target_properties(papercraft-support-study PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
