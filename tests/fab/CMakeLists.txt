@@ -7,6 +7,13 @@ papercraft_add_gtest(test_supports SOURCES support/test_supports.cpp
   LIBS papercraft::fab papercraft::model papercraft::sim)
 papercraft_add_gtest(test_support_studies SOURCES support/test_support_studies.cpp
   LIBS papercraft::fab papercraft::model papercraft::sim LABELS integration)
+# Prisms that fold from their logs, the planar demo at the scales whose short supports once did
+# not (runs `papercraft fabricate`).
+papercraft_add_gtest(test_support_components SOURCES support/test_support_components.cpp
+  LIBS papercraft::fab papercraft::model papercraft::sim LABELS integration)
+if(TARGET papercraft)
+  add_dependencies(test_support_components papercraft)
+endif()
 papercraft_add_gtest(test_visibility SOURCES support/test_visibility.cpp
   LIBS papercraft::fab OpenImageIO::OpenImageIO)
 

@@ -148,6 +148,29 @@ void fill_footprint(Candidate& c) {
 
 }  // namespace
 
+double shortest_tube_edge_m(const Candidate& c) {
+  // The frame of Prism (support_components.cpp): axis d, panel 0 along u (horizontal in the
+  // face's plane where possible) facing away from the face, n = u x d.
+  const Vector3d d = (c.bottom - c.top).normalized();
+  const Vector3d& top_plane = c.attach_normal;
+  Vector3d u = top_plane.cross(Vector3d::UnitZ());
+  if (u.norm() < 1e-6) u = d.cross(Vector3d::UnitX()).norm() > 1e-6 ? Vector3d(d.cross(Vector3d::UnitX())) : Vector3d::UnitY();
+  u = (u - u.dot(d) * d).normalized();
+  if (u.cross(d).dot(top_plane) > 1e-9) u = -u;
+  const Vector3d n = u.cross(d);
+  const double side = c.side_m, h = side * std::sqrt(3.0) / 6.0;
+  const std::array<Vector3d, 3> offset{Vector3d(-0.5 * side * u - h * n), Vector3d(0.5 * side * u - h * n),
+                                       Vector3d(2.0 * h * n)};
+  double shortest = INFINITY;
+  for (const Vector3d& o : offset) {
+    // Each edge runs along d from the face's plane to the ground's (z = c.bottom.z()).
+    const double t_top = -o.dot(top_plane) / d.dot(top_plane);
+    const double t_bottom = (c.bottom - c.top - o).z() / d.z();
+    shortest = std::min(shortest, t_bottom - t_top);
+  }
+  return shortest;
+}
+
 std::vector<Triangle> prism_triangles(const Vector3d& a, const Vector3d& b, double side) {
   const Vector3d axis = (b - a).normalized();
   const Vector3d u = any_perpendicular(axis), w = axis.cross(u);
@@ -240,6 +263,10 @@ void add_ground_pieces(const FabScene& scene, const std::vector<FacePiece>& piec
   }
 }
 
+// A prism support's shortest edge must leave a panel that is a quadrilateral, not a sliver: at
+// least 1 mm between the face and the ground (the tabs lie a paper thickness, 0.1 mm, off each).
+constexpr double kShortestTubeEdgeM = 0.001;
+
 void add_prisms(const FabScene& scene, const std::vector<FacePiece>& pieces, const SupportOptions& options,
                 std::vector<Candidate>& out) {
   const double ground = scene.ground_height_m;
@@ -262,6 +289,7 @@ void add_prisms(const FabScene& scene, const std::vector<FacePiece>& pieces, con
         c.top = p.centroid;
         c.bottom = Vector3d(p.centroid.x(), p.centroid.y(), ground);
         c.length_m = height;
+        if (shortest_tube_edge_m(c) < kShortestTubeEdgeM) continue;
         c.triangles = visible_body(c);
         fill_footprint(c);
         push_candidate(out, std::move(c));
@@ -283,6 +311,7 @@ void add_prisms(const FabScene& scene, const std::vector<FacePiece>& pieces, con
           c.top = p.centroid;
           c.length_m = height / -dir.z();
           c.bottom = c.top + c.length_m * dir;
+          if (shortest_tube_edge_m(c) < kShortestTubeEdgeM) continue;
           c.triangles = visible_body(c);
           fill_footprint(c);
           push_candidate(out, std::move(c));

@@ -29,6 +29,13 @@ std::vector<Candidate> make_candidates(const FabScene& scene, const std::vector<
 /// The triangles of a triangular prism of outer side `side` from a to b.
 std::vector<Triangle> prism_triangles(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double side);
 
+/// The shortest of the three edges of a ground-standing prism support (Vertical or Angled), in
+/// metres, between the glued face's plane and the ground: the tube as support_components.cpp folds
+/// it (panel 0 horizontal in the face's plane, the third edge on the face's downhill side). Under a
+/// face tilted towards the steep angle a short support's downhill edge reaches the face below
+/// the ground: then it is negative and the tube cannot be folded (§5.1).
+double shortest_tube_edge_m(const Candidate& c);
+
 /// True if two supports' bodies cross (their ends trimmed, so supports sharing a face do not).
 bool supports_intersect(const Candidate& a, const Candidate& b);
 
