@@ -719,6 +719,21 @@ std::uint32_t do_crease(Component& c, const Crease& op) {
   return tx.commit();
 }
 
+// A vertex where the turning side meets the fixed side stays put while the rest turns, so it must
+// lie on the axis to rounding, not only within the axis tolerance: one off it by more (a face of a
+// stack folded nearly, not exactly, flat onto the line) would stretch the faces turning about it.
+void refuse_hinge_near_the_line(const Component& c, const Axis& axis, EdgeId e, VertexId v) {
+  const Vector3d p = c.position(v);
+  const double off = geom::line_distance(axis.point, axis.direction, p);
+  const double rounding = 1e-12 * std::max(c.length_scale(), p.cwiseAbs().maxCoeff());
+  if (off <= rounding) return;
+  throw InputError("vertex " + to_string(v) + " joins the turning side to the fixed side " +
+                   format_significant(off, 3) + " m off the line of edge " + to_string(e) +
+                   ": within the kernel's tolerance of the line but not on it (a nearly flat fold "
+                   "left it there), so folding would stretch the faces hinged at it; fold that "
+                   "fold flat or open it first");
+}
+
 // A fold angle so near flat (±pi) that no face of the turning side would lie farther than the
 // axis tolerance from its flat position is made flat. Otherwise the faces would stack within the
 // tolerance at which later operations take an edge as on a line, and a later fold along that line
@@ -836,6 +851,7 @@ std::vector<EdgeId> fold_in(Transaction& tx, EdgeId e, double target, std::optio
         throw InputError("vertex " + to_string(v) + " joins the turning side to the fixed side off "
                          "the line of edge " + to_string(e) + "; folding would tear the paper there");
       }
+      refuse_hinge_near_the_line(c, axis, e, v);
       moving_vertex[i] = 0;
     }
   }

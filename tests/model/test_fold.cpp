@@ -153,5 +153,28 @@ TEST(Fold, TheFuzzedNearFlatStackFoldsWithoutStretchingAFace) {
   EXPECT_EQ(hinges, (std::vector<EdgeId>{EdgeId(13), EdgeId(23)}));
 }
 
+// The second such finding: the first fold stops short of flat by more than the tolerance at its
+// far edge, so it stays as asked, but leaves an edge of the stack within the tolerance of a later
+// fold's line; that fold is refused, naming the vertex and its distance from the line.
+TEST(Fold, AHingeWithinTheToleranceOfTheLineButNotOnItIsRefused) {
+  const std::filesystem::path dir = std::filesystem::path(PAPERCRAFT_SOURCE_DIR);
+  std::ifstream in(dir / "tests/data/kernel/near-flat-fold-hinge.json");
+  const nlohmann::json finding = nlohmann::json::parse(in);
+  const Scene scene = load_scene((dir / "data/scenes" / (finding.at("scene").get<std::string>() + ".json")).string());
+  Component c = scene.component(finding.at("component").get<std::string>()).component;
+  const auto& steps = finding.at("steps");
+  for (std::size_t k = 0; k + 1 < steps.size(); ++k) {
+    ASSERT_FALSE(steps[k].at("refused").get<bool>());
+    checked(c, operation_from_json(steps[k].at("operation").dump()));
+  }
+  EXPECT_FALSE(Component::is_folded_flat(c.edge(EdgeId(13))));
+  ASSERT_TRUE(steps.back().at("refused").get<bool>());
+  const Component before = c;
+  EXPECT_INPUT_ERROR(model::apply(c, operation_from_json(steps.back().at("operation").dump())),
+                     "within the kernel's tolerance of the line but not on it");
+  std::string difference;
+  EXPECT_TRUE(Component::same_state(before, c, &difference)) << difference;
+}
+
 }  // namespace
 }  // namespace papercraft::model::testing
