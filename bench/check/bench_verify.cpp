@@ -7,6 +7,12 @@
 // mode (0 never: static plus buckling, the budget's scope; 1 auto, what the command does by
 // default) and the buckling threads (`verify --threads`, 2 by default). Counters: the static
 // solve, the buckling and the nonlinear solution, seconds.
+//
+// The second budget: "`fabricate --physics shell` on the stage set under 60 s". One iteration is
+// check::place_verified_supports on the stage set printed at 0.4 (scripts/demo's scale) with the
+// scene's support settings and the default verification: the paper's placement, then verify, add,
+// verify until every model passes. Counters: supports of the paper's placement and of the verified
+// one, verifications, and whether every model ended verified.
 // Run: build/bin/bench_verify.
 
 #include <benchmark/benchmark.h>
@@ -15,6 +21,7 @@
 #include <fstream>
 #include <memory>
 
+#include "papercraft/check/physics.hpp"
 #include "papercraft/check/verify.hpp"
 #include "papercraft/fab/fabricate.hpp"
 #include "papercraft/model/scene_io.hpp"
@@ -80,6 +87,29 @@ BENCHMARK(BM_VerifySupportedJungle)
     ->Args({1, 2})
     ->Unit(benchmark::kSecond)
     ->Iterations(1);
+
+void BM_FabricatePhysicsShellStageSet(benchmark::State& state) {
+  const std::filesystem::path path =
+      std::filesystem::path(PAPERCRAFT_SOURCE_DIR) / "data/scenes/stage_set.json";
+  const fab::LoadedScene loaded = fab::load_for_fabrication(path, {}, 0.4);
+  const fab::SupportOptions options = fab::resolve_support_options(loaded.scene, {});
+  check::PhysicsOptions physics;
+  physics.verify.shell.show_progress = false;
+  std::size_t paper = 0, verified = 0, rounds = 0;
+  bool all = false;
+  for (auto _ : state) {
+    const check::PhysicsPlacement p = check::place_verified_supports(loaded, options, physics);
+    paper = p.paper.support_count();
+    verified = p.placed.support_count();
+    rounds = p.rounds.size();
+    all = p.all_verified();
+  }
+  state.counters["paper_supports"] = static_cast<double>(paper);
+  state.counters["verified_supports"] = static_cast<double>(verified);
+  state.counters["verifications"] = static_cast<double>(rounds);
+  state.counters["all_verified"] = all ? 1.0 : 0.0;
+}
+BENCHMARK(BM_FabricatePhysicsShellStageSet)->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
 
