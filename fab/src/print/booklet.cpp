@@ -16,6 +16,8 @@
 
 #include "papercraft/common/errors.hpp"
 
+#include "label_font.hpp"
+
 namespace papercraft::fab {
 namespace {
 
@@ -271,22 +273,6 @@ namespace {
 
 constexpr double kPageW = 612.0, kPageH = 792.0;  // US Letter in points
 constexpr double kMargin = 40.0;
-constexpr const char* kFontFile = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";  // fonts-dejavu-core
-
-// DejaVu Sans straight from its file (as the sheets read it), or through fontconfig without it.
-cairo_font_face_t* booklet_font_face() {
-  static cairo_font_face_t* const face = []() -> cairo_font_face_t* {
-    FT_Library library = nullptr;
-    FT_Face ft_face = nullptr;
-    if (FT_Init_FreeType(&library) == 0 && FT_New_Face(library, kFontFile, 0, &ft_face) == 0) {
-      cairo_font_face_t* f = cairo_ft_font_face_create_for_ft_face(ft_face, 0);
-      if (cairo_font_face_status(f) == CAIRO_STATUS_SUCCESS) return f;
-      cairo_font_face_destroy(f);
-    }
-    return cairo_toy_font_face_create("DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-  }();
-  return face;
-}
 
 cairo_status_t append_bytes(void* closure, const unsigned char* data, unsigned int length) {
   static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
@@ -464,7 +450,7 @@ std::string booklet_pdf(const BookletPlan& plan, const BookletPictures& pictures
   cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_TITLE, ("Assembly booklet: " + plan.title).c_str());
   cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_CREATOR, "papercraft");
   cairo_t* cr = cairo_create(surface);
-  cairo_set_font_face(cr, booklet_font_face());
+  cairo_set_font_face(cr, detail::label_font_face());
   cairo_set_source_rgb(cr, 0, 0, 0);
   int count = 1;
   cover_page(cr, plan, pictures);

@@ -26,6 +26,8 @@
 
 #include "papercraft/common/errors.hpp"
 
+#include "label_font.hpp"
+
 namespace papercraft::fab {
 namespace fs = std::filesystem;
 
@@ -37,6 +39,10 @@ constexpr double kOnSheetToleranceMm = 1e-6;
 constexpr const char* kFont = "DejaVu Sans";   // fonts-dejavu-core (scripts/install-deps)
 // Where fonts-dejavu-core puts it (what fontconfig picks for kFont on Debian).
 constexpr const char* kFontFile = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+
+}  // namespace
+
+namespace detail {
 
 // The labels' font face, made once per process. Read with FreeType straight from the font
 // file, which skips fontconfig's set-up (about 5 ms of every command that writes sheets); the
@@ -55,6 +61,12 @@ cairo_font_face_t* label_font_face() {
   }();
   return face;
 }
+
+}  // namespace detail
+
+namespace {
+
+using detail::label_font_face;
 
 std::string side_name(SheetSide side) { return side == SheetSide::Front ? "front" : "back"; }
 
