@@ -16,6 +16,8 @@ option(PAPERCRAFT_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
 option(PAPERCRAFT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PAPERCRAFT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(PAPERCRAFT_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; scripts/fuzz)" OFF)
+option(PAPERCRAFT_CLI_PLUGINS "Load the command families as shared modules on demand (cli/CMakeLists.txt); off links one program" ON)
+include(GNUInstallDirs)
 
 find_program(PAPERCRAFT_CCACHE ccache)
 if(PAPERCRAFT_CCACHE)

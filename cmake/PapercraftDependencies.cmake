@@ -28,6 +28,16 @@ if(NOT CGAL_FOUND)
   papercraft_missing("CGAL" "libcgal-dev")
 endif()
 
+# The model reads texture sizes from PNG and JPEG headers (model/src/texture.cpp).
+find_package(PNG QUIET)
+if(NOT PNG_FOUND)
+  papercraft_missing("libpng" "libpng-dev")
+endif()
+find_package(JPEG QUIET)
+if(NOT JPEG_FOUND)
+  papercraft_missing("libjpeg" "libjpeg62-turbo-dev")
+endif()
+
 # OpenImageIO's config needs openimageio-tools installed (docs/architecture.md, "Build pitfalls").
 find_package(OpenImageIO CONFIG QUIET)
 if(NOT OpenImageIO_FOUND)

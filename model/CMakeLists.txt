@@ -19,4 +19,4 @@ papercraft_add_module(model
     src/tools.cpp
     src/transaction.cpp
   PUBLIC_DEPS Eigen3::Eigen papercraft::common
-  PRIVATE_DEPS CGAL::CGAL nlohmann_json::nlohmann_json Ceres::ceres OpenImageIO::OpenImageIO)
+  PRIVATE_DEPS CGAL::CGAL nlohmann_json::nlohmann_json Ceres::ceres PNG::PNG JPEG::JPEG)

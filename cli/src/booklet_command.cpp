@@ -1,5 +1,7 @@
 #include "booklet_command.hpp"
 
+#include "command_entry.hpp"
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -119,3 +121,5 @@ int run_booklet(const BookletCommandOptions& o) {
 }
 
 }  // namespace papercraft::cli
+
+PAPERCRAFT_COMMAND_ENTRY(booklet, papercraft::cli::BookletCommandOptions, papercraft::cli::run_booklet)

@@ -1,5 +1,7 @@
 #include "calibrate_command.hpp"
 
+#include "command_entry.hpp"
+
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -108,3 +110,5 @@ int run_calibrate(const CalibrateOptions& options) {
 }
 
 }  // namespace papercraft::cli
+
+PAPERCRAFT_COMMAND_ENTRY(calibrate, papercraft::cli::CalibrateOptions, papercraft::cli::run_calibrate)

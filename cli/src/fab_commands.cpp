@@ -1,5 +1,7 @@
 #include "fab_commands.hpp"
 
+#include "command_entry.hpp"
+
 #include "booklet_command.hpp"
 
 #include <algorithm>
@@ -222,19 +224,6 @@ void write_fabrication(const FabricateOptions& options, const fab::LoadedScene& 
 
 }  // namespace
 
-void check_support_flags(const SupportFlags& flags) {
-  const std::pair<const char*, const std::optional<double>&> weights[] = {
-      {"--kI", flags.k_visibility}, {"--kD", flags.k_deformation}};
-  for (const auto& [flag, value] : weights) {
-    if (value && !(*value >= 0.0 && *value <= 1.0)) {
-      throw InputError(std::string(flag) + " " + format_double(*value), "must be in [0, 1] (Eq. 9: kI + kD = 1)");
-    }
-  }
-  if (flags.ring_views < 0 || flags.ring_views > 360) {
-    throw InputError("--ring-views " + std::to_string(flags.ring_views), "must be 0..360 (0: no ring views)");
-  }
-}
-
 int run_fabricate(const FabricateOptions& options) {
   const auto started = std::chrono::steady_clock::now();
   check_physics_flag(options.physics);
@@ -330,3 +319,6 @@ int run_sweep(const SweepOptions& options) {
 }
 
 }  // namespace papercraft::cli
+
+PAPERCRAFT_COMMAND_ENTRY(fabricate, papercraft::cli::FabricateOptions, papercraft::cli::run_fabricate)
+PAPERCRAFT_COMMAND_ENTRY(sweep, papercraft::cli::SweepOptions, papercraft::cli::run_sweep)

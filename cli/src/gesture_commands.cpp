@@ -1,5 +1,7 @@
 #include "gesture_commands.hpp"
 
+#include "command_entry.hpp"
+
 #include <cstdio>
 #include <map>
 #include <string>
@@ -36,3 +38,5 @@ int run_replay(const ReplayOptions& options) {
 }
 
 }  // namespace papercraft::cli
+
+PAPERCRAFT_COMMAND_ENTRY(replay, papercraft::cli::ReplayOptions, papercraft::cli::run_replay)

@@ -2,7 +2,8 @@
 // layer: its flags go into a plain options struct (cli/src/*_command(s).hpp), one run_* call does
 // the work through the library entry points, and the exit status says how it went (0 success,
 // 2 bad input, 3 done with a model short of a condition, 1 internal error). This is the only file
-// that includes CLI11 (slow to compile).
+// that includes CLI11 (slow to compile). The commands run in their families' shared modules,
+// opened only when one of them runs (command_loader.hpp), so parsing and --help stay light.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
@@ -11,6 +12,7 @@
 
 #include "booklet_command.hpp"
 #include "calibrate_command.hpp"
+#include "command_loader.hpp"
 #include "fab_commands.hpp"
 #include "gesture_commands.hpp"
 #include "mesh_commands.hpp"
@@ -39,7 +41,7 @@ void add_build_command(CLI::App& app, int& status) {
   build_cmd->add_option("--view", build->views, "Render only these views (repeatable)");
   build_cmd->add_option("--width", build->width_px, "Render width in pixels (default: the view's)");
   build_cmd->add_option("--height", build->height_px, "Render height in pixels (default: the view's)");
-  build_cmd->callback([build, &status] { status = cli::run_build(*build); });
+  build_cmd->callback([build, &status] { status = cli::run_command("scene", "build", *build); });
 }
 
 void add_render_command(CLI::App& app, int& status) {
@@ -58,7 +60,7 @@ void add_render_command(CLI::App& app, int& status) {
   render_cmd->callback([render, no_edges, no_ground, &status] {
     render->edges = !*no_edges;
     render->ground = !*no_ground;
-    status = cli::run_render(*render);
+    status = cli::run_command("scene", "render", *render);
   });
 }
 
@@ -68,7 +70,7 @@ void add_info_command(CLI::App& app, int& status) {
       "info", "Load a scene (replaying and checking every log) and print its components");
   info_cmd->add_option("scene", info->scene, "Scene file")->required();
   info_cmd->add_flag("--json", info->json, "Print JSON instead of text");
-  info_cmd->callback([info, &status] { status = cli::run_info(*info); });
+  info_cmd->callback([info, &status] { status = cli::run_command("model", "info", *info); });
 }
 
 // Gesture sessions (docs/gestures.md).
@@ -81,7 +83,7 @@ void add_replay_command(CLI::App& app, int& status) {
       ->required();
   replay_cmd->add_option("-o,--output", replay->output, "Scene file to write (JSON)")->required();
   replay_cmd->add_flag("-v,--verbose", replay->verbose, "Print every event and what it did");
-  replay_cmd->callback([replay, &status] { status = cli::run_replay(*replay); });
+  replay_cmd->callback([replay, &status] { status = cli::run_command("model", "replay", *replay); });
 }
 
 // Meshes and FOLD files (docs/mesh-formats.md).
@@ -110,7 +112,7 @@ void add_import_command(CLI::App& app, int& status) {
                          "FOLD: share of the crease pattern's fold angles to fold by, 0..1 (default 1)");
   import_cmd->add_option("--frame", import_options->frame, "FOLD: frame holding the folded state (default: automatic)");
   import_cmd->add_option("--color", import_options->color, "Paper colour R G B in [0, 1]")->expected(3);
-  import_cmd->callback([import_options, &status] { status = cli::run_import(*import_options); });
+  import_cmd->callback([import_options, &status] { status = cli::run_command("model", "import", *import_options); });
 }
 
 void add_export_command(CLI::App& app, int& status) {
@@ -123,7 +125,7 @@ void add_export_command(CLI::App& app, int& status) {
   export_cmd->add_option("--component", export_options->component, "Only this component (FOLD: required if several)");
   export_cmd->add_option("--scale", export_options->scale, "Metres to file units for PLY and STL (1000: millimetres)");
   export_cmd->add_flag("--binary", export_options->binary, "Binary PLY or STL instead of ASCII");
-  export_cmd->callback([export_options, &status] { status = cli::run_export(*export_options); });
+  export_cmd->callback([export_options, &status] { status = cli::run_command("model", "export", *export_options); });
 }
 
 // Paper types from cantilever measurements (docs/physics.md).
@@ -159,7 +161,7 @@ void add_calibrate_command(CLI::App& app, int& status) {
   calibrate_cmd->add_flag("--no-png", calibrate->no_png, "Do not write calibration.png");
   calibrate_cmd->add_flag("--no-svg", calibrate->no_svg, "Do not write calibration.svg");
   calibrate_cmd->add_flag("-q,--quiet", calibrate->quiet, "No per-series results on stdout");
-  calibrate_cmd->callback([calibrate, &status] { status = cli::run_calibrate(*calibrate); });
+  calibrate_cmd->callback([calibrate, &status] { status = cli::run_command("physics", "calibrate", *calibrate); });
 }
 
 // The support search's weights and thresholds (§6.1), one set for every command that places
@@ -238,7 +240,7 @@ void add_fabricate_command(CLI::App& app, int& status) {
                             "helps; the cost goes into supports.json and fabricate.json ('physics'). Exit status 3 "
                             "also when a model is not verified. none: the paper's placement alone. Default: the scene's "
                             "settings.supports.physics, else none");
-  fabricate_cmd->callback([fabricate, &status] { status = cli::run_fabricate(*fabricate); });
+  fabricate_cmd->callback([fabricate, &status] { status = cli::run_command("fab", "fabricate", *fabricate); });
 }
 
 void add_sweep_command(CLI::App& app, int& status) {
@@ -258,7 +260,7 @@ void add_sweep_command(CLI::App& app, int& status) {
                         "shell: also verify each row's placement as built and add supports until it passes "
                         "(fabricate --physics shell); its figures in extra columns. none: not. Default: the scene's "
                         "settings.supports.physics, else none");
-  sweep_cmd->callback([sweep, &status] { status = cli::run_sweep(*sweep); });
+  sweep_cmd->callback([sweep, &status] { status = cli::run_command("fab", "sweep", *sweep); });
 }
 
 // Unfolding of meshes and scenes (docs/unfolding.md).
@@ -292,7 +294,7 @@ void add_unfold_command(CLI::App& app, int& status) {
   unfold_cmd->add_option("--format", unfold->formats, "Sheet files: comma-separated pdf, svg, png (default pdf,svg), or none");
   unfold_cmd->add_option("--component", unfold->components, "Scenes: unfold only this component (repeatable)");
   unfold_cmd->add_flag("-q,--quiet", unfold->quiet, "Print nothing on success");
-  unfold_cmd->callback([unfold, &status] { status = cli::run_unfold(*unfold); });
+  unfold_cmd->callback([unfold, &status] { status = cli::run_command("unfold", "unfold", *unfold); });
 }
 
 // The illustrated assembly booklet of a fabricated folder (docs/booklet.md).
@@ -304,7 +306,7 @@ void add_booklet_command(CLI::App& app, int& status) {
   cmd->add_option("dir", booklet->dir, "A folder written by papercraft fabricate")->required()->check(CLI::ExistingDirectory);
   cmd->add_option("--width", booklet->width_px, "Picture width in pixels (default 900)");
   cmd->add_option("--height", booklet->height_px, "Picture height in pixels (default 600)");
-  cmd->callback([booklet, &status] { status = cli::run_booklet(*booklet); });
+  cmd->callback([booklet, &status] { status = cli::run_command("fab", "booklet", *booklet); });
 }
 
 // The shell model of a fabricated scene (docs/fem.md).
@@ -342,7 +344,7 @@ void add_simulate_command(CLI::App& app, int& status) {
   simulate_cmd->add_option("--warp", simulate->warp, "Draw the surface displaced by this times u (default 0: as built)");
   simulate_cmd->add_option("--colour-max", simulate->colour_max_mm, "Top of the colour range, mm (default: the largest |u|)");
   simulate_cmd->add_flag("!--no-times", simulate->times, "Write no wall times, so reruns give identical files");
-  simulate_cmd->callback([simulate, &status] { status = cli::run_simulate(*simulate); });
+  simulate_cmd->callback([simulate, &status] { status = cli::run_command("physics", "simulate", *simulate); });
 }
 
 // Verification of the scene as built (docs/verify.md).
@@ -392,7 +394,7 @@ void add_verify_command(CLI::App& app, int& status) {
   verify_cmd->add_option("--width", verify->width_px, "Render width in pixels (default: each view's)");
   verify_cmd->add_option("--height", verify->height_px, "Render height in pixels (default: each view's)");
   verify_cmd->add_flag("!--no-times", verify->times, "Write no wall times, so reruns give identical files");
-  verify_cmd->callback([verify, &status] { status = cli::run_verify(*verify); });
+  verify_cmd->callback([verify, &status] { status = cli::run_command("physics", "verify", *verify); });
 }
 
 // The program's exit status for an error: 2 for bad input (the message names the file, element
@@ -440,7 +442,7 @@ void add_print3d_command(CLI::App& app, int& status) {
   cmd->add_option("--price-per-kg", p->price_per_kg, "Filament price per kg for the cost (default 20)");
   cmd->add_flag("!--no-paper-time", p->paper_time, "Do not fit the paper way's time to Table 2");
   cmd->add_flag("!--no-times", p->times, "Write no wall times, so reruns give identical files");
-  cmd->callback([p, &status] { status = cli::run_print3d(*p); });
+  cmd->callback([p, &status] { status = cli::run_command("print3d", "print3d", *p); });
 }
 
 }  // namespace

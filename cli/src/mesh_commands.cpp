@@ -1,5 +1,7 @@
 #include "mesh_commands.hpp"
 
+#include "command_entry.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -162,3 +164,6 @@ int run_export(const ExportCommandOptions& o) {
 }
 
 }  // namespace papercraft::cli
+
+PAPERCRAFT_COMMAND_ENTRY(import, papercraft::cli::ImportCommandOptions, papercraft::cli::run_import)
+PAPERCRAFT_COMMAND_ENTRY(export, papercraft::cli::ExportCommandOptions, papercraft::cli::run_export)

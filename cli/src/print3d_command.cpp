@@ -1,5 +1,7 @@
 #include "print3d_command.hpp"
 
+#include "command_entry.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -121,3 +123,5 @@ int run_print3d(const Print3dCommandOptions& options) {
 }
 
 }  // namespace papercraft::cli
+
+PAPERCRAFT_COMMAND_ENTRY(print3d, papercraft::cli::Print3dCommandOptions, papercraft::cli::run_print3d)

@@ -1,5 +1,7 @@
 #include "simulate_command.hpp"
 
+#include "command_entry.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -181,3 +183,5 @@ int run_simulate(const SimulateCommandOptions& options) {
 }
 
 }  // namespace papercraft::cli
+
+PAPERCRAFT_COMMAND_ENTRY(simulate, papercraft::cli::SimulateCommandOptions, papercraft::cli::run_simulate)

@@ -1,5 +1,7 @@
 #include "unfold_command.hpp"
 
+#include "command_entry.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <chrono>
@@ -308,3 +310,5 @@ int run_unfold(const UnfoldCommandOptions& o) {
 }
 
 }  // namespace papercraft::cli
+
+PAPERCRAFT_COMMAND_ENTRY(unfold, papercraft::cli::UnfoldCommandOptions, papercraft::cli::run_unfold)

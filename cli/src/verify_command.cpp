@@ -1,5 +1,7 @@
 #include "verify_command.hpp"
 
+#include "command_entry.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -150,3 +152,5 @@ int run_verify(const VerifyCommandOptions& options) {
 }
 
 }  // namespace papercraft::cli
+
+PAPERCRAFT_COMMAND_ENTRY(verify, papercraft::cli::VerifyCommandOptions, papercraft::cli::run_verify)

@@ -1,5 +1,5 @@
 #pragma once
-// Internal: reading texture images' sizes with OpenImageIO.
+// Internal: reading texture images' sizes from their headers (PNG, JPEG, Netpbm).
 #include <string>
 
 namespace papercraft::model::detail {
@@ -7,7 +7,7 @@ namespace papercraft::model::detail {
 struct ImageSize {
   int width_px = 0, height_px = 0, channels = 0;
 };
-/// InputError naming the file if it is missing or not an image OpenImageIO reads.
+/// InputError naming the file if it is missing or not a PNG, JPEG or Netpbm image.
 ImageSize probe_image(const std::string& path);
 
 }  // namespace papercraft::model::detail

@@ -28,3 +28,9 @@ add_dependencies(test_print3d_cli papercraft)
 # `papercraft booklet` and the booklet `fabricate` writes; renders, so under xvfb (20-40 s: slow).
 papercraft_add_gtest(test_booklet_cli SOURCES test_booklet_cli.cpp LIBS nlohmann_json::nlohmann_json XVFB LABELS slow)
 add_dependencies(test_booklet_cli papercraft)
+# What the program loads to start, from the dynamic loader's own account (LD_DEBUG).
+papercraft_add_gtest(test_startup SOURCES test_startup.cpp LABELS integration)
+add_dependencies(test_startup papercraft)
+if(PAPERCRAFT_CLI_PLUGINS)
+  target_compile_definitions(test_startup PRIVATE PAPERCRAFT_CLI_PLUGINS)
+endif()

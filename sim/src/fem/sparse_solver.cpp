@@ -166,7 +166,15 @@ FactorOutcome SparseSymmetricSolver::factorize(SparseUpper& upper, FactorKind ki
     c.postorder = 1;
     c.final_ll = kind == FactorKind::PositiveDefinite ? 1 : 0;
     const auto t0 = std::chrono::steady_clock::now();
-    impl_->factor = cholmod_analyze(&a, &c);
+    {
+      // METIS (CHOLMOD's fill-reducing ordering for larger systems) draws from one process-wide
+      // random generator (GKlib's): two analyses at once, as the supports' buckling runs them,
+      // interleave its draws and may get other orderings, so other rounding in the last digits.
+      // One analysis at a time keeps every result independent of the threads' timing.
+      static std::mutex ordering_mutex;
+      const std::lock_guard<std::mutex> lock(ordering_mutex);
+      impl_->factor = cholmod_analyze(&a, &c);
+    }
     analyze_s_ += seconds_since(t0);
     if (!impl_->factor || c.status < CHOLMOD_OK) {
       message_ = "CHOLMOD analysis failed (status " + std::to_string(c.status) + ")";
