@@ -104,6 +104,7 @@ py::dict fit_dict(const sim::SeriesFit& f) {
   d["clamp_angle_offset_rad"] = f.clamp_angle_offset_rad;
   d["young_modulus_pa"] = f.young_modulus_pa;
   d["young_modulus_se_pa"] = f.young_modulus_se_pa;
+  d["young_modulus_se_fit_pa"] = f.young_modulus_se_fit_pa;
   d["reduced_chi_square"] = f.reduced_chi_square;
   d["max_kappa"] = f.max_kappa;
   py::dict residuals;

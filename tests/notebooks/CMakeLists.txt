@@ -10,3 +10,15 @@ add_test(NAME notebooks.support_weights
           ${PROJECT_SOURCE_DIR}/notebooks/support_weights.py $<TARGET_FILE:papercraft>
           ${PROJECT_SOURCE_DIR}/tests/fab/scenes/shelf.json ${CMAKE_CURRENT_BINARY_DIR}/support_weights)
 set_tests_properties(notebooks.support_weights PROPERTIES LABELS integration TIMEOUT 300)
+
+# The .ipynb notebooks, executed headless with nbconvert (python3-nbconvert, python3-ipykernel)
+# against the Python module in the build tree (docs/python.md); a cell that raises fails the test.
+# The executed copy and the figures go to the build tree.
+if(TARGET papercraft_python)
+  add_test(NAME notebooks.calibration
+    COMMAND ${PAPERCRAFT_SYSTEM_PYTHON} -m nbconvert --to notebook --execute
+            --ExecutePreprocessor.timeout=240 --output-dir ${CMAKE_CURRENT_BINARY_DIR}/executed
+            ${PROJECT_SOURCE_DIR}/notebooks/calibration.ipynb)
+  set_tests_properties(notebooks.calibration PROPERTIES LABELS integration TIMEOUT 300
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;PAPERCRAFT_SOURCE_DIR=${PROJECT_SOURCE_DIR};OUT=${CMAKE_CURRENT_BINARY_DIR}/calibration")
+endif()

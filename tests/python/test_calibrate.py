@@ -20,13 +20,18 @@ def test_calibration_equals_the_programs_summary(synthetic, run_cli, tmp_path):
 
 def test_synthetic_moduli_come_back(synthetic):
     # The file is SYNTHETIC: generated for assumed E_MD = 3.2 GPa, E_CD = 1.6 GPa
-    # (data/measurements/README.md) with seeded reading noise.
+    # (data/measurements/README.md) with seeded reading noise, and the file's own thickness and
+    # grammage: the fit alone's standard error bounds the difference.
     result = papercraft.calibrate(synthetic)
     fits = {s["direction"]: s["elastica"] for s in result.series}
     assert fits["MD"]["status"] == "converged" and fits["CD"]["status"] == "converged"
     for direction, assumed in (("MD", 3.2e9), ("CD", 1.6e9)):
         fit = fits[direction]
-        assert abs(fit["young_modulus_pa"] - assumed) < 3 * fit["young_modulus_se_pa"]
+        assert abs(fit["young_modulus_pa"] - assumed) < 3 * fit["young_modulus_se_fit_pa"]
+        assert fit["young_modulus_se_fit_pa"] < fit["young_modulus_se_pa"]
+        # Eq. 4 overestimates long strips' deflection, so its fit needs a stiffer paper.
+        assert fit["young_modulus_pa"] < next(s["linear"] for s in result.series if s["direction"] == direction)[
+            "young_modulus_pa"]
     paper = result.paper_type(result.paper_ids[0], "calibrated")
     assert paper["name"] == "calibrated"
 
