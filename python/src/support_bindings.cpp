@@ -14,6 +14,7 @@
 
 #include "bindings.hpp"
 #include "papercraft/common/errors.hpp"
+#include "papercraft/common/format.hpp"
 #include "papercraft/experiments/sweep.hpp"
 #include "papercraft/fab/fabricate.hpp"
 #include "papercraft/fab/support/visibility.hpp"
@@ -307,6 +308,13 @@ py::dict sweep(const std::shared_ptr<LoadedScene>& loaded, const std::vector<std
 SupportOverrides overrides_from(const py::kwargs& kwargs, const std::string& what) {
   SupportOverrides o;
   apply_kwargs(kwargs, override_setters(o), what);
+  // One weight alone sets the other (1 - it), so a weight out of range is named as given, before
+  // SupportOptions::validate would name the other one.
+  for (const auto& [name, value] : {std::pair{"kI", o.k_visibility}, std::pair{"kD", o.k_deformation}}) {
+    if (value && !(*value >= 0.0 && *value <= 1.0)) {
+      throw InputError(std::string(name) + " " + format_double(*value), "must be in [0, 1] (Eq. 9: kI + kD = 1)");
+    }
+  }
   return o;
 }
 

@@ -17,6 +17,10 @@ function(papercraft_add_pytest name label)
   set_tests_properties(python.${name} PROPERTIES LABELS ${label} TIMEOUT 300
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;PAPERCRAFT_SOURCE_DIR=${PROJECT_SOURCE_DIR};PAPERCRAFT=$<TARGET_FILE:papercraft>")
 endfunction()
+# The import a user types, from the build tree.
+add_test(NAME python.import COMMAND ${Python3_EXECUTABLE} -c "import papercraft; papercraft.Scene()")
+set_tests_properties(python.import PROPERTIES LABELS unit
+  ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1")
 papercraft_add_pytest(scene integration)
 papercraft_add_pytest(supports integration)
 papercraft_add_pytest(unfold integration)

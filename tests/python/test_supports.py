@@ -78,9 +78,10 @@ def test_visibility_maps_have_each_views_size(shelf):
 
 def test_bad_options_raise(shelf):
     loaded = papercraft.load_for_fabrication(shelf)
-    with pytest.raises(papercraft.InputError) as caught:
+    with pytest.raises(papercraft.InputError, match=r"kI \+ kD: must be 1 .*not 0\.5 \+ 0\.7 = 1\.2"):
         papercraft.place_supports(loaded, kI=0.5, kD=0.7)
-    assert "1" in str(caught.value)
+    with pytest.raises(papercraft.InputError, match=r"^kD 1\.5: must be in \[0, 1\]"):
+        papercraft.place_supports(loaded, kD=1.5)
     with pytest.raises(TypeError, match="'k_d'.*known: .*kD"):
         papercraft.place_supports(loaded, k_d=0.5)
     with pytest.raises(papercraft.InputError, match="nowhere"):
