@@ -15,6 +15,7 @@
 #include "gesture_commands.hpp"
 #include "mesh_commands.hpp"
 #include "print3d_command.hpp"
+#include "report_commands.hpp"
 #include "papercraft/common/errors.hpp"
 #include "papercraft/common/limits.hpp"
 #include "scene_commands.hpp"
@@ -443,6 +444,38 @@ void add_print3d_command(CLI::App& app, int& status) {
   cmd->callback([p, &status] { status = cli::run_print3d(*p); });
 }
 
+// `report`: accuracy reports (docs/accuracy.md); `report accuracy` here.
+void add_report_commands(CLI::App& app, int& status) {
+  CLI::App* report = app.add_subcommand(
+      "report", "Accuracy reports of built scenes: measured vertex-pair distances against the virtual scene and "
+                "the errors the testbed predicts (docs/accuracy.md)");
+  report->require_subcommand(1);
+  auto a = std::make_shared<cli::ReportAccuracyOptions>();
+  CLI::App* cmd = report->add_subcommand(
+      "accuracy", "Percent errors of vertex-pair distances (PaperCraft3D section 7.2, Table 3): mean, SD, largest, "
+                  "within 1/2/3 %, a plot; with --scene the errors predicted for the same pairs (the shell model's "
+                  "sag and a seeded Monte Carlo model of building by hand): accuracy.json, .md, .html, .png, .svg");
+  cmd->add_option("csv", a->csv, "Measurements (CSV, data/measurements/README.md)")->required();
+  cmd->add_option("-o,--output", a->output_dir, "Output directory")->required();
+  cmd->add_option("--scene", a->scene, "Predict the errors of the same pairs on this scene");
+  cmd->add_option("--scale", a->scale, "Printed size over model size (default: the file's scale column, else the scene's)");
+  cmd->add_option("--paper", a->paper, "Sheets the pieces are unfolded for: letter (default), a4, ... or WxHmm");
+  cmd->add_option("--margin-mm", a->margin_mm, "Sheet margin, mm (default 10)");
+  cmd->add_option("--samples", a->samples, "Monte Carlo samples (default 2000)");
+  cmd->add_option("--seed", a->seed, "Monte Carlo seed (default 1)");
+  cmd->add_option("--cut-sd-mm", a->cut_sd_mm, "Cutting error per corner, SD per axis on the sheet, mm (default 0.3, an assumption)");
+  cmd->add_option("--fold-sd-deg", a->fold_sd_deg, "Fold-angle error, SD, degrees (default 2, an assumption)");
+  cmd->add_option("--tab-sd-mm", a->tab_sd_mm, "Glue-tab offset along and across a seam, SD, mm (default 0.5, an assumption)");
+  cmd->add_option("--thickness-mm", a->thickness_mm, "Paper thickness at folds and tabs, mm (default: the paper type's)");
+  cmd->add_flag("!--no-fold-thickness", a->fold_thickness, "Leave out the thickness term at folds");
+  cmd->add_flag("!--no-tab-thickness", a->tab_thickness, "Leave out the thickness term at glue tabs");
+  cmd->add_flag("!--no-sag", a->sag, "Leave out the shell model's sag term");
+  cmd->add_flag("!--no-place", a->place, "Sag with the scene's own supports instead of placing them first");
+  cmd->add_option("--mesh-size", a->mesh_size_m, "Shell model: largest triangle edge, metres (default 0.01)");
+  add_support_flags(cmd, a->flags);
+  cmd->callback([a, &status] { status = cli::run_report_accuracy(*a); });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -457,7 +490,7 @@ int main(int argc, char** argv) {
   for (auto* add : {add_build_command, add_render_command, add_info_command, add_replay_command, add_import_command,
                     add_export_command, add_calibrate_command, add_fabricate_command, add_sweep_command,
                     add_unfold_command, add_simulate_command, add_verify_command, add_print3d_command,
-                    add_booklet_command}) {
+                    add_booklet_command, add_report_commands}) {
     add(app, status);
   }
   try {
