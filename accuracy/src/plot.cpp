@@ -187,8 +187,8 @@ void distribution_panel(Painter& p, const AccuracyReport& r, const Box& b) {
     ++count[static_cast<std::size_t>(std::clamp(static_cast<int>(std::floor(e.abs_error_pct / 0.5)), 0, bins - 1))];
   const double most = std::max(1, *std::max_element(count.begin(), count.end()));
   auto x_of = [&](double v) { return b.x0 + v / top * (b.x1 - b.x0); };
-  auto y_of = [&](double c) { return b.y1 - c / (most * 1.1) * (b.y1 - b.y0); };
-  frame(p, b, 0.0, most * 1.1, y_of, "Distribution of |error|", "pairs");
+  auto y_of = [&](double c) { return b.y1 - c / (most * 1.4) * (b.y1 - b.y0); };  // room for the notes
+  frame(p, b, 0.0, most * 1.4, y_of, "Distribution of |error|", "pairs");
   if (s.count > 0) {
     p.rgb(0.85, 0.85, 0.85);
     p.rect(x_of(std::max(0.0, s.mean_pct - s.sd_sample_pct)), b.y0, x_of(s.mean_pct + s.sd_sample_pct), b.y1);

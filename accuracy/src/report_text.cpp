@@ -91,7 +91,9 @@ std::vector<Block> document(const AccuracyReport& r) {
   doc.push_back(heading("Accuracy report: " + r.file));
   doc.push_back(paragraph("Provenance: " + r.provenance + ". Percent error = |fabricated − virtual| / virtual, as in "
                           "PaperCraft3D §7.2, Table 3."));
-  for (const std::string& c : r.comments) doc.push_back(paragraph("> " + c));
+  std::string comments;
+  for (const std::string& c : r.comments) comments += (comments.empty() ? "" : " ") + c;
+  if (!comments.empty()) doc.push_back(paragraph("The file says: " + comments));
   doc.push_back(pairs_table(r));
   doc.push_back(paragraph(stats_sentence(r.stats, "fabricated")));
   if (r.printed_stats.count > 0) doc.push_back(paragraph(stats_sentence(r.printed_stats, "3D-printed")));

@@ -28,3 +28,6 @@ add_dependencies(test_print3d_cli papercraft)
 # `papercraft booklet` and the booklet `fabricate` writes; renders, so under xvfb (20-40 s: slow).
 papercraft_add_gtest(test_booklet_cli SOURCES test_booklet_cli.cpp LIBS nlohmann_json::nlohmann_json XVFB LABELS slow)
 add_dependencies(test_booklet_cli papercraft)
+# `papercraft report accuracy`: Table 3's figures, the prediction on the stage set, bad input.
+papercraft_add_gtest(test_report_cli SOURCES test_report_cli.cpp LIBS nlohmann_json::nlohmann_json LABELS integration)
+add_dependencies(test_report_cli papercraft)
