@@ -67,7 +67,7 @@ void add_prediction(const Prediction& p, std::vector<Block>& doc) {
           {"pair", "nominal (cm)", "sag (mm)", "median (%)", "95 % band (%)", "measured (%)", "outside", "dominant source (share)"},
           {}};
   for (const PairPrediction& q : p.pairs) {
-    b.rows.push_back({q.pair, cm(q.nominal_m), format_fixed(1e3 * q.sag_m, 4), format_fixed(q.median_pct, 3),
+    b.rows.push_back({q.pair, cm(q.nominal_m), format_significant(1e3 * q.sag_m, 3), format_fixed(q.median_pct, 3),
                       format_fixed(q.low_pct, 3) + " … " + format_fixed(q.high_pct, 3),
                       q.measured_pct ? format_fixed(*q.measured_pct, 2) : "—",
                       q.measured_pct ? (q.outside_band ? "yes" : "no") : "—",
