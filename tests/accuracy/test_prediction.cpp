@@ -240,5 +240,41 @@ TEST(Prediction, BadPairsAreInputErrorsNamingLineAndColumn) {
             std::string::npos);
 }
 
+TEST(Prediction, MaterialPointsLieWhereTheirSheetPutsThem) {
+  // The strip's sheet is 20 × 140 mm, the fold at material y = 80 mm: (10, 40) mm is the middle of
+  // the flap on the ground, (10, 110) mm lies 30 mm up the rising part at 10°.
+  const Strip s = strip();
+  const MeasurementFile file = parse_measurement_csv(
+      "scene,pair,a_component,a_material_u,a_material_v,b_component,b_material_u,b_material_v,virtual_distance,"
+      "fabricated_distance,units,measured_by,date,source,provenance\n"
+      "cantilever_strip,m,strip,10,40,strip,10,110,69.6,,mm,nobody,2027,test,virtual-only\n",
+      "m.csv");
+  const std::vector<TrackedPoint> points = locate_pairs(file, s.loaded);
+  ASSERT_EQ(points.size(), 2u);
+  const model::Component& c = s.loaded.scene.component("strip").component;
+  const Eigen::Vector3d origin = c.vertex(model::VertexId(static_cast<std::uint32_t>(s.far_left))).position;
+  const double phi = 10.0 * kPi / 180.0;
+  EXPECT_LT((points[0].nominal_m - (origin + Eigen::Vector3d(0.01, 0.04, 0.0))).norm(), 1e-12);
+  EXPECT_LT((points[1].nominal_m - (origin + Eigen::Vector3d(0.01, 0.08 + 0.03 * std::cos(phi), 0.03 * std::sin(phi))))
+                .norm(),
+            1e-12);
+  EXPECT_EQ(points[0].vertex, -1);
+  EXPECT_GE(points[1].face, 0);
+  // Off the sheet: named.
+  try {
+    locate_pairs(parse_measurement_csv("scene,pair,a_component,a_material_u,a_material_v,b_component,b_vertex,"
+                                       "virtual_distance,fabricated_distance,units,measured_by,date,source,provenance\n"
+                                       "cantilever_strip,m,strip,30,40,strip,0,50,,mm,nobody,2027,t,virtual-only\n",
+                                       "m.csv"),
+                 s.loaded);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("m.csv:2:26: a_material_u: the material point strip at (0.03, 0.04) m on "
+                                         "its sheet lies on no live face of 'strip'"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace papercraft::accuracy

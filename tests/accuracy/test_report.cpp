@@ -68,6 +68,37 @@ TEST(AccuracyReport, Table3ReproducesThePapersFigures) {
       << md;
 }
 
+TEST(AccuracyReport, PrintedDistancesAndUncertaintiesAndVirtualOnlyRows) {
+  // Synthetic rows: a build and a 3D print of two pairs, and one pair not measured yet.
+  const MeasurementFile f = parse_measurement_csv(
+      "scene,pair,virtual_distance,fabricated_distance,printed_distance,uncertainty,units,measured_by,date,source,"
+      "provenance\n"
+      "s,p,100,102,99.5,0.5,mm,nobody (synthetic),2027,test,synthetic\n"
+      "s,q,50,49,50.25,0.5,mm,nobody (synthetic),2027,test,synthetic\n"
+      "s,r,80,,,,mm,nobody,2027,test,virtual-only\n",
+      "m.csv");
+  const AccuracyReport r = make_report(f);
+  EXPECT_EQ(r.provenance, "synthetic, virtual-only");
+  ASSERT_EQ(r.errors.size(), 2u);
+  EXPECT_NEAR(r.errors[0].error_pct, 2.0, 1e-12);
+  EXPECT_NEAR(r.errors[1].error_pct, -2.0, 1e-12);
+  EXPECT_NEAR(r.stats.mean_pct, 2.0, 1e-12);
+  EXPECT_NEAR(r.stats.sd_sample_pct, 0.0, 1e-12);
+  EXPECT_EQ(r.stats.within_1pct, 0);
+  EXPECT_EQ(r.stats.within_2pct, 2);
+  // √2 · 0.5 mm of 100 mm.
+  EXPECT_NEAR(r.errors[0].uncertainty_pct, std::sqrt(2.0) * 0.5, 1e-12);
+  EXPECT_FALSE(r.errors[0].uncertainty_from_rounding);
+  ASSERT_EQ(r.printed_errors.size(), 2u);
+  EXPECT_NEAR(r.printed_stats.mean_pct, 0.5, 1e-12);      // 0.5 % and 0.5 %
+  EXPECT_NEAR(r.printed_stats.mean_signed_pct, 0.0, 1e-12);  // −0.5 % and +0.5 %
+  const Json j = accuracy_json(r);
+  EXPECT_EQ(j["printed"]["count"].get<int>(), 2);
+  EXPECT_EQ(j["pairs"][2]["fabricated_m"], nullptr);
+  EXPECT_FALSE(j["pairs"][2].contains("error_pct"));
+  EXPECT_NE(accuracy_markdown(r).find("Over the 2 3D-printed pairs: mean percent error 0.50 %"), std::string::npos);
+}
+
 TEST(AccuracyReport, HtmlEmbedsTheFigureAndNothingOutside) {
   const AccuracyReport r = make_report(read_measurement_csv(kTable3));
   const std::string png = accuracy_png(r);
