@@ -10,7 +10,7 @@
 # program instead, found in it by the same names.
 
 # family name -> its sources and the modules it links.
-set(_families scene model physics fab unfold print3d)
+set(_families scene model physics fab unfold print3d report)
 set(_family_scene_sources src/scene_commands.cpp)
 set(_family_scene_libs papercraft::model papercraft::sim papercraft::viz)
 set(_family_model_sources src/info_command.cpp src/gesture_commands.cpp src/mesh_commands.cpp)
@@ -24,6 +24,8 @@ set(_family_unfold_sources src/unfold_command.cpp)
 set(_family_unfold_libs papercraft::fab papercraft::model)
 set(_family_print3d_sources src/print3d_command.cpp)
 set(_family_print3d_libs papercraft::print3d papercraft::fab)
+set(_family_report_sources src/report_commands.cpp src/support_flags.cpp)
+set(_family_report_libs papercraft::accuracy papercraft::check papercraft::fab)
 
 # The scene summary is shared by `info` (model family) and `build` (scene family).
 add_library(papercraft_cli_summary STATIC src/scene_summary.cpp)
@@ -41,7 +43,7 @@ function(papercraft_add_cli_program name)
   target_link_libraries(${name} PRIVATE papercraft::common papercraft::warnings CLI11::CLI11
     nlohmann_json::nlohmann_json Eigen3::Eigen ${CMAKE_DL_LIBS})
   foreach(_lib papercraft_model papercraft_sim papercraft_fab papercraft_check papercraft_viz
-          papercraft_print3d papercraft_experiments)
+          papercraft_print3d papercraft_accuracy papercraft_experiments)
     target_include_directories(${name} PRIVATE $<TARGET_PROPERTY:${_lib},INTERFACE_INCLUDE_DIRECTORIES>)
   endforeach()
 endfunction()

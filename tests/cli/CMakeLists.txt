@@ -34,3 +34,6 @@ add_dependencies(test_startup papercraft)
 if(PAPERCRAFT_CLI_PLUGINS)
   target_compile_definitions(test_startup PRIVATE PAPERCRAFT_CLI_PLUGINS)
 endif()
+# `papercraft report accuracy`: Table 3's figures, the prediction on the stage set, bad input.
+papercraft_add_gtest(test_report_cli SOURCES test_report_cli.cpp LIBS nlohmann_json::nlohmann_json LABELS integration)
+add_dependencies(test_report_cli papercraft)
