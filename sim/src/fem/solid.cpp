@@ -16,6 +16,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <numeric>
 
@@ -183,8 +184,60 @@ bool write_all(int fd, const void* data, size_t bytes) {
   return true;
 }
 
+// The shells of a closed surface (triangles connected through shared vertices) that face
+// inwards, a hollow solid's voids (a box folded from a net and thickened encloses one): TetGen's
+// 'p' keeps every region the facets enclose, so each void gets a hole point, from which TetGen
+// removes the region's tetrahedra. The point is halfway along the ray from the void's largest
+// triangle's centroid, along its normal (into the void), to the next triangle it meets.
+std::vector<Eigen::Vector3d> void_points(const ClosedSurface& s) {
+  std::vector<int> parent(s.vertices.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](int v) {
+    while (parent[static_cast<size_t>(v)] != v)
+      v = parent[static_cast<size_t>(v)] = parent[static_cast<size_t>(parent[static_cast<size_t>(v)])];
+    return v;
+  };
+  for (const auto& t : s.triangles)
+    for (int k = 1; k < 3; ++k) parent[static_cast<size_t>(find(t[static_cast<size_t>(k)]))] = find(t[0]);
+  std::map<int, double> volume;  // per shell root, signed (divergence theorem)
+  std::map<int, std::pair<double, size_t>> largest;
+  auto corner = [&](size_t t, int k) -> const Eigen::Vector3d& {
+    return s.vertices[static_cast<size_t>(s.triangles[t][static_cast<size_t>(k)])];
+  };
+  for (size_t t = 0; t < s.triangles.size(); ++t) {
+    const int root = find(s.triangles[t][0]);
+    volume[root] += corner(t, 0).dot(corner(t, 1).cross(corner(t, 2))) / 6.0;
+    const double area = 0.5 * (corner(t, 1) - corner(t, 0)).cross(corner(t, 2) - corner(t, 0)).norm();
+    auto [it, added] = largest.try_emplace(root, area, t);
+    if (!added && area > it->second.first) it->second = {area, t};
+  }
+  std::vector<Eigen::Vector3d> out;
+  for (const auto& [root, v] : volume) {
+    if (!(v < 0.0)) continue;
+    const size_t t0 = largest[root].second;
+    const Eigen::Vector3d c = (corner(t0, 0) + corner(t0, 1) + corner(t0, 2)) / 3.0;
+    const Eigen::Vector3d n = (corner(t0, 1) - corner(t0, 0)).cross(corner(t0, 2) - corner(t0, 0)).normalized();
+    double nearest = std::numeric_limits<double>::infinity();
+    for (size_t t = 0; t < s.triangles.size(); ++t) {  // Möller–Trumbore
+      if (t == t0) continue;
+      const Eigen::Vector3d e1 = corner(t, 1) - corner(t, 0), e2 = corner(t, 2) - corner(t, 0);
+      const Eigen::Vector3d p = n.cross(e2);
+      const double det = e1.dot(p);
+      if (std::abs(det) < 1e-300) continue;
+      const Eigen::Vector3d w = c - corner(t, 0);
+      const double u = w.dot(p) / det;
+      const Eigen::Vector3d q = w.cross(e1);
+      const double vv = n.dot(q) / det, d = e2.dot(q) / det;
+      if (u >= 0.0 && vv >= 0.0 && u + vv <= 1.0 && d > 0.0) nearest = std::min(nearest, d);
+    }
+    if (std::isfinite(nearest)) out.push_back(c + 0.5 * nearest * n);
+  }
+  return out;
+}
+
 [[noreturn]] void tetgen_child(int fd, const std::vector<double>& points,
-                               const std::vector<int>& triangles, const std::string& switches) {
+                               const std::vector<int>& triangles, const std::vector<double>& holes,
+                               const std::string& switches) {
   int code = 0;
   try {
     tetgenio in, out;
@@ -195,6 +248,11 @@ bool write_all(int fd, const void* data, size_t bytes) {
     in.numberoffacets = static_cast<int>(triangles.size() / 3);
     in.facetlist = new tetgenio::facet[static_cast<size_t>(in.numberoffacets)];
     in.facetmarkerlist = nullptr;
+    in.numberofholes = static_cast<int>(holes.size() / 3);
+    if (in.numberofholes > 0) {
+      in.holelist = new REAL[holes.size()];
+      std::copy(holes.begin(), holes.end(), in.holelist);
+    }
     for (int f = 0; f < in.numberoffacets; ++f) {
       tetgenio::facet& facet = in.facetlist[f];
       facet.numberofpolygons = 1;
@@ -405,6 +463,9 @@ TetMeshingResult tetrahedralize(const ClosedSurface& surface, const TetMeshingOp
   std::vector<int> triangles;
   for (const auto& t : surface.triangles)
     for (int v : t) triangles.push_back(v);
+  std::vector<double> holes;
+  for (const Eigen::Vector3d& h : void_points(surface))
+    for (int k = 0; k < 3; ++k) holes.push_back(h(k) * kScale);
   std::string switches = "pq" + format_significant(options.radius_edge_ratio, 4);
   if (options.max_volume_m3 > 0.0)
     switches += "a" + format_significant(options.max_volume_m3 * kScale * kScale * kScale, 6);
@@ -418,7 +479,7 @@ TetMeshingResult tetrahedralize(const ClosedSurface& surface, const TetMeshingOp
     throw InputError("tetrahedralize", std::string("fork failed: ") + std::strerror(errno));
   if (pid == 0) {
     ::close(fds[0]);
-    tetgen_child(fds[1], points, triangles, switches);
+    tetgen_child(fds[1], points, triangles, holes, switches);
   }
   ::close(fds[1]);
   std::vector<char> data;

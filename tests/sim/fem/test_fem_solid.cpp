@@ -81,6 +81,33 @@ TEST(FemSolid, TetgenMeshIsQuadraticAndFillsTheSolid) {
   EXPECT_NO_THROW(r.mesh.validate("tetgen"));
 }
 
+// A box with a box-shaped void inside (the void's shell faces inwards): TetGen leaves the void
+// empty, so the tetrahedra fill the outer box less the void, to rounding.
+TEST(FemSolid, HollowSolidsKeepTheirVoidsEmpty) {
+  ClosedSurface s;
+  auto add_box = [&s](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, bool inward) {
+    const int base = static_cast<int>(s.vertices.size());
+    for (int k = 0; k < 8; ++k)
+      s.vertices.emplace_back((k & 1) ? hi.x() : lo.x(), (k & 2) ? hi.y() : lo.y(),
+                              (k & 4) ? hi.z() : lo.z());
+    const int faces[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                              {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+    for (const auto& f : faces)
+      s.triangles.push_back(inward ? std::array<int, 3>{base + f[0], base + f[2], base + f[1]}
+                                   : std::array<int, 3>{base + f[0], base + f[1], base + f[2]});
+  };
+  add_box(Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(0.01), false);
+  add_box(Eigen::Vector3d::Constant(0.002), Eigen::Vector3d::Constant(0.008), true);
+  const TetMeshingResult r = tetrahedralize(s);
+  ASSERT_EQ(r.status, TetMeshingStatus::Success) << r.reason;
+  EXPECT_NEAR(tet_volume(r.mesh), 1e-6 - 0.216e-6, 1e-12 * 1e-6);
+  for (const auto& t : r.mesh.tets) {
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 4; ++k) c += 0.25 * r.mesh.nodes[static_cast<size_t>(t[static_cast<size_t>(k)])];
+    ASSERT_FALSE((c.array() > 0.002).all() && (c.array() < 0.008).all()) << "a tetrahedron in the void";
+  }
+}
+
 TEST(FemSolid, BadSurfacesAreRejectedBeforeTetgen) {
   const ClosedSurface s = thicken_sheet(rectangle(0.04, 0.01, 0.004).mesh, 5e-4);
   ClosedSurface open = s;

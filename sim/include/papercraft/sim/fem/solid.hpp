@@ -32,7 +32,8 @@ struct TetMesh {
   void validate(const std::string& where) const;
 };
 
-/// A closed triangulated surface (the boundary of a solid), outward-oriented.
+/// A closed triangulated surface (the boundary of a solid), outward-oriented: the shells of its
+/// voids, if any, face into the void.
 struct ClosedSurface {
   std::vector<Eigen::Vector3d> vertices;
   std::vector<std::array<int, 3>> triangles;
@@ -71,7 +72,8 @@ struct TetMeshingResult {
 
 /// Validates the surface (closed, manifold, consistently oriented, no degenerate triangles, no
 /// coincident vertices, no self-intersections found by a triangle–triangle test) and runs TetGen
-/// ("pq<ratio>a<volume>Q") in a forked child process that returns the mesh through a pipe.
+/// ("pq<ratio>a<volume>Q") in a forked child process that returns the mesh through a pipe. A
+/// hollow solid's voids (shells of the surface that face inwards) are holes: left empty.
 TetMeshingResult tetrahedralize(const ClosedSurface& surface,
                                 const TetMeshingOptions& options = {});
 
