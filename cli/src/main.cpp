@@ -426,7 +426,7 @@ void add_print3d_command(CLI::App& app, int& status) {
       "print3d", "Compare with 3D printing (PaperCraft3D section 7.3): a printable solid of the scene (sheets "
                  "thickened, components united: STL, 3MF), its printability (thin features, overhangs, the "
                  "printer's volume, islands), PrusaSlicer's time and material, and the paper way's time fitted "
-                 "to the paper's Table 2: print3d.json, print3d.md");
+                 "to the paper's Table 2, both builds' stiffness, renders: print3d.json, print3d.md, print3d.html");
   cmd->add_option("scene", p->scene, "Scene file (JSON)")->required();
   cmd->add_option("-o,--output", p->output_dir, "Output directory")->required();
   cmd->add_option("--scale", p->scale, "Printed size over the paper build's, e.g. 1:6 (default: the largest that fits)");
@@ -440,6 +440,12 @@ void add_print3d_command(CLI::App& app, int& status) {
   cmd->add_option("--price-per-kg", p->price_per_kg, "Filament price per kg for the cost (default 20)");
   cmd->add_flag("!--no-paper-time", p->paper_time, "Do not fit the paper way's time to Table 2");
   cmd->add_flag("!--no-times", p->times, "Write no wall times, so reruns give identical files");
+  cmd->add_flag("!--no-stiffness", p->stiffness, "Do not compute either build's sag under self-weight");
+  cmd->add_flag("!--no-paper-stiffness", p->paper_stiffness,
+                "Do not build the paper build's shell model (the jungle's takes tens of seconds)");
+  cmd->add_flag("!--no-render", p->render, "Do not render the solid (rendering needs X: xvfb-run -a)");
+  cmd->add_option("--width", p->width_px, "Render width in pixels (default 1200)");
+  cmd->add_option("--height", p->height_px, "Render height in pixels (default 900)");
   cmd->callback([p, &status] { status = cli::run_print3d(*p); });
 }
 

@@ -8,9 +8,12 @@
 #include "papercraft/common/errors.hpp"
 #include "papercraft/common/files.hpp"
 #include "papercraft/common/format.hpp"
+#include "papercraft/common/progress.hpp"
 #include "papercraft/fab/fabricate.hpp"
 #include "papercraft/print3d/mesh_files.hpp"
 #include "papercraft/print3d/print3d.hpp"
+#include "papercraft/viz/mesh_render.hpp"
+#include "papercraft/viz/render.hpp"
 
 namespace papercraft::cli {
 namespace {
@@ -44,6 +47,11 @@ print3d::Print3dOptions library_options(const Print3dCommandOptions& o) {
   p.slicer.printer_m = p.printer_m;
   p.slicer.nozzle_m = p.nozzle_m;
   p.paper_time = o.paper_time;
+  p.stiffness.print = o.stiffness;
+  p.stiffness.paper = o.stiffness && o.paper_stiffness;
+  if (o.render && (o.width_px < 64 || o.height_px < 64 || o.width_px > 8192 || o.height_px > 8192))
+    throw InputError("--width/--height " + std::to_string(o.width_px) + " x " + std::to_string(o.height_px),
+                     "must be in 64..8192 pixels");
   p.validate();
   return p;
 }
@@ -62,6 +70,53 @@ void print_summary(const print3d::Print3dReport& r, const std::string& name, con
   }
   if (r.paper)
     std::printf("  paper way: %.1f +- %.1f h (Table 2 fit)\n", r.paper->total_h, r.paper->total_sigma_h);
+}
+
+// The solid with its thin features (red) and overhangs (orange) coloured, from above at an angle
+// and from below (where the overhangs face), on the printer's bed.
+std::vector<print3d::HtmlPicture> render_solid(const print3d::Print3dReport& r, const print3d::Print3dOptions& po,
+                                               const Print3dCommandOptions& o, const std::string& stem) {
+  const Eigen::Vector3d plain(0.62, 0.72, 0.84), thin(0.85, 0.1, 0.1), overhang(1.0, 0.6, 0.1);
+  viz::ColouredMesh mesh;
+  mesh.points = r.solid.solid.vertices;
+  mesh.triangles = r.solid.solid.triangles;
+  int thin_count = 0;
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const bool is_thin = r.thin_triangles[t], is_over = r.overhang_triangles[t];
+    thin_count += is_thin ? 1 : 0;
+    mesh.colours.push_back(is_thin ? thin : is_over ? overhang : plain);
+  }
+  mesh.title = "print at " + format_significant(r.scale, 4) + " (" + format_significant(r.extent_m.x() * 1000.0, 4) +
+               " x " + format_significant(r.extent_m.y() * 1000.0, 4) + " x " +
+               format_significant(r.extent_m.z() * 1000.0, 4) + " mm)";
+  mesh.legend = {{"thin features: " + std::to_string(r.thin_features.size()) + " faces below " +
+                      format_significant(po.smallest_wall_m() * 1000.0, 3) + " mm (" + std::to_string(thin_count) +
+                      " triangles)",
+                  thin},
+                 {"overhang: " + format_significant(r.overhang_area_m2 * 1e4, 3) + " cm2 past " +
+                      format_significant(po.overhang_angle_deg, 3) + " deg",
+                  overhang},
+                 {"printable as is", plain}};
+  model::GroundPlane bed;
+  bed.center_m = Eigen::Vector2d(0.5 * po.printer_m.x(), 0.5 * po.printer_m.y());
+  bed.size_m = Eigen::Vector2d(po.printer_m.x(), po.printer_m.y());
+  const Eigen::Vector3d lo = r.solid.solid.min_corner(), hi = r.solid.solid.max_corner();
+  std::vector<print3d::HtmlPicture> pictures;
+  const struct {
+    const char* name;
+    const char* caption;
+    double azimuth, elevation;
+    bool ground;
+  } views[] = {{"oblique", "from above, on the bed", -35.0, 30.0, true},
+               {"below", "from below, where the overhangs face", -35.0, -40.0, false}};
+  Progress progress("print3d: rendering the solid", 2);
+  for (const auto& v : views) {
+    const model::Camera camera = viz::camera_around(lo, hi, v.azimuth, v.elevation, o.width_px, o.height_px);
+    const viz::Image image = viz::render_coloured_mesh(mesh, camera, o.width_px, o.height_px, v.ground ? &bed : nullptr);
+    pictures.push_back({v.caption, stem + "_print_" + v.name + ".png", viz::png_bytes(image)});
+    progress.update(pictures.size());
+  }
+  return pictures;
 }
 
 }  // namespace
@@ -92,6 +147,7 @@ double parse_scale(const std::string& text) {
 int run_print3d(const Print3dCommandOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const print3d::Print3dOptions po = library_options(options);
+  if (options.render) viz::require_display("pass --no-render");
   const fab::LoadedScene loaded = fab::load_for_fabrication(options.scene);
   const print3d::Print3dReport r = print3d::make_print3d(loaded, po);
   const std::string stem = loaded.stem();
@@ -101,7 +157,16 @@ int run_print3d(const Print3dCommandOptions& options) {
   out.add_text(stem + "_print.stl", print3d::stl_bytes(r.solid.solid, "papercraft print3d " + loaded.scene.name));
   out.add_text(stem + "_print.3mf", print3d::threemf_bytes(r.solid.solid, loaded.scene.name));
   out.add_text(stem + "_slicer.ini", r.slice.profile_text);
-  out.replaces("", [stem](const std::string& f) { return f == stem + "_print.gcode"; });
+  out.replaces("", [stem](const std::string& f) {
+    return f == stem + "_print.gcode" || f == stem + "_print_oblique.png" || f == stem + "_print_below.png";
+  });
+  std::vector<print3d::HtmlPicture> pictures;
+  if (options.render) pictures = render_solid(r, po, options, stem);
+  for (const print3d::HtmlPicture& p : pictures) {
+    out.add_text(p.file_name, p.png);
+    files.push_back(p.file_name);
+  }
+  files.push_back("print3d.html");
   if (r.slice.status == print3d::SliceStatus::Sliced) {
     out.add_text(stem + "_print.gcode", r.slice.gcode);
     files.push_back(stem + "_print.gcode");
@@ -112,6 +177,7 @@ int run_print3d(const Print3dCommandOptions& options) {
   summary["files"] = files;
   out.add_text("print3d.json", summary.dump(2) + "\n");
   out.add_text("print3d.md", print3d::print3d_markdown(loaded, r));
+  out.add_text("print3d.html", print3d::print3d_html(loaded, r, pictures));
   out.commit();
   std::fputs(out.removed_message().c_str(), stdout);
   print_summary(r, loaded.scene.name, options.output_dir);

@@ -24,10 +24,16 @@ struct Print3dCommandOptions {
   double price_per_kg = 20.0;
   bool paper_time = true;
   bool times = true;  ///< wall times in print3d.json (the only varying fields)
+  bool stiffness = true;        ///< both builds' sag under self-weight (print3d/stiffness.hpp)
+  bool paper_stiffness = true;  ///< off: the print's only (the jungle's shell model is slow)
+  bool render = true;           ///< renders of the solid (needs X), embedded in print3d.html
+  int width_px = 1200, height_px = 900;
 };
 
-/// Writes into output_dir, all together or nothing: print3d.json, print3d.md, STEM_print.stl,
-/// STEM_print.3mf, STEM_slicer.ini and, when sliced, STEM_print.gcode. Returns 0 when the solid is
+/// Writes into output_dir, all together or nothing: print3d.json, print3d.md, print3d.html,
+/// STEM_print.stl, STEM_print.3mf, STEM_slicer.ini, when sliced STEM_print.gcode and, when
+/// rendering, STEM_print_oblique.png and STEM_print_below.png (thin features and overhangs
+/// coloured; embedded in print3d.html). Returns 0 when the solid is
 /// closed, fits the printer and was sliced; 3 when it was written but does not fit, or the slicer
 /// is missing or failed (print3d.json says which). Bad input throws InputError (exit status 2).
 int run_print3d(const Print3dCommandOptions& options);

@@ -13,10 +13,8 @@
 #include "papercraft/common/format.hpp"
 #include "papercraft/common/json_reader.hpp"
 #include "papercraft/model/scene_io.hpp"
+#include "internal.hpp"
 
-#ifndef PAPERCRAFT_PRINT3D_DATA_DIR
-#error "PAPERCRAFT_PRINT3D_DATA_DIR must be defined by the build (the source tree's data/ directory)"
-#endif
 
 namespace papercraft::print3d {
 namespace fs = std::filesystem;
@@ -38,11 +36,6 @@ struct StageResidual {
     return true;
   }
 };
-
-fs::path data_dir() {
-  if (const char* dir = std::getenv("PAPERCRAFT_DATA_DIR"); dir && *dir) return fs::path(dir);
-  return fs::path(PAPERCRAFT_PRINT3D_DATA_DIR);
-}
 
 }  // namespace
 
@@ -73,8 +66,8 @@ SceneFeatures measure_scene_features(const model::Scene& scene, double physical_
   return f;
 }
 
-fs::path default_table2_file() { return data_dir() / "measurements" / "papercraft3d-table2-hours.json"; }
-fs::path default_scenes_dir() { return data_dir() / "scenes"; }
+fs::path default_table2_file() { return detail::data_dir() / "measurements" / "papercraft3d-table2-hours.json"; }
+fs::path default_scenes_dir() { return detail::data_dir() / "scenes"; }
 
 std::vector<Table2Row> load_table2(const fs::path& file) {
   const std::string where = file.string();

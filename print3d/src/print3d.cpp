@@ -202,6 +202,8 @@ void build_solid(const std::vector<SheetMidsurface>& sheets, Print3dReport& r) {
       r.components[static_cast<std::size_t>(i)].island = static_cast<int>(g);
     }
     UnionReport u = unite_solids(members, names);
+    island.first_triangle = static_cast<int>(r.solid.solid.triangles.size());
+    island.triangle_count = static_cast<int>(u.solid.triangles.size());
     island.volume_m3 = u.solid.volume_m3();
     island.extent_m = u.solid.max_corner() - u.solid.min_corner();
     island.lowest_m = u.solid.min_corner().z();  // above the bed once the solid is placed
@@ -213,6 +215,85 @@ void build_solid(const std::vector<SheetMidsurface>& sheets, Print3dReport& r) {
     r.solid.solid.append(u.solid);
     r.islands.push_back(island);
     progress.update(g + 1);
+  }
+}
+
+// The solid's triangles within a wall of a thin feature's face (the renders colour them).
+void mark_thin_triangles(const std::vector<SheetMidsurface>& sheets, Print3dReport& r) {
+  std::vector<SheetMidsurface> thin;
+  for (const SheetMidsurface& s : sheets) {
+    SheetMidsurface t{s.name, s.vertices, {}};
+    for (const SheetFace& f : s.faces)
+      for (const ThinFeature& tf : r.thin_features)
+        if (tf.component == s.name && tf.face_id == f.face_id) t.faces.push_back(f);
+    if (!t.faces.empty()) thin.push_back(std::move(t));
+  }
+  const SolidMesh& m = r.solid.solid;
+  r.thin_triangles.assign(m.triangles.size(), false);
+  if (thin.empty()) return;
+  for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+    const Eigen::Vector3d c = (m.vertices[static_cast<std::size_t>(m.triangles[t][0])] +
+                               m.vertices[static_cast<std::size_t>(m.triangles[t][1])] +
+                               m.vertices[static_cast<std::size_t>(m.triangles[t][2])]) / 3.0;
+    r.thin_triangles[t] = nearest_sheet(thin, c).second <= r.wall_m;
+  }
+}
+
+// The print's stiffness (stiffness.hpp): the parts that reach the bed, held there, under their
+// own weight; where it sags most, named by the nearest sheet.
+void add_print_stiffness(const std::vector<SheetMidsurface>& sheets, const StiffnessOptions& options, Print3dReport& r) {
+  SagFigure& f = r.stiffness.print;
+  SolidMesh standing;
+  std::string left_out;
+  for (std::size_t i = 0; i < r.islands.size(); ++i) {
+    const Island& island = r.islands[i];
+    if (!island.on_bed) {
+      left_out += (left_out.empty() ? "" : ", ") + std::to_string(i);
+      continue;
+    }
+    SolidMesh part{r.solid.solid.vertices, {}};
+    for (int t = island.first_triangle; t < island.first_triangle + island.triangle_count; ++t)
+      part.triangles.push_back(r.solid.solid.triangles[static_cast<std::size_t>(t)]);
+    standing.append(part);
+  }
+  if (standing.triangles.empty()) {
+    f.reason = "no part reaches the bed";
+    return;
+  }
+  // Only the vertices the standing parts use.
+  std::vector<int> index(standing.vertices.size(), -1);
+  SolidMesh compact;
+  for (auto& t : standing.triangles)
+    for (int& v : t) {
+      if (index[static_cast<std::size_t>(v)] < 0) {
+        index[static_cast<std::size_t>(v)] = static_cast<int>(compact.vertices.size());
+        compact.vertices.push_back(standing.vertices[static_cast<std::size_t>(v)]);
+      }
+      v = index[static_cast<std::size_t>(v)];
+    }
+  compact.triangles = std::move(standing.triangles);
+  Progress progress("print3d: solid FEM of the print", 1);
+  const SolidSag sag = solid_self_weight_sag(
+      compact, options.material, [](const Eigen::Vector3d& p) { return p.z() <= 1e-7; }, options);
+  progress.update(1);
+  f.reason = sag.reason + (left_out.empty() ? "" : "; not modelled: parts " + left_out + " (off the bed)");
+  if (!sag.solved) {
+    f.status = SagFigure::Status::Failed;
+    return;
+  }
+  f.status = SagFigure::Status::Solved;
+  f.max_sag_m = sag.max_sag_m;
+  f.position_printed_m = sag.position_m;
+  f.position_m = (sag.position_m - r.bed_offset_m) / r.scale;
+  f.component = nearest_sheet(sheets, sag.position_m).first;
+  f.weight_n = -sag.total_load_n.z();
+  f.nodes = sag.nodes;
+  f.elements = sag.tetrahedra;
+  f.verdict = "";
+  for (std::size_t i = 0; i < r.islands.size(); ++i) {
+    const Island& island = r.islands[i];
+    for (const std::string& c : island.components)
+      if (c == f.component) f.model = "part " + std::to_string(i);
   }
 }
 
@@ -265,6 +346,7 @@ void Print3dOptions::validate() const {
     if (!(printer_m[k] > 0.0) || !std::isfinite(printer_m[k]))
       throw InputError("printer volume", "every side must be positive, got " + format_double(printer_m[k] * 1000.0) + " mm");
   slicer.validate();
+  stiffness.validate();
 }
 
 Print3dReport make_print3d(const fab::LoadedScene& loaded, const Print3dOptions& options) {
@@ -306,6 +388,10 @@ Print3dReport make_print3d(const fab::LoadedScene& loaded, const Print3dOptions&
     island.lowest_m -= floor_z;
     island.on_bed = island.lowest_m < 1e-6;
   }
+  r.bed_offset_m = shift - Eigen::Vector3d(0.0, 0.0, floor_z);
+  for (SheetMidsurface& m : sheets)
+    for (Eigen::Vector3d& v : m.vertices) v.z() -= floor_z;
+  mark_thin_triangles(sheets, r);
   r.edges = count_edge_uses(r.solid.solid);
   r.extent_m = r.solid.solid.max_corner() - r.solid.solid.min_corner();
   r.fits_printer = fits(r.extent_m, options.printer_m, r.rotated_on_bed);
@@ -322,6 +408,10 @@ Print3dReport make_print3d(const fab::LoadedScene& loaded, const Print3dOptions&
     r.reason = "closed, manifold solid that fits the printer";
   }
   add_comparison(loaded, options, r);
+  if (options.stiffness.print) add_print_stiffness(sheets, options.stiffness, r);
+  else r.stiffness.print.reason = "not asked for";
+  if (options.stiffness.paper) r.stiffness.paper = paper_sag(loaded, options.stiffness);
+  else r.stiffness.paper.reason = "not asked for";
   return r;
 }
 

@@ -1,9 +1,11 @@
 // print3d.json and print3d.md (print3d.hpp): the schema in one place, beside the data.
 
+#include <array>
 #include <cmath>
 
 #include "papercraft/common/format.hpp"
 #include "papercraft/print3d/print3d.hpp"
+#include "report_rows.hpp"
 
 namespace papercraft::print3d {
 namespace {
@@ -62,7 +64,41 @@ Json paper_json(const PaperTimeEstimate& p) {
   return j;
 }
 
+Json sag_json(const SagFigure& f, bool printed) {
+  const bool solved = f.status == SagFigure::Status::Solved;
+  Json j = {{"status", to_string(f.status)},
+            {"reason", f.reason},
+            {"max_sag_mm", solved ? Json(f.max_sag_m * 1000.0) : Json(nullptr)},
+            {"where", solved ? Json(sag_where(f)) : Json(nullptr)},
+            {"component", f.component},
+            {"model", f.model},
+            {"position_mm", vec_mm(f.position_m)}};
+  if (printed) j["position_printed_mm"] = vec_mm(f.position_printed_m);
+  j["weight_n"] = f.weight_n;
+  j["nodes"] = f.nodes;
+  j["elements"] = f.elements;
+  if (!printed) {
+    j["verdict"] = f.verdict;
+    j["nonlinear"] = f.nonlinear;
+    j["lower_bound"] = f.lower_bound;
+  }
+  return j;
+}
+
 }  // namespace
+
+std::string sag_where(const SagFigure& f) {
+  const Eigen::Vector3d p = f.position_m * 1000.0;
+  return "'" + f.component + "'" + (f.model.empty() ? "" : " (" + f.model + ")") + " at (" + format_fixed(p.x(), 1) +
+         ", " + format_fixed(p.y(), 1) + ", " + format_fixed(p.z(), 1) + ") mm of the paper build";
+}
+
+std::string sag_text(const SagFigure& f) {
+  if (f.status != SagFigure::Status::Solved) return std::string(to_string(f.status)) + " (" + f.reason + ")";
+  std::string t = (f.lower_bound ? "at least " : "") + format_significant(f.max_sag_m * 1000.0, 3) + " mm on " + sag_where(f);
+  if (!f.verdict.empty()) t += "; verdict " + f.verdict + (f.nonlinear ? ", nonlinear" : ", linear");
+  return t;
+}
 
 Json print3d_json(const fab::LoadedScene& loaded, const Print3dReport& r, const Print3dOptions& o) {
   const bool sliced = r.slice.status == SliceStatus::Sliced;
@@ -125,6 +161,14 @@ Json print3d_json(const fab::LoadedScene& loaded, const Print3dReport& r, const 
       {"islands", islands},
       {"components", components},
       {"slicing", slice_json(r.slice, o)},
+      {"stiffness",
+       {{"print", sag_json(r.stiffness.print, true)},
+        {"paper", sag_json(r.stiffness.paper, false)},
+        {"material",
+         {{"young_modulus_pa", o.stiffness.material.young_modulus_pa},
+          {"poisson_ratio", o.stiffness.material.poisson_ratio},
+          {"density_kg_m3", o.stiffness.material.density_kg_m3},
+          {"source", pla_material_source()}}}}},
       {"paper", {{"area_m2", r.paper_area_m2},
                  {"mass_g", r.paper_mass_kg * 1000.0},
                  {"letter_sheets_lower_bound", r.letter_sheets_lower_bound},
@@ -133,18 +177,18 @@ Json print3d_json(const fab::LoadedScene& loaded, const Print3dReport& r, const 
   return j;
 }
 
-std::string print3d_markdown(const fab::LoadedScene& loaded, const Print3dReport& r) {
+namespace detail {
+
+std::vector<std::array<std::string, 3>> comparison_rows(const Print3dReport& r) {
   auto f = [](double v, int digits = 3) { return format_significant(v, digits); };
-  std::string md = "# 3D print against paper: " + loaded.scene.name + "\n\n";
-  md += "PaperCraft3D §7.3 printed its jungle at 1:6 (about 12.1 × 13.6 × 6.3 cm) in 15.5 h: 1 h of "
-        "preparation, 14 h of printing, 0.5 h of clean-up; Table 2 gives its paper builds' hours.\n\n";
-  md += "Status: **" + std::string(to_string(r.status)) + "** (" + r.reason + ").\n\n";
-  md += "| | paper build | 3D print |\n|---|---|---|\n";
+  std::vector<std::array<std::string, 3>> rows;
   const Eigen::Vector3d e = r.extent_m * 100.0;
-  md += "| scale | the scene's physical scale | " + f(r.scale, 4) + " of the paper build (largest that fits: " +
-        f(r.largest_scale_that_fits, 4) + ") |\n";
-  md += "| size | | " + f(e.x()) + " × " + f(e.y()) + " × " + f(e.z()) + " cm" +
-        (r.fits_printer ? " (fits" + std::string(r.rotated_on_bed ? ", turned 90°" : "") + ")" : " (does not fit)") + " |\n";
+  rows.push_back({"scale", "the scene's physical scale",
+                  f(r.scale, 4) + " of the paper build (largest that fits: " + f(r.largest_scale_that_fits, 4) + ")"});
+  rows.push_back({"size", "", f(e.x()) + " × " + f(e.y()) + " × " + f(e.z()) + " cm"});
+  rows.push_back({"fits the printer", "no printer",
+                  r.fits_printer ? "yes" + std::string(r.rotated_on_bed ? ", turned 90°" : "")
+                                 : "no (the largest scale that fits is " + f(r.largest_scale_that_fits, 4) + ")"});
   std::string paper_time = "not fitted", print_time = "not sliced (" + r.slice.reason + ")";
   if (r.paper) {
     paper_time = f(r.paper->total_h) + " ± " + f(r.paper->total_sigma_h, 2) + " h (model)";
@@ -152,19 +196,38 @@ std::string print3d_markdown(const fab::LoadedScene& loaded, const Print3dReport
   }
   if (r.slice.status == SliceStatus::Sliced)
     print_time = f(r.slice.estimates.print_time_s / 3600.0) + " h printing (" + r.slice.slicer_version + ")";
-  md += "| time | " + paper_time + " | " + print_time + " |\n";
+  rows.push_back({"time", paper_time, print_time});
   std::string material = "not sliced";
   if (r.slice.status == SliceStatus::Sliced)
     material = f(r.slice.estimates.filament_g) + " g PLA, of it " + f(r.slice.support_g) + " g supports; cost " +
                f(r.slice.cost) + " at the price per kg set";
-  md += "| material | " + f(r.paper_mass_kg * 1000.0) + " g paper, at least " + std::to_string(r.letter_sheets_lower_bound) +
-        " letter sheets | " + material + " |\n";
-  md += "| parts | " + std::to_string(r.components.size()) + " components | " + std::to_string(r.islands.size()) +
-        " islands (separate prints) |\n";
-  md += "| fine detail | paper keeps every edge | " + std::to_string(r.thin_features.size()) +
-        " faces thinner than the smallest printable wall |\n";
-  md += "| supports | paper supports (§6.1) | " + f(r.overhang_area_m2 * 1e4) + " cm² of overhang to support |\n";
-  md += "| texture | printed on the sheets | none |\n\n";
+  rows.push_back({"material",
+                  f(r.paper_mass_kg * 1000.0) + " g paper, at least " + std::to_string(r.letter_sheets_lower_bound) +
+                      " letter sheets",
+                  material});
+  rows.push_back({"parts", std::to_string(r.components.size()) + " components",
+                  std::to_string(r.islands.size()) + " islands (separate prints)"});
+  rows.push_back({"thin features", "paper keeps every edge",
+                  std::to_string(r.thin_features.size()) + " faces thinner than the smallest printable wall"});
+  rows.push_back({"supports", "paper supports (§6.1)", f(r.overhang_area_m2 * 1e4) + " cm² of overhang to support"});
+  rows.push_back({"texture", "printed on the sheets", "none"});
+  rows.push_back({"stiffness: largest sag under self-weight", sag_text(r.stiffness.paper), sag_text(r.stiffness.print)});
+  return rows;
+}
+
+}  // namespace detail
+
+std::string print3d_markdown(const fab::LoadedScene& loaded, const Print3dReport& r) {
+  auto f = [](double v, int digits = 3) { return format_significant(v, digits); };
+  std::string md = "# 3D print against paper: " + loaded.scene.name + "\n\n";
+  md += "PaperCraft3D §7.3 printed its jungle at 1:6 (about 12.1 × 13.6 × 6.3 cm) in 15.5 h: 1 h of "
+        "preparation, 14 h of printing, 0.5 h of clean-up; Table 2 gives its paper builds' hours.\n\n";
+  md += "Status: **" + std::string(to_string(r.status)) + "** (" + r.reason + ").\n\n";
+  md += "| | paper build | 3D print |\n|---|---|---|\n";
+  for (const auto& row : detail::comparison_rows(r)) md += "| " + row[0] + " | " + row[1] + " | " + row[2] + " |\n";
+  md += "\n";
+  md += "Stiffness: the paper build's shell model as built with its supports (docs/verify.md); the print "
+        "by the solid FEM (ten-node tetrahedra) held where it stands on the bed. " + pla_material_source() + ".\n\n";
   if (!r.thin_features.empty()) {
     md += "## Thin features\n\n| component | face | width (mm) |\n|---|---|---|\n";
     for (const ThinFeature& t : r.thin_features)

@@ -20,21 +20,14 @@
 #include "papercraft/common/files.hpp"
 #include "papercraft/common/format.hpp"
 #include "papercraft/print3d/mesh_files.hpp"
+#include "internal.hpp"
 
-#ifndef PAPERCRAFT_PRINT3D_DATA_DIR
-#error "PAPERCRAFT_PRINT3D_DATA_DIR must be defined by the build (the source tree's data/ directory)"
-#endif
 
 namespace papercraft::print3d {
 namespace fs = std::filesystem;
 namespace {
 
-std::string trim(const std::string& s) {
-  const auto a = s.find_first_not_of(" \t\r");
-  if (a == std::string::npos) return "";
-  const auto b = s.find_last_not_of(" \t\r");
-  return s.substr(a, b - a + 1);
-}
+using detail::trim;
 
 double parse_number(const std::string& text, const std::string& where) {
   const std::string t = trim(text);
@@ -62,7 +55,7 @@ bool word_value(const std::string& line, char letter, double& value) {
 
 std::string slicer_profile_text(const SlicerOptions& o) {
   const fs::path file = o.profile.empty()
-                            ? fs::path(PAPERCRAFT_PRINT3D_DATA_DIR) / "print3d" / "prusaslicer-pla.ini"
+                            ? detail::data_dir() / "print3d" / "prusaslicer-pla.ini"
                             : o.profile;
   const std::string base = read_text_file(file);
   const double w = o.printer_m.x() * 1000.0, d = o.printer_m.y() * 1000.0;

@@ -11,6 +11,7 @@
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
 #include <CGAL/Polygon_mesh_processing/intersection.h>
 #include <CGAL/Polygon_mesh_processing/orientation.h>
+#include <CGAL/Polygon_mesh_processing/repair_degeneracies.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/boost/graph/helpers.h>
@@ -355,6 +356,20 @@ std::vector<std::array<int, 2>> touching_pairs(const std::vector<SolidMesh>& sol
         pairs.push_back({static_cast<int>(i), static_cast<int>(j)});
     }
   return pairs;
+}
+
+SolidMesh without_needles_and_caps(const SolidMesh& solid, double collapse_length_m) {
+  FastMesh m;
+  if (!to_cgal(solid, m)) return solid;
+  // Needles (longest over shortest edge above 10⁴) collapse their short edge when it is shorter
+  // than collapse_length_m; caps (an angle over 179°) are flipped when lower than it (CGAL 5.5's
+  // experimental repair). Both leave
+  // the solid's shape within that length.
+  pmp::experimental::remove_almost_degenerate_faces(faces(m), m, std::cos(179.0 * std::acos(-1.0) / 180.0), 1e4, collapse_length_m,
+                                      CGAL::parameters::flip_triangle_height_threshold(collapse_length_m));
+  m.collect_garbage();
+  if (!CGAL::is_closed(m) || pmp::does_self_intersect(m)) return solid;
+  return outward(from_cgal(m));
 }
 
 }  // namespace papercraft::print3d

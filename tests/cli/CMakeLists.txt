@@ -22,8 +22,9 @@ add_dependencies(test_verify_cli papercraft)
 # `papercraft fabricate --physics shell`: the placement verified and extended until it passes.
 papercraft_add_gtest(test_physics_cli SOURCES test_physics_cli.cpp LIBS nlohmann_json::nlohmann_json LABELS integration)
 add_dependencies(test_physics_cli papercraft)
-# `papercraft print3d`: the printable solid, a real PrusaSlicer run, bad input.
-papercraft_add_gtest(test_print3d_cli SOURCES test_print3d_cli.cpp LIBS nlohmann_json::nlohmann_json LABELS integration)
+# `papercraft print3d`: the printable solid, a real PrusaSlicer run, the renders and print3d.html
+# (so under xvfb), bad input.
+papercraft_add_gtest(test_print3d_cli SOURCES test_print3d_cli.cpp LIBS nlohmann_json::nlohmann_json XVFB LABELS integration)
 add_dependencies(test_print3d_cli papercraft)
 # `papercraft booklet` and the booklet `fabricate` writes; renders, so under xvfb (20-40 s: slow).
 papercraft_add_gtest(test_booklet_cli SOURCES test_booklet_cli.cpp LIBS nlohmann_json::nlohmann_json XVFB LABELS slow)

@@ -3,3 +3,6 @@
 papercraft_add_gtest(test_print3d SOURCES test_print3d.cpp LIBS papercraft::print3d LABELS unit)
 # The three example scenes' solids (a few seconds).
 papercraft_add_gtest(test_print3d_scenes SOURCES test_print3d_scenes.cpp LIBS papercraft::print3d LABELS unit)
+# Both builds' stiffness under self-weight (the solid FEM against beam theory, a small scene's
+# print against its paper build) and print3d.html.
+papercraft_add_gtest(test_print3d_stiffness SOURCES test_print3d_stiffness.cpp LIBS papercraft::print3d LABELS unit)

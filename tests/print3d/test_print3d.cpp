@@ -254,8 +254,21 @@ TEST(Printability, AStripBelowThePrintableWallIsReportedByComponentAndFace) {
   o.scale = 1.0;
   o.slice = false;
   o.paper_time = false;
+  o.stiffness.print = o.stiffness.paper = false;
   const Print3dReport r = make_print3d(loaded, o);
   ASSERT_EQ(r.thin_features.size(), 1U);
+  // The renders colour the strip's solid: its triangles, every one within a wall of the strip's
+  // mid-surface (x = 50 mm), and none of the floor's far part.
+  ASSERT_EQ(r.thin_triangles.size(), r.solid.solid.triangles.size());
+  int marked = 0;
+  for (std::size_t t = 0; t < r.thin_triangles.size(); ++t) {
+    if (!r.thin_triangles[t]) continue;
+    ++marked;
+    for (const int v : r.solid.solid.triangles[t])
+      EXPECT_LE(std::abs(r.solid.solid.vertices[static_cast<std::size_t>(v)].x() - r.solid.solid.min_corner().x() - 0.05),
+                2.0 * r.wall_m);
+  }
+  EXPECT_GE(marked, 8);  // the strip's faces and sides at least
   EXPECT_EQ(r.thin_features[0].component, "strip");
   EXPECT_NEAR(r.thin_features[0].width_m, 0.5e-3, 1e-9);
   EXPECT_TRUE(r.fits_printer);

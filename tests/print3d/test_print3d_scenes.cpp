@@ -19,6 +19,7 @@ Print3dReport solid_of(const std::string& scene, std::optional<double> scale) {
   o.scale = scale;
   o.slice = false;
   o.paper_time = false;
+  o.stiffness.print = o.stiffness.paper = false;  // test_print3d_stiffness and the study measure them
   return make_print3d(loaded, o);
 }
 

@@ -1,5 +1,6 @@
 #include "papercraft/viz/render.hpp"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 #include <vtkActor.h>
 #include <vtkCamera.h>
@@ -296,6 +297,23 @@ void write_png(const Image& image, const std::filesystem::path& path) {
     }
     require_complete_png(tmp, path.string());
   });
+}
+
+std::string png_bytes(const Image& image) {
+  if (image.width <= 0 || image.height <= 0 ||
+      image.rgb.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 3) {
+    throw InvariantError("png_bytes: malformed image");
+  }
+  std::vector<unsigned char> buffer;
+  OIIO::Filesystem::IOVecOutput proxy(buffer);
+  auto out = OIIO::ImageOutput::create("image.png");
+  if (!out) throw InvariantError("OpenImageIO has no PNG writer: " + OIIO::geterror());
+  const OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::UINT8);
+  if (!out->set_ioproxy(&proxy) || !out->open("image.png", spec) ||
+      !out->write_image(OIIO::TypeDesc::UINT8, image.rgb.data()) || !out->close()) {
+    throw InvariantError("OpenImageIO failed to encode a PNG in memory: " + out->geterror());
+  }
+  return std::string(buffer.begin(), buffer.end());
 }
 
 Image read_image(const std::filesystem::path& path) {

@@ -15,6 +15,7 @@
 #include "papercraft/print3d/paper_time.hpp"
 #include "papercraft/print3d/slicer.hpp"
 #include "papercraft/print3d/solid.hpp"
+#include "papercraft/print3d/stiffness.hpp"
 
 namespace papercraft::print3d {
 
@@ -34,6 +35,10 @@ struct Print3dOptions {
   SlicerOptions slicer;
   /// The paper way's time model (Table 2); off: not fitted.
   bool paper_time = true;
+  /// The stiffness of each build under self-weight (stiffness.hpp): the print's solid FEM, the
+  /// paper build's shell model; either can be turned off (the jungle's shell model takes tens of
+  /// seconds).
+  StiffnessOptions stiffness;
   void validate() const;  ///< InputError naming the value
   double smallest_wall_m() const { return 2.0 * nozzle_m; }
   double wall() const { return wall_m ? *wall_m : smallest_wall_m(); }
@@ -64,6 +69,8 @@ struct Island {
   Eigen::Vector3d extent_m = Eigen::Vector3d::Zero();
   double lowest_m = 0.0;  ///< its lowest point above the bed
   bool on_bed = false;    ///< reaches the bed (else it prints on supports)
+  /// Its triangles in Print3dReport::solid: [first_triangle, first_triangle + triangle_count).
+  int first_triangle = 0, triangle_count = 0;
 };
 
 struct Print3dReport {
@@ -84,6 +91,11 @@ struct Print3dReport {
   std::vector<ThinFeature> thin_features;
   double overhang_area_m2 = 0.0;
   std::vector<bool> overhang_triangles;  ///< per solid triangle
+  /// Per solid triangle: within a wall of a thin feature's face (the renders colour them).
+  std::vector<bool> thin_triangles;
+  /// Where the print lies on the bed: printed = scale × (the paper build's position) + this.
+  Eigen::Vector3d bed_offset_m = Eigen::Vector3d::Zero();
+  StiffnessReport stiffness;
   std::vector<Island> islands;
   SliceReport slice;
   std::optional<PaperTimeEstimate> paper;
@@ -103,5 +115,22 @@ using Json = nlohmann::ordered_json;
 Json print3d_json(const fab::LoadedScene& loaded, const Print3dReport& report, const Print3dOptions& options);
 /// print3d.md: paper against print, as §7.3 compares them.
 std::string print3d_markdown(const fab::LoadedScene& loaded, const Print3dReport& report);
+
+/// "'component' (model) at (x, y, z) mm of the paper build", and the figure in words.
+std::string sag_where(const SagFigure& figure);
+std::string sag_text(const SagFigure& figure);
+
+/// A picture for print3d.html: PNG bytes, embedded as a data URI.
+struct HtmlPicture {
+  std::string caption;
+  std::string file_name;  ///< the PNG written beside print3d.html
+  std::string png;
+};
+/// print3d.html: the same as print3d.md in one self-contained page (pictures embedded, no link
+/// outside it), readable offline.
+std::string print3d_html(const fab::LoadedScene& loaded, const Print3dReport& report,
+                         const std::vector<HtmlPicture>& pictures);
+/// RFC 4648 base64 of `bytes`.
+std::string base64(const std::string& bytes);
 
 }  // namespace papercraft::print3d

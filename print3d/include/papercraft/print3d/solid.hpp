@@ -91,6 +91,12 @@ struct EdgeUseCount {
 };
 EdgeUseCount count_edge_uses(const SolidMesh& mesh);
 
+/// The solid with its near-degenerate triangles (needles and caps, left by corefinement where
+/// nearly coplanar slabs meet) removed by CGAL's remove_almost_degenerate_faces, moving no point
+/// more than `collapse_length_m`: the surface the solid FEM's tetrahedra need. The input unchanged
+/// if the repair would leave it open or self-intersecting.
+SolidMesh without_needles_and_caps(const SolidMesh& solid, double collapse_length_m);
+
 /// Connected components of a surface through shared vertices (no CGAL): a label per triangle.
 std::vector<int> shell_labels(const SolidMesh& mesh, int* count);
 

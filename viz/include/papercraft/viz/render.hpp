@@ -46,6 +46,9 @@ Image render(const model::Scene& scene, const model::Camera& view, const RenderO
 /// Writes an image as PNG with OpenImageIO, atomically.
 void write_png(const Image& image, const std::filesystem::path& path);
 
+/// The image encoded as PNG in memory (to embed or stage; the same bytes write_png writes).
+std::string png_bytes(const Image& image);
+
 /// Reads a PNG (or any format OpenImageIO reads) as RGB.
 Image read_image(const std::filesystem::path& path);
 

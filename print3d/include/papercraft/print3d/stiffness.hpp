@@ -1,0 +1,98 @@
+#pragma once
+// Stiffness of the two builds under their own weight (PaperCraft3D §7.3 compares paper with a 3D
+// print): the printed solid by the solid FEM (TetGen, 10-node tetrahedra, sim/fem/solid.hpp) in
+// PLA, held where it stands on the bed, against the paper build's shell model as built
+// (check::run_verification, with the §6.1 supports). Plain meshes in; CGAL and TetGen stay in
+// their modules. docs/print3d.md, "Stiffness".
+
+#include <Eigen/Core>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "papercraft/check/verify.hpp"
+#include "papercraft/fab/fabricate.hpp"
+#include "papercraft/print3d/solid.hpp"
+#include "papercraft/sim/fem/solid.hpp"
+
+namespace papercraft::print3d {
+
+/// PLA as the printed part's material: NatureWorks Ingeo 4043D (the 3D-printing monofilament
+/// grade), Technical Data Sheet, "Typical Material Properties": tensile modulus 3.6 GPa (ASTM
+/// D882) and specific gravity 1.24 (ASTM D792). The data sheet gives no Poisson ratio: ν = 0.36 is
+/// an assumption (a typical figure for glassy thermoplastics, not from that sheet). The resin's
+/// modulus is an upper bound for a printed part (layer bonding and voids lower it); the walls we
+/// print are two perimeters, solid, not infill.
+sim::fem::SolidMaterial pla_material();
+/// The sources of pla_material(), for the outputs.
+std::string pla_material_source();
+
+struct StiffnessOptions {
+  bool print = true;  ///< the solid FEM of the print
+  bool paper = true;  ///< the shell model of the paper build (check::run_verification)
+  sim::fem::SolidMaterial material = pla_material();
+  /// TetGen's quality bound (radius-edge ratio): 2 keeps thin walls to a few elements across
+  /// their width (quadratic tetrahedra bend well with one through the thickness: sim's
+  /// FemSolid.CantileverMatchesBeamTheory, 0.013 % off at one element per millimetre).
+  double radius_edge_ratio = 2.0;
+  double tetgen_timeout_s = 300.0;
+  /// The paper build's shell model: verification as built without the supports' buckling
+  /// (stiffness only), nonlinear where verification would solve it.
+  check::VerifyOptions paper_check = default_paper_check();
+  static check::VerifyOptions default_paper_check();
+  void validate() const;  ///< InputError naming the value
+};
+
+/// One build's largest sag under self-weight and where it is.
+struct SagFigure {
+  enum class Status { Solved, Skipped, Failed };
+  Status status = Status::Skipped;
+  std::string reason;
+  double max_sag_m = 0.0;    ///< the largest downward displacement
+  std::string component;     ///< the component there (print: the nearest sheet's mid-surface)
+  std::string model;         ///< paper: the model (components joined by '+'); print: the part
+  /// Where, in the paper build's frame (the scene at its physical scale, metres), for both.
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
+  /// Print: where on the bed (printed size); paper: the same as position_m.
+  Eigen::Vector3d position_printed_m = Eigen::Vector3d::Zero();
+  double weight_n = 0.0;  ///< the load the model carries (the solve's total load)
+  int nodes = 0, elements = 0;
+  /// Paper: the model's verdict (check::Verdict) and whether the sag is the nonlinear solution's
+  /// or a lower bound (the nonlinear solve stopped once it sagged more than d_m).
+  std::string verdict;
+  bool nonlinear = false, lower_bound = false;
+};
+const char* to_string(SagFigure::Status status);
+
+struct StiffnessReport {
+  SagFigure print, paper;
+};
+
+/// A closed solid's linear static response to its own weight (gravity −z), held (every
+/// translation fixed) at the nodes `held` accepts: the largest downward displacement, its node's
+/// position, the load. Voids of the solid are left empty (sim::fem::tetrahedralize).
+struct SolidSag {
+  bool solved = false;
+  std::string reason;
+  double max_sag_m = 0.0;
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d total_load_n = Eigen::Vector3d::Zero();
+  Eigen::Vector3d total_reaction_n = Eigen::Vector3d::Zero();
+  double volume_m3 = 0.0;  ///< of the tetrahedra
+  int nodes = 0, tetrahedra = 0, held_nodes = 0;
+};
+SolidSag solid_self_weight_sag(const SolidMesh& solid, const sim::fem::SolidMaterial& material,
+                               const std::function<bool(const Eigen::Vector3d&)>& held,
+                               const StiffnessOptions& options);
+
+/// The sheet whose mid-surface passes nearest `point` (same frame), and the distance.
+std::pair<std::string, double> nearest_sheet(const std::vector<SheetMidsurface>& sheets,
+                                             const Eigen::Vector3d& point);
+
+/// The paper build's largest sag: the shell model as built of `loaded` with its §6.1 supports
+/// placed by the scene's settings, the model that sags most. A scene the shell model cannot be
+/// made of (no ground contact, a paper type without the shell's moduli) is a Failed figure with
+/// the reason, not an error.
+SagFigure paper_sag(const fab::LoadedScene& loaded, const StiffnessOptions& options);
+
+}  // namespace papercraft::print3d
