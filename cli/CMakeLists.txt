@@ -23,7 +23,7 @@ set(_family_fab_libs papercraft::check papercraft::experiments papercraft::fab p
 set(_family_unfold_sources src/unfold_command.cpp)
 set(_family_unfold_libs papercraft::fab papercraft::model)
 set(_family_print3d_sources src/print3d_command.cpp)
-set(_family_print3d_libs papercraft::print3d papercraft::fab)
+set(_family_print3d_libs papercraft::print3d papercraft::fab papercraft::viz)
 set(_family_report_sources src/report_commands.cpp src/support_flags.cpp)
 set(_family_report_libs papercraft::accuracy papercraft::check papercraft::fab)
 
