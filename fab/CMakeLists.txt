@@ -19,6 +19,7 @@ papercraft_add_module(fab
     src/support/greedy_search.cpp
     src/support/support_components.cpp
     src/print/unfold.cpp
+    src/print/tiling.cpp
     src/print/layout.cpp
     src/print/layout_json.cpp
     src/print/grain.cpp

@@ -88,6 +88,7 @@ fab::FabricationSettings sheet_settings(const FabricateOptions& options) {
     settings.sheet.grain.align = fab::parse_grain_align(options.grain_align);
     settings.guides.min_tab_depth_mm = options.min_tab_mm;
     settings.single_sided = options.single_sided;
+    settings.tiling.enabled = options.tiling;
     (void)fab::guided_printable_area(settings);
   }
   return settings;
@@ -186,11 +187,12 @@ void write_fabrication(const FabricateOptions& options, const fab::LoadedScene& 
   out.add_text("guides.json", fab::guides_to_json(f.unfolding, f.guides));
   out.add_text("assembly.md", fab::assembly_to_markdown(f.order, "'" + placed.supported.name + "' (" + source + ")"));
   out.add_text("assembly.json", fab::assembly_to_json(f.order));
-  const fab::BookletPlan booklet = fab::plan_booklet(placed.supported, f, loaded.stem() + "_supported.json");
+  // The pieces' faces are those of the tiled scene (the supported scene with its large faces creased).
+  const fab::BookletPlan booklet = fab::plan_booklet(f.tiling.scene, f, loaded.stem() + "_supported.json");
   out.add_text("booklet.json", fab::booklet_plan_to_json(booklet));
   for (const char* name : kFabricationTexts) files.push_back(name);
   if (options.render) {
-    const fab::BookletPictures pictures = render_booklet_pictures(placed.supported, booklet, 900, 600);
+    const fab::BookletPictures pictures = render_booklet_pictures(f.tiling.scene, booklet, 900, 600);
     out.add_text(kBooklet, fab::booklet_pdf(booklet, pictures));
     files.push_back(kBooklet);
   }
@@ -217,6 +219,11 @@ void write_fabrication(const FabricateOptions& options, const fab::LoadedScene& 
   std::printf("unfolded at scale %g: %zu pieces on %d %s sheets (paper use %.1f %%), %d guide pairs, %zu assembly steps\n",
               f.unfolding.scale, f.unfolding.pieces.size(), f.layout.sheet_count, settings.sheet.paper.name.c_str(),
               100.0 * f.layout.paper_use(f.unfolding), f.guides.pair_count(), f.order.steps.size());
+  if (!f.tiling.faces.empty()) {
+    std::printf("tiled %zu faces larger than the printable area into %zu tiles: %zu seams to tape (overlap strips "
+                "with matching numbers and alignment marks)\n",
+                f.tiling.faces.size(), f.tiling.tile_count(), f.tile_seams);
+  }
   print_grain(f.unfolding, f.layout);
 }
 

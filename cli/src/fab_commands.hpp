@@ -38,6 +38,7 @@ struct FabricateOptions {
   std::string grain = "long";        // the sheets' MD: along their long or short side (grain.hpp)
   std::string grain_align = "none";  // none, or cantilevers: pieces turned for their cantilever spans
   bool single_sided = false;    // every guide and label on the front; no backs written
+  bool tiling = true;           // faces larger than the printable area divided into tiles (--no-tiling)
   double min_tab_mm = 3.0;      // glue tabs at least this deep (fab::GuideOptions::min_tab_depth_mm)
   bool render = true;           // renders of every key view with the supports (white)
   bool visibility_png = false;  // Fig. 8's colour-coded renders, one per model and view

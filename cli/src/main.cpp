@@ -226,6 +226,9 @@ void add_fabricate_command(CLI::App& app, int& status) {
                             "Glue tabs at least this deep, mm (default 3); an edge with no room for one is taped from behind");
   fabricate_cmd->add_flag("--single-sided", fabricate->single_sided,
                           "Every guide, number and piece label on the front; no backs (for single-sided printing)");
+  fabricate_cmd->add_flag("!--no-tiling", fabricate->tiling,
+                          "Refuse faces larger than the printable area (naming the largest scale that fits) instead of "
+                          "dividing them into tiles taped together");
   add_support_flags(fabricate_cmd, fabricate->flags);
   fabricate_cmd->add_flag("!--no-render", fabricate->render, "Do not render the key views (no X display needed)");
   fabricate_cmd->add_flag("--visibility-png", fabricate->visibility_png, "Also write Fig. 8's colour-coded renders (model black, supports white)");
@@ -285,6 +288,9 @@ void add_unfold_command(CLI::App& app, int& status) {
   unfold_cmd->add_flag("--no-tabs", unfold->no_tabs, "Pieces only: no tabs or guides");
   unfold_cmd->add_flag("--single-sided", unfold->single_sided,
                        "Every guide, number and piece label on the front; no backs (for single-sided printing)");
+  unfold_cmd->add_flag("!--no-tiling", unfold->tiling,
+                       "Refuse faces larger than the printable area (naming the largest scale that fits) instead of "
+                       "dividing them into tiles taped together (scenes)");
   unfold_cmd->add_option("--flat-weight", unfold->flat_weight,
                          "Meshes: how much more a flat edge costs to cut than a sharp one (default 2; docs/unfolding.md)");
   unfold_cmd->add_option("--concave-weight", unfold->concave_weight,

@@ -62,6 +62,7 @@ fab::FabricationSettings unfold_settings(const UnfoldCommandOptions& o) {
   settings.sheet.margin_mm = o.margin_mm;
   settings.sheet.spacing_mm = o.spacing_mm;
   settings.single_sided = o.single_sided;
+  settings.tiling.enabled = o.tiling;
   (void)settings.sheet.printable();  // validates
   // A printed size beyond kMaxUnfoldScale times the model's fits no paper, and its areas overflow.
   if (o.scale && !(*o.scale > 0.0 && *o.scale <= kMaxUnfoldScale)) {
@@ -255,13 +256,23 @@ int run_unfold(const UnfoldCommandOptions& o) {
   // each still fits with its tabs) is unfold_and_pack's.
   fab::UnfoldOptions uo = unfold_options(o);
   const bool is_scene = ext == ".json";
-  const model::Scene scene = load_input(o, is_scene, uo);
+  const model::Scene loaded = load_input(o, is_scene, uo);
   const double read_seconds = since(start);
 
   fab::PackedPieces packed;
   std::optional<fab::SheetFit> fit;
+  fab::Tiling tiling;
+  const model::Scene& scene = tiling.scene;
   try {
-    if (o.size_mm) uo.scale = fab::scale_for_size(scene, *o.size_mm, o.components);
+    if (o.size_mm) uo.scale = fab::scale_for_size(loaded, *o.size_mm, o.components);
+    // Full-size scenes (fab/print/tiling.hpp): faces larger than the area the pieces are unfolded
+    // for become tiles, at the scale asked (--fit-sheets looks for a scale instead).
+    fab::TilingOptions tiling_options = settings.tiling;
+    tiling_options.enabled = tiling_options.enabled && is_scene && !o.fit_sheets;
+    tiling_options.overlap_mm = settings.guides.width_mm;
+    tiling = fab::tile_large_faces(
+        loaded, uo.scale, o.no_tabs ? settings.sheet.printable() : fab::guided_printable_area(settings), tiling_options,
+        o.components);
     auto unfold_at = [&](double scale, const fab::PrintableArea& area) {
       fab::UnfoldOptions limited = uo;
       limited.scale = scale;
@@ -303,6 +314,10 @@ int run_unfold(const UnfoldCommandOptions& o) {
                   format_significant(fit->scale, 4).c_str(), fit->reason.c_str(), tried.c_str());
     }
     print_summary(o, packed, settings.sheet.printable(), written, removed_message, read_seconds, times, seconds);
+    if (!tiling.faces.empty()) {
+      std::printf("tiled %zu faces larger than the printable area into %zu tiles: %zu seams to tape\n",
+                  tiling.faces.size(), tiling.tile_count(), fab::count_tile_seams(tiling, packed.unfolding));
+    }
   }
   return 0;
 }

@@ -27,6 +27,7 @@ struct UnfoldCommandOptions {
   std::optional<double> flat_weight, concave_weight;
   bool no_tabs = false;          // pieces only: no guides, no tabs
   bool single_sided = false;     // every guide and label on the front; no backs written
+  bool tiling = true;            // faces larger than the printable area divided into tiles (--no-tiling)
   std::string formats = "pdf,svg";  // sheet files: any of pdf, svg, png (300 dpi), or "none"
   std::vector<std::string> components;  // scenes: only these (default all)
   bool quiet = false;

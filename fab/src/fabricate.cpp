@@ -327,6 +327,21 @@ std::string candidates_csv(const SupportResult& r, const FabScene& fab) {
   return out.str();
 }
 
+namespace {
+
+// Full-size scenes (tiling.hpp): the faces divided, their grids, and the seams taped.
+Json tiling_json(const Fabrication& f, const FabricationSettings& settings) {
+  Json faces = Json::array();
+  for (const TiledFace& t : f.tiling.faces) {
+    faces.push_back({{"component", t.name}, {"face", t.face.value}, {"width_mm", t.width_mm}, {"height_mm", t.height_mm},
+                     {"columns", t.columns}, {"rows", t.rows}, {"tiles", t.tiles.size()}, {"seam_edges", t.seam_edges.size()}});
+  }
+  return {{"enabled", settings.tiling.enabled}, {"faces_tiled", f.tiling.faces.size()},
+          {"tiles", f.tiling.tile_count()}, {"seams", f.tile_seams}, {"faces", faces}};
+}
+
+}  // namespace
+
 Json fabrication_json(const LoadedScene& loaded, const PlacedSupports& placed, const Fabrication& f,
                       const FabricationSettings& settings) {
   std::size_t faces = 0, cut_sides = 0;
@@ -375,6 +390,7 @@ Json fabrication_json(const LoadedScene& loaded, const PlacedSupports& placed, c
             {"under_min_depth", g.tabs_under_min_depth}, {"depth_median_mm", g.tab_depth_median_mm},
             {"depth_min_mm", g.tab_depth_min_mm}, {"taped_behind", g.taped_behind},
             {"taped_behind_too_small", g.taped_behind_too_small}, {"taped_behind_no_room", g.taped_behind_no_room}}},
+          {"tiling", tiling_json(f, settings)},
           {"steps", f.order.steps.size()},
           {"models", f.order.models.size()}};
 }

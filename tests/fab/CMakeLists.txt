@@ -32,5 +32,10 @@ papercraft_add_gtest(test_grain SOURCES print/test_grain.cpp
   LIBS papercraft::fab papercraft::model nlohmann_json::nlohmann_json)
 papercraft_add_gtest(test_guides SOURCES print/test_guides.cpp print/test_assembly_order.cpp print/test_booklet.cpp
   LIBS papercraft::fab papercraft::model papercraft::sim LABELS integration)
+# Full-size scenes: faces larger than the sheet tiled, folded back with their tape pairs; the
+# example scenes at scale 1 on Letter (slow: their supports are placed).
+papercraft_add_gtest(test_tiling SOURCES print/test_tiling.cpp LIBS papercraft::fab papercraft::model LABELS integration)
+papercraft_add_gtest(test_tiling_examples SOURCES print/test_tiling_examples.cpp
+  LIBS papercraft::fab papercraft::model papercraft::sim LABELS slow)
 papercraft_add_gtest(test_sheet_output SOURCES print/test_sheet_output.cpp
   LIBS papercraft::fab OpenImageIO::OpenImageIO)

@@ -341,6 +341,8 @@ void cut_around_guide(const Polygon& poly, const Vector2d& h0, const Vector2d& h
 // when matching pairs (a legibility choice of this testbed, not a published figure). A guide too
 // small for its number at that size gets the number beside it.
 constexpr double kMinNumberMm = 2.0;
+// How far an alignment mark reaches into the face from a flat seam (draw_seam_marks).
+constexpr double kSeamMarkMm = 4.0;
 
 bool inside_convex(const Polygon& ccw, const Vector2d& p) {
   for (std::size_t i = 0; i < ccw.size(); ++i) {
@@ -456,6 +458,30 @@ void draw_folds(const Piece& piece, const Placement& place, PieceLines& lines) {
   }
 }
 
+// Alignment marks on flat seams (cut edges taped at angle 0: the seams between the tiles of a face
+// larger than the sheet, tiling.hpp, among them): short lines square to the edge at a quarter, half
+// and three quarters of its length, into the face, on the front. The partner side has its marks at
+// the same points of the edge (the fractions are symmetric), so when the two tiles are overlapped
+// and taped the marks of both continue each other across the seam.
+void draw_seam_marks(const Piece& piece, const Placement& place, SheetSideDrawing& front) {
+  for (const CutEdge& e : piece.cut_edges) {
+    if (e.angle_rad != 0.0) continue;
+    const PieceFace& face = piece.faces[static_cast<std::size_t>(e.face)];
+    const std::size_t m = face.corners.size();
+    const Vector2d a = place.apply(piece.vertices[static_cast<std::size_t>(face.corners[static_cast<std::size_t>(e.slot)])].position_mm);
+    const Vector2d b = place.apply(piece.vertices[static_cast<std::size_t>(face.corners[(static_cast<std::size_t>(e.slot) + 1) % m])].position_mm);
+    const double length = (b - a).norm();
+    if (length <= 0.0) continue;
+    const Vector2d along = (b - a) / length;
+    const Vector2d inward(-along.y(), along.x());  // faces are counter-clockwise: the face is on the left
+    const double reach = std::min(kSeamMarkMm, 0.2 * length);
+    for (const double t : {0.25, 0.5, 0.75}) {
+      const Vector2d p = a + t * (b - a);
+      front.polylines.push_back({{p, p + reach * inward}, false, SheetLine::GuideOutline, 0.0});
+    }
+  }
+}
+
 // One piece onto its sheet: faces, guides, cut and fold lines, and the label on the back at the
 // centre of the largest face.
 void draw_piece(const model::Scene& scene, const Piece& piece, const Placement& place,
@@ -476,6 +502,7 @@ void draw_piece(const model::Scene& scene, const Piece& piece, const Placement& 
   draw_outline(piece, place, outward, lines);
   draw_folds(piece, place, lines);
   lines.append_to(d.front);
+  draw_seam_marks(piece, place, d.front);
   SheetText label;
   label.text = piece_label(piece.id) + (piece.source.empty() ? "" : " " + piece.source);
   label.position = centroid(placed_polygon(place, piece.face_polygon(faces.largest)));
@@ -707,7 +734,7 @@ SheetFit largest_scale_for_sheets(const std::function<Unfolding(double, const Pr
   return fit;
 }
 
-Fabrication fabricate_supported_scene(const model::Scene& scene, const std::vector<std::string>& ground_components,
+Fabrication fabricate_supported_scene(const model::Scene& supported, const std::vector<std::string>& ground_components,
                                       const std::vector<AssemblySupport>& supports, const FabricationSettings& settings) {
   using clock = std::chrono::steady_clock;
   auto since = [](clock::time_point t) { return std::chrono::duration<double>(clock::now() - t).count(); };
@@ -718,6 +745,12 @@ Fabrication fabricate_supported_scene(const model::Scene& scene, const std::vect
   // Pieces are unfolded for the printable area less the guides' room on every side, so each fits
   // the real area with its tabs; the layout packs the tabs with their pieces.
   out.layout_spec = settings.sheet;
+  // Full-size scenes: faces larger than the area the pieces are unfolded for become tiles first
+  // (tiling.hpp); every later stage works on the tiled scene.
+  TilingOptions tiling = settings.tiling;
+  tiling.overlap_mm = settings.guides.width_mm;
+  out.tiling = tile_large_faces(supported, settings.scale, guided_printable_area(settings), tiling);
+  const model::Scene& scene = out.tiling.scene;
   PackedPieces packed = unfold_and_pack(
       [&](const PrintableArea& area) {
         UnfoldOptions uo;
@@ -732,6 +765,7 @@ Fabrication fabricate_supported_scene(const model::Scene& scene, const std::vect
   out.seconds.unfold = packed.unfold_seconds;
   out.seconds.guides = packed.guide_seconds;
   out.seconds.layout = packed.layout_seconds;
+  out.tile_seams = count_tile_seams(out.tiling, out.unfolding);
   auto t = clock::now();
   out.sheets = draw_sheets(scene, out.unfolding, out.layout, out.guides, settings.label_height_mm, settings.single_sided);
   out.seconds.sheets = since(t);

@@ -23,6 +23,7 @@
 #include "papercraft/fab/print/layout.hpp"
 #include "papercraft/fab/print/sheet_drawing.hpp"
 #include "papercraft/fab/print/sheet_output.hpp"
+#include "papercraft/fab/print/tiling.hpp"
 #include "papercraft/fab/print/unfold.hpp"
 #include "papercraft/model/scene.hpp"
 
@@ -36,6 +37,8 @@ struct FabricationSettings {
   /// Single-sided printing: every guide (green, with its number) and every piece label on the
   /// front, no backs (no transferred looks); `--single-sided`.
   bool single_sided = false;
+  /// Faces larger than the printable area divided into tiles (tiling.hpp); off: `--no-tiling`.
+  TilingOptions tiling;
 };
 
 struct FabricationTimes {
@@ -51,6 +54,11 @@ struct Fabrication {
   std::vector<SheetDrawing> sheets;
   AssemblyOrder order;
   FabricationTimes seconds;
+  /// The faces tiled, and the scene the pieces were unfolded from (the supported scene with those
+  /// faces creased into tiles): the pieces' face and edge ids are this scene's.
+  Tiling tiling;
+  /// Cut-edge pairs on tile seams (count_tile_seams).
+  std::size_t tile_seams = 0;
 };
 
 /// The printable area pieces are unfolded for: the user's less layout_margin_mm more on every side,
@@ -121,8 +129,10 @@ SheetFit largest_scale_for_sheets(const std::function<Unfolding(double, const Pr
 
 /// Unfolds, lays out, guides, draws and orders `scene` (with its supports as components).
 /// Runs check_unfolding, check_layout and check_guides (InvariantError if one fails).
-/// InputError from the unfolding (a face too large at this scale names itself and the largest
-/// scale that fits) or a bad setting.
+/// Faces larger than the printable area are first divided into tiles (settings.tiling,
+/// tiling.hpp; Fabrication::tiling keeps the tiled scene). InputError from the unfolding (with
+/// tiling off, a face too large at this scale names itself and the largest scale that fits), from
+/// the tiling (an area too small for a tile with its overlaps) or a bad setting.
 Fabrication fabricate_supported_scene(const model::Scene& scene, const std::vector<std::string>& ground_components,
                                       const std::vector<AssemblySupport>& supports, const FabricationSettings& settings);
 

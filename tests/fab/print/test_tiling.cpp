@@ -1,0 +1,132 @@
+// Full-size scenes (fab/print/tiling.hpp; PaperCraft3D §6.3): faces larger than the printable
+// area divided into tiles, every face on a sheet, the tiles folded back (fold_back.hpp) with their
+// tape pairs matched (guide_checks.hpp), seams counted and fewer on larger paper. The example
+// scenes at their own scale: test_tiling_examples.cpp.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "tiling_checks.hpp"
+#include "papercraft/common/errors.hpp"
+#include "papercraft/fab/fabricate.hpp"
+#include "papercraft/fab/print/fabrication.hpp"
+#include "papercraft/fab/print/tiling.hpp"
+#include "papercraft/model/operations.hpp"
+#include "papercraft/model/scene_io.hpp"
+
+namespace papercraft::fab::testing {
+namespace {
+
+// A floor 550 x 430 mm with a backdrop 550 x 170 mm folded up 90 degrees along their shared edge
+// (the stage set's proportions): both faces larger than a Letter sheet.
+model::Scene floor_and_backdrop() {
+  model::Scene scene;
+  model::Component& c = scene.add_component("stage").component;
+  model::CreateSheet sheet;
+  sheet.width_m = 0.55;
+  sheet.height_m = 0.60;
+  model::apply(c, sheet);
+  model::Crease crease;
+  crease.p0 = model::PointSpec::material(0.0, 0.43);
+  crease.p1 = model::PointSpec::material(0.55, 0.43);
+  model::apply(c, crease);
+  model::Fold fold;
+  fold.edge = model::EdgeSelector::near_material(0.2, 0.43);
+  fold.angle_deg = 90.0;
+  model::apply(c, fold);
+  return scene;
+}
+
+// The grid a face of w x h mm needs on tiles of at most a x b mm: the fewer of both ways.
+int expected_tiles(double w, double h, double a, double b) {
+  auto n = [](double extent, double tile) { return static_cast<int>(std::ceil(extent / tile)); };
+  return std::min(n(w, a) * n(h, b), n(w, b) * n(h, a));
+}
+
+TEST(Tiling, FacesLargerThanTheSheetAreTiledAndFoldBackWithTheirTapePairs) {
+  const model::Scene scene = floor_and_backdrop();
+  FabricationSettings settings;  // Letter, 10 mm margins, 6 mm tabs
+  const Fabrication f = fabricate_supported_scene(scene, {}, {}, settings);
+  const PrintableArea area = guided_printable_area(settings);
+  const double a = area.width_mm - 1.0, b = area.height_mm - 1.0;  // less TilingOptions::slack_mm a side
+  ASSERT_EQ(f.tiling.faces.size(), 2u);
+  const TiledFace& floor = f.tiling.faces[0].height_mm > 300.0 ? f.tiling.faces[0] : f.tiling.faces[1];
+  const TiledFace& backdrop = &floor == &f.tiling.faces[0] ? f.tiling.faces[1] : f.tiling.faces[0];
+  EXPECT_NEAR(floor.width_mm, 550.0, 1e-9);
+  EXPECT_NEAR(floor.height_mm, 430.0, 1e-9);
+  EXPECT_NEAR(backdrop.height_mm, 170.0, 1e-9);
+  EXPECT_EQ(static_cast<int>(floor.tiles.size()), expected_tiles(550.0, 430.0, a, b));
+  EXPECT_EQ(static_cast<int>(backdrop.tiles.size()), expected_tiles(550.0, 170.0, a, b));
+  EXPECT_EQ(floor.columns * floor.rows, static_cast<int>(floor.tiles.size()));
+  // The tiles cover their face exactly: their areas add up to it, each fits the area.
+  const model::Component& tiled = f.tiling.scene.components()[0].component;
+  double floor_area = 0.0;
+  for (model::FaceId t : floor.tiles) floor_area += tiled.face_material_area(t);
+  EXPECT_NEAR(floor_area, 0.55 * 0.43, 1e-12);
+  for (const Piece& p : f.unfolding.pieces) {
+    EXPECT_TRUE(fits_for_tests(p, area)) << "piece " << p.id;
+  }
+  expect_every_face_on_a_sheet(f.tiling.scene, f);
+  expect_folds_back_with_tape_pairs(f);
+  EXPECT_GT(f.tile_seams, 0u);
+  // Every seam has alignment marks on both its sides: three short lines on the front of each.
+  std::size_t marks = 0;
+  for (const SheetDrawing& d : f.sheets) {
+    for (const SheetPolyline& l : d.front.polylines) {
+      marks += l.style == SheetLine::GuideOutline && !l.closed && l.points.size() == 2 &&
+               std::abs((l.points[1] - l.points[0]).norm() - 4.0) < 1e-9;
+    }
+  }
+  EXPECT_GE(marks, 2 * 3 * f.tile_seams);
+  // Deterministic: the same tiling again.
+  const Fabrication again = fabricate_supported_scene(scene, {}, {}, settings);
+  EXPECT_EQ(layout_to_json(again.unfolding, again.layout, "x"), layout_to_json(f.unfolding, f.layout, "x"));
+}
+
+TEST(Tiling, LargerPaperGivesFewerSeams) {
+  const model::Scene scene = floor_and_backdrop();
+  std::map<std::string, std::size_t> seams;
+  for (const char* paper : {"letter", "a4", "a3", "tabloid"}) {
+    FabricationSettings settings;
+    settings.sheet.paper = parse_paper(paper);
+    const Fabrication f = fabricate_supported_scene(scene, {}, {}, settings);
+    expect_folds_back_with_tape_pairs(f);
+    seams[paper] = f.tile_seams;
+  }
+  EXPECT_LT(seams["a3"], seams["letter"]);
+  EXPECT_LT(seams["a3"], seams["a4"]);
+  EXPECT_LT(seams["tabloid"], seams["letter"]);
+}
+
+TEST(Tiling, OffKeepsTheLargestScaleMessageAndTooSmallPaperIsRefused) {
+  const model::Scene scene = floor_and_backdrop();
+  FabricationSettings settings;
+  settings.tiling.enabled = false;
+  try {
+    (void)fabricate_supported_scene(scene, {}, {}, settings);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("largest scale at which every face fits is"), std::string::npos) << e.what();
+  }
+  // 40 x 40 mm paper: 5 mm margins and 6 mm for the tabs leave 18 x 18 mm, less than a tile with
+  // its overlaps (3 x 6 mm + 2 x 0.5 mm); 50 x 50 mm leaves 28 x 28 mm, enough.
+  FabricationSettings tiny;
+  tiny.sheet.paper = parse_paper("50x50mm");
+  tiny.sheet.margin_mm = 5.0;
+  ASSERT_NO_THROW((void)guided_printable_area(tiny));
+  tiny.sheet.paper = parse_paper("40x40mm");
+  try {
+    (void)fabricate_supported_scene(scene, {}, {}, tiny);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("too small for a tile of face"), std::string::npos) << m;
+    EXPECT_NE(m.find("of 'stage' with its overlaps"), std::string::npos) << m;
+  }
+}
+
+}  // namespace
+}  // namespace papercraft::fab::testing
