@@ -25,6 +25,7 @@ papercraft_add_module(fab
     src/print/grain.cpp
     src/print/guides.cpp
     src/print/sheet_output.cpp
+    src/print/cut_files.cpp
     src/print/assembly_order.cpp
     src/print/booklet.cpp
     src/print/fabrication.cpp

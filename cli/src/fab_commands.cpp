@@ -74,6 +74,28 @@ void check_physics_flag(const std::string& physics) {
   }
 }
 
+}  // namespace
+
+fab::CutFileOptions cut_file_settings(bool cut_files, const std::string& fold_lines, double margin_mm) {
+  fab::CutFileOptions o;
+  o.fold_lines = fab::parse_fold_lines(fold_lines);
+  // Score or perforation lines are for the cutting machine: they come with the cut files.
+  o.enabled = cut_files || o.fold_lines != fab::FoldLines::Print;
+  if (o.enabled) o.validate(margin_mm);
+  return o;
+}
+
+void add_cut_files(const std::vector<fab::CutSheet>& sheets, OutputSet& out, std::vector<std::string>& files) {
+  for (const fab::CutSheet& c : sheets) {
+    out.add_text(fab::cut_svg_name(c.name), fab::cut_svg(c));
+    out.add_text(fab::cut_dxf_name(c.name), fab::cut_dxf(c));
+    files.push_back(fab::cut_svg_name(c.name));
+    files.push_back(fab::cut_dxf_name(c.name));
+  }
+}
+
+namespace {
+
 // The sheet settings, checked before any work.
 fab::FabricationSettings sheet_settings(const FabricateOptions& options) {
   fab::FabricationSettings settings;
@@ -89,6 +111,7 @@ fab::FabricationSettings sheet_settings(const FabricateOptions& options) {
     settings.guides.min_tab_depth_mm = options.min_tab_mm;
     settings.single_sided = options.single_sided;
     settings.tiling.enabled = options.tiling;
+    settings.cut_files = cut_file_settings(options.cut_files, options.fold_lines, options.margin_mm);
     (void)fab::guided_printable_area(settings);
   }
   return settings;
@@ -169,7 +192,7 @@ void claim_earlier_outputs(OutputSet& out, const std::string& stem) {
   out.replaces("", stem + "_supported_", ".png");
   out.replaces("visibility", "model_", ".png");
   out.replaces("", [](const std::string& file) {
-    return fab::is_sheet_file_name(file) ||
+    return fab::is_sheet_file_name(file) || fab::is_cut_file_name(file) ||
            std::find(std::begin(kFabricationTexts), std::end(kFabricationTexts), file) !=
                std::end(kFabricationTexts) ||
            file == kFabricationSummary || file == kBooklet;
@@ -205,6 +228,9 @@ void write_fabrication(const FabricateOptions& options, const fab::LoadedScene& 
     for (const std::string& name : *list) files.push_back(name);
   }
   if (!written.pdf.empty()) files.push_back(written.pdf);
+  std::vector<std::string> cut_names;
+  add_cut_files(f.cut_sheets, out, cut_names);
+  for (const std::string& name : cut_names) files.push_back(name);
   files.push_back(kFabricationSummary);
   Json summary = fab::fabrication_json(loaded, placed, f, settings);
   if (physics) summary["physics"] = *physics;

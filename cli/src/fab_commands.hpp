@@ -9,7 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "papercraft/common/files.hpp"
 #include "papercraft/fab/fabricate.hpp"
+#include "papercraft/fab/print/cut_files.hpp"
 
 namespace papercraft::cli {
 
@@ -20,6 +22,12 @@ using SupportFlags = fab::SupportOverrides;
 /// bad value is blamed on the flag that holds it. InputError names the flag, the value and the
 /// allowed range.
 void check_support_flags(const SupportFlags& flags);
+
+/// Print-and-cut settings of `--cut-files` and `--fold-lines` (score or perforate imply cut
+/// files), checked against the margin the registration marks must fit in.
+fab::CutFileOptions cut_file_settings(bool cut_files, const std::string& fold_lines, double margin_mm);
+/// Stages each sheet's cut files (SVG and DXF) into `out` and lists their names in `files`.
+void add_cut_files(const std::vector<fab::CutSheet>& sheets, OutputSet& out, std::vector<std::string>& files);
 
 struct FabricateOptions {
   std::filesystem::path scene;
@@ -39,6 +47,8 @@ struct FabricateOptions {
   std::string grain_align = "none";  // none, or cantilevers: pieces turned for their cantilever spans
   bool single_sided = false;    // every guide and label on the front; no backs written
   bool tiling = true;           // faces larger than the printable area divided into tiles (--no-tiling)
+  bool cut_files = false;       // print-and-cut: registration marks and a cut file per sheet (--cut-files)
+  std::string fold_lines = "print";  // print, score or perforate (fab/print/cut_files.hpp)
   double min_tab_mm = 3.0;      // glue tabs at least this deep (fab::GuideOptions::min_tab_depth_mm)
   bool render = true;           // renders of every key view with the supports (white)
   bool visibility_png = false;  // Fig. 8's colour-coded renders, one per model and view

@@ -226,6 +226,12 @@ void add_fabricate_command(CLI::App& app, int& status) {
                             "Glue tabs at least this deep, mm (default 3); an edge with no room for one is taped from behind");
   fabricate_cmd->add_flag("--single-sided", fabricate->single_sided,
                           "Every guide, number and piece label on the front; no backs (for single-sided printing)");
+  fabricate_cmd->add_flag("--cut-files", fabricate->cut_files,
+                          "Print-and-cut: registration marks on the sheets (Silhouette Type 1 layout) and per sheet "
+                          "sheet-NN-front-cut.svg and .dxf of the cut lines");
+  fabricate_cmd->add_option("--fold-lines", fabricate->fold_lines,
+                            "print (default), score or perforate: fold lines also in the cut files as score lines or "
+                            "as perforations sized to the paper's thickness (implies --cut-files)");
   fabricate_cmd->add_flag("!--no-tiling", fabricate->tiling,
                           "Refuse faces larger than the printable area (naming the largest scale that fits) instead of "
                           "dividing them into tiles taped together");
@@ -288,6 +294,12 @@ void add_unfold_command(CLI::App& app, int& status) {
   unfold_cmd->add_flag("--no-tabs", unfold->no_tabs, "Pieces only: no tabs or guides");
   unfold_cmd->add_flag("--single-sided", unfold->single_sided,
                        "Every guide, number and piece label on the front; no backs (for single-sided printing)");
+  unfold_cmd->add_flag("--cut-files", unfold->cut_files,
+                       "Print-and-cut: registration marks on the sheets (Silhouette Type 1 layout) and per sheet "
+                       "sheet-NN-front-cut.svg and .dxf of the cut lines");
+  unfold_cmd->add_option("--fold-lines", unfold->fold_lines,
+                         "print (default), score or perforate: fold lines also in the cut files as score lines or "
+                         "as perforations sized to 0.1 mm paper (implies --cut-files)");
   unfold_cmd->add_flag("!--no-tiling", unfold->tiling,
                        "Refuse faces larger than the printable area (naming the largest scale that fits) instead of "
                        "dividing them into tiles taped together (scenes)");

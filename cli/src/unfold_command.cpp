@@ -1,5 +1,7 @@
 #include "unfold_command.hpp"
 
+#include "fab_commands.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <chrono>
@@ -64,6 +66,7 @@ fab::FabricationSettings unfold_settings(const UnfoldCommandOptions& o) {
   settings.single_sided = o.single_sided;
   settings.tiling.enabled = o.tiling;
   (void)settings.sheet.printable();  // validates
+  settings.cut_files = cut_file_settings(o.cut_files, o.fold_lines, o.margin_mm);
   // A printed size beyond kMaxUnfoldScale times the model's fits no paper, and its areas overflow.
   if (o.scale && !(*o.scale > 0.0 && *o.scale <= kMaxUnfoldScale)) {
     throw InputError("--scale " + format_significant(*o.scale, 6),
@@ -158,7 +161,8 @@ WriteTimes write_outputs(const UnfoldCommandOptions& o, const model::Scene& scen
   // An earlier run's sheets (more of them, or other formats) and, without tabs, its guides would
   // otherwise sit beside this run's layout.json and disagree with it.
   out.replaces("", [&](const std::string& file) {
-    return fab::is_sheet_file_name(file, formats) || (o.no_tabs && file == "guides.json");
+    return fab::is_sheet_file_name(file, formats) || fab::is_cut_file_name(file) ||
+           (o.no_tabs && file == "guides.json");
   });
   // The two JSON texts are made on a second thread while the sheets are drawn and written here
   // (Cairo's PDF is the longest part); both only read the unfolding, layout and guides.
@@ -172,9 +176,11 @@ WriteTimes write_outputs(const UnfoldCommandOptions& o, const model::Scene& scen
   });
   try {
     if (formats.png || formats.pdf || formats.svg) {
-      const std::vector<fab::SheetDrawing> sheets =
+      std::vector<fab::SheetDrawing> sheets =
           fab::draw_sheets(scene, unfolding, layout, guides, settings.label_height_mm, settings.single_sided);
+      const std::vector<fab::CutSheet> cuts = fab::prepare_print_and_cut(sheets, settings.cut_files);
       written = fab::write_sheets_in_parallel(sheets, out, formats);
+      add_cut_files(cuts, out, written.cut);
     }
     times.sheets = since(t);
   } catch (...) {
@@ -226,9 +232,10 @@ void print_summary(const UnfoldCommandOptions& o, const fab::PackedPieces& packe
   std::printf("%d sheets of %s, paper use %.1f %% (pieces %.0f mm2, tabs %.0f mm2; %s; piece size limits tried: %s)\n",
               layout.sheet_count, printable.description.c_str(), 100.0 * layout.paper_use(unfolding),
               unfolding.total_area_mm2(), layout.attachment_area_mm2(), layout.heuristic.c_str(), tried.c_str());
-  std::printf("wrote %s: layout.json%s, %zu PNG, %zu SVG%s\n", o.output_dir.string().c_str(),
+  std::printf("wrote %s: layout.json%s, %zu PNG, %zu SVG%s%s\n", o.output_dir.string().c_str(),
               o.no_tabs ? "" : ", guides.json", written.png.size(), written.svg.size(),
-              written.pdf.empty() ? "" : (", " + written.pdf).c_str());
+              written.pdf.empty() ? "" : (", " + written.pdf).c_str(),
+              written.cut.empty() ? "" : (", " + std::to_string(written.cut.size()) + " cut files (SVG, DXF)").c_str());
   std::fputs(removed_message.c_str(), stdout);
   // The last figure is the time after reading the input (what the Blender comparison reports).
   // "write" is the wall time of the sheets (drawn and written here) and the JSON texts (made on

@@ -28,6 +28,8 @@ struct UnfoldCommandOptions {
   bool no_tabs = false;          // pieces only: no guides, no tabs
   bool single_sided = false;     // every guide and label on the front; no backs written
   bool tiling = true;            // faces larger than the printable area divided into tiles (--no-tiling)
+  bool cut_files = false;        // print-and-cut: registration marks and a cut file per sheet (--cut-files)
+  std::string fold_lines = "print";  // print, score or perforate (fab/print/cut_files.hpp)
   std::string formats = "pdf,svg";  // sheet files: any of pdf, svg, png (300 dpi), or "none"
   std::vector<std::string> components;  // scenes: only these (default all)
   bool quiet = false;

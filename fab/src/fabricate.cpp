@@ -227,6 +227,8 @@ PlacedSupports place_supports(const LoadedScene& loaded, const SupportProblem& p
 Fabrication print_supported_scene(const LoadedScene& loaded, const PlacedSupports& placed,
                                   FabricationSettings settings) {
   settings.scale = placed.supported.settings.physical_scale;
+  // The perforation's dashes are sized to the paper type's thickness.
+  settings.cut_files.paper_thickness_mm = 1000.0 * loaded.paper.thickness_m.value;
   try {
     return fabricate_supported_scene(placed.supported, loaded.ground_components(), placed.assembly_supports(),
                                      settings);

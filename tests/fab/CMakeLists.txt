@@ -37,5 +37,7 @@ papercraft_add_gtest(test_guides SOURCES print/test_guides.cpp print/test_assemb
 papercraft_add_gtest(test_tiling SOURCES print/test_tiling.cpp LIBS papercraft::fab papercraft::model LABELS integration)
 papercraft_add_gtest(test_tiling_examples SOURCES print/test_tiling_examples.cpp
   LIBS papercraft::fab papercraft::model papercraft::sim LABELS slow)
+# Print-and-cut: cut files read back against the sheets and the layout, registration marks on the raster.
+papercraft_add_gtest(test_cut_files SOURCES print/test_cut_files.cpp LIBS papercraft::fab papercraft::model)
 papercraft_add_gtest(test_sheet_output SOURCES print/test_sheet_output.cpp
   LIBS papercraft::fab OpenImageIO::OpenImageIO)

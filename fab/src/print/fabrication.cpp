@@ -768,6 +768,7 @@ Fabrication fabricate_supported_scene(const model::Scene& supported, const std::
   out.tile_seams = count_tile_seams(out.tiling, out.unfolding);
   auto t = clock::now();
   out.sheets = draw_sheets(scene, out.unfolding, out.layout, out.guides, settings.label_height_mm, settings.single_sided);
+  out.cut_sheets = prepare_print_and_cut(out.sheets, settings.cut_files);
   out.seconds.sheets = since(t);
   t = clock::now();
   out.order = assembly_order(scene, out.unfolding, out.layout, out.guides, ground_components, supports);

@@ -205,8 +205,7 @@ Tiling tile_large_faces(const model::Scene& scene, double scale, const Printable
       const double least = kMinTileOverlaps * options.overlap_mm;
       if (!(std::min(tile_w, tile_h) >= least)) {
         throw InputError("printable area " + area.description,
-                         "is " + format_fixed(area.width_mm, 1) + " x " + format_fixed(area.height_mm, 1) +
-                             " mm, too small for a tile of face " + model::to_string(f) + " of '" + sc.name +
+                         "too small for a tile of face " + model::to_string(f) + " of '" + sc.name +
                              "' with its overlaps: a tile needs at least " + format_fixed(least + 2 * options.slack_mm, 1) +
                              " mm a side (" + format_significant(kMinTileOverlaps, 3) + " overlaps of " +
                              format_significant(options.overlap_mm, 3) + " mm); use larger paper or smaller margins");

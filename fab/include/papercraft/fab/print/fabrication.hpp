@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "papercraft/fab/print/assembly_order.hpp"
+#include "papercraft/fab/print/cut_files.hpp"
 #include "papercraft/fab/print/guides.hpp"
 #include "papercraft/common/files.hpp"
 #include "papercraft/fab/print/layout.hpp"
@@ -39,6 +40,9 @@ struct FabricationSettings {
   bool single_sided = false;
   /// Faces larger than the printable area divided into tiles (tiling.hpp); off: `--no-tiling`.
   TilingOptions tiling;
+  /// Print-and-cut (cut_files.hpp): registration marks on the sheets and a cut file per sheet;
+  /// `--cut-files`, `--fold-lines`.
+  CutFileOptions cut_files;
 };
 
 struct FabricationTimes {
@@ -52,6 +56,8 @@ struct Fabrication {
   SheetLayout layout;
   Guides guides;
   std::vector<SheetDrawing> sheets;
+  /// The cut file of each sheet's front (empty without settings.cut_files.enabled).
+  std::vector<CutSheet> cut_sheets;
   AssemblyOrder order;
   FabricationTimes seconds;
   /// The faces tiled, and the scene the pieces were unfolded from (the supported scene with those

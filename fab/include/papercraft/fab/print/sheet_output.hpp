@@ -34,6 +34,7 @@ struct SheetOutputFiles {
   std::vector<std::string> png;  // <name>-front.png, <name>-back.png, ...
   std::vector<std::string> svg;  // <name>-front.svg, <name>-back.svg, ...
   std::string pdf;               // "" when not written
+  std::vector<std::string> cut;  // print-and-cut files a caller staged beside them (cut_files.hpp)
 };
 
 /// Checks a drawing (sizes, point counts, finite coordinates, everything on the sheet, uvs per
