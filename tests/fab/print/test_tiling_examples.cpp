@@ -1,7 +1,7 @@
 // The three example scenes (stage set, jungle, media centre) fabricated at their own scale (1) on
-// Letter with their supports: faces larger than the sheet tiled (fab/print/tiling.hpp), every face
+// Letter and A4 with their supports: faces larger than the sheet tiled (fab/print/tiling.hpp), every face
 // on a sheet, folded back with the tape pairs matched, seams in fabricate.json and fewer on A3.
-// About a minute on this machine (the supports are placed once per scene): labelled slow.
+// About half a minute on this machine (the supports are placed once per scene): labelled slow.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -25,7 +25,7 @@ void example_scene_at_full_size(const char* file) {
   so.resolution_px = 128;  // coarse visibility: the sheets need some supports only
   const PlacedSupports placed = place_supports(loaded, so);
   std::map<std::string, std::size_t> seams;
-  for (const char* paper : {"letter", "a3"}) {
+  for (const char* paper : {"letter", "a4", "a3"}) {
     FabricationSettings settings;
     settings.sheet.paper = parse_paper(paper);
     const Fabrication f = print_supported_scene(loaded, placed, settings);
@@ -42,6 +42,7 @@ void example_scene_at_full_size(const char* file) {
                 f.layout.sheet_count);
   }
   EXPECT_LT(seams["a3"], seams["letter"]);
+  EXPECT_LT(seams["a3"], seams["a4"]);
 }
 
 TEST(TilingExamples, TheThreeScenesFabricateAtScaleOneOnLetter) {
