@@ -172,10 +172,11 @@ INSTANTIATE_TEST_SUITE_P(Values, FabricateFullBadInput,
                          });
 
 TEST(FabricateFull, AFaceLargerThanTheSheetAtTheScenesScaleNamesTheLargestScale) {
-  // The stage set is modelled at full size: its 55 cm floor is one face.
+  // The stage set is modelled at full size: its 55 cm floor is one face. Without tiling
+  // (fab/print/tiling.hpp) the refusal names the largest scale.
   const fs::path dir = scratch("fabricate_full_large");
-  const CommandResult r =
-      run("fabricate " + std::string(PAPERCRAFT_SOURCE_DIR) + "/data/scenes/stage_set.json --no-render -o " + (dir / "out").string());
+  const CommandResult r = run("fabricate " + std::string(PAPERCRAFT_SOURCE_DIR) +
+                              "/data/scenes/stage_set.json --no-tiling --no-render -o " + (dir / "out").string());
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("stage_set.json: component 'floor': face f0"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("largest scale at which every face fits is"), std::string::npos) << r.output;

@@ -484,6 +484,29 @@ TEST(UnfoldCli, ARunRemovesTheSheetsAndGuidesAnEarlierRunLeftInItsDirectory) {
   EXPECT_EQ(json::parse(slurp(out / "layout.json"))["pieces"][0]["attachments_mm"].size(), 0u);
 }
 
+// Print-and-cut from the command (fab/print/cut_files.hpp): a cut SVG and DXF per sheet, their
+// CUT lines those of the sheet; a later run without --cut-files removes them.
+TEST(UnfoldCli, CutFilesBesideTheSheetsAndRemovedByALaterRunWithout) {
+  const fs::path dir = scratch("unfold_cut_files");
+  write(dir / "cube.off", kCubeOff);
+  const fs::path out = dir / "out";
+  cli::testing::CommandResult r = run("unfold " + (dir / "cube.off").string() + " -o " + out.string() +
+                                      " --scale 0.06 --format pdf --cut-files --fold-lines perforate");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const int sheets = json::parse(slurp(out / "layout.json"))["summary"]["sheets"].get<int>();
+  ASSERT_GE(sheets, 1);
+  EXPECT_NE(r.output.find(std::to_string(2 * sheets) + " cut files (SVG, DXF)"), std::string::npos) << r.output;
+  const std::string dxf = slurp(out / "sheet-01-front-cut.dxf");
+  EXPECT_NE(dxf.find("\nLINE\n8\nCUT\n"), std::string::npos);
+  EXPECT_NE(dxf.find("\nLINE\n8\nPERFORATE\n"), std::string::npos);
+  EXPECT_NE(dxf.find("\nPOLYLINE\n8\nREGISTRATION\n"), std::string::npos);
+  EXPECT_NE(slurp(out / "sheet-01-front-cut.svg").find("<g id=\"cut\""), std::string::npos);
+  r = run("unfold " + (dir / "cube.off").string() + " -o " + out.string() + " --scale 0.06 --format pdf");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("sheet-01-front-cut.dxf, sheet-01-front-cut.svg"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out / "sheet-01-front-cut.dxf"));
+}
+
 // What the mesh import repaired is said before the unfolding it changed (a vertex shared by two
 // fans of faces is split, so the two triangles become two pieces with nothing between them).
 TEST(UnfoldCli, TheImportsRepairsAreNamed) {
@@ -518,17 +541,25 @@ TEST(UnfoldCli, BadInputExitsTwoNamingTheProblemAndWritesNothing) {
       {"unfold " + cube + " -o OUT --paper b5 --margin-mm 120", "--paper 'b5': unknown paper size"},
       {"unfold " + cube + " -o OUT --margin-mm 120",
        "--margin-mm 120: margins on both sides leave nothing"},
-      {"unfold " + jungle + " -o OUT",
+      {"unfold " + jungle + " -o OUT --no-tiling",
        "jungle.json: component 'ground': face f0 is 820.0 x 730.0 mm at scale 1 and does not fit "
        "on the printable area "
        "(letter (215.9 x 279.4 mm) with 10 mm margins and 6 mm for the tabs: 183.9 x 247.4 mm) at any turn; it "
        "has no edge to divide along. The largest scale at which every face fits is 0.2519"},
-      {"unfold " + jungle + " -o OUT --no-tabs",
+      {"unfold " + jungle + " -o OUT --no-tabs --no-tiling",
        "jungle.json: component 'ground': face f0 is 820.0 x 730.0 mm at scale 1 and does not fit "
        "on the printable area "
        "(letter (215.9 x 279.4 mm) with 10 mm margins: 195.9 x 259.4 mm) at any turn; it has no edge to "
        "divide along. The largest "
        "scale at which every face fits is 0.2683"},
+      // Tiling (tiling.hpp): paper too small for a tile with its overlaps; print-and-cut's marks need
+      // the margin (cut_files.hpp).
+      {"unfold " + jungle + " -o OUT --paper 40x40mm --margin-mm 5",
+       "jungle.json: printable area 40x40mm (40 x 40 mm) with 5 mm margins and 6 mm for the tabs: 18 x 18 mm: too "
+       "small for a tile of face f0 of 'ground' with its overlaps: a tile needs at least 19.0 mm a side"},
+      {"unfold " + cube + " -o OUT --scale 0.06 --cut-files --margin-mm 8",
+       "--margin-mm 8: must be at least 10 mm with --cut-files"},
+      {"unfold " + cube + " -o OUT --scale 0.06 --fold-lines crease", "--fold-lines 'crease': must be print, score or perforate"},
       {"unfold " + cube + " -o OUT --scale 0.06 --format pdf,jpg", "--format 'pdf,jpg': 'jpg' is not one of pdf, svg, png"},
       {"unfold " + cube + " -o OUT --scale 0.06 --tab-mm 0.5", "--tab-mm 0.5"},
       {"unfold " + cube + " -o OUT --scale 0.06 --tab-mm 1e308", "--tab-mm 1e+308: must be at most 50 mm"},
