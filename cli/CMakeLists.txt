@@ -18,9 +18,10 @@ set(_family_model_libs papercraft::model papercraft::sim)
 set(_family_physics_sources src/calibrate_command.cpp src/simulate_command.cpp src/verify_command.cpp
   src/support_flags.cpp)
 set(_family_physics_libs papercraft::check papercraft::experiments papercraft::fab papercraft::sim papercraft::viz)
-set(_family_fab_sources src/fab_commands.cpp src/booklet_command.cpp src/support_flags.cpp)
+set(_family_fab_sources src/fab_commands.cpp src/booklet_command.cpp src/support_flags.cpp
+  src/cut_file_outputs.cpp)
 set(_family_fab_libs papercraft::check papercraft::experiments papercraft::fab papercraft::viz)
-set(_family_unfold_sources src/unfold_command.cpp)
+set(_family_unfold_sources src/unfold_command.cpp src/cut_file_outputs.cpp)
 set(_family_unfold_libs papercraft::fab papercraft::model)
 set(_family_print3d_sources src/print3d_command.cpp)
 set(_family_print3d_libs papercraft::print3d papercraft::fab papercraft::viz)

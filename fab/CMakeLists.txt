@@ -19,11 +19,13 @@ papercraft_add_module(fab
     src/support/greedy_search.cpp
     src/support/support_components.cpp
     src/print/unfold.cpp
+    src/print/tiling.cpp
     src/print/layout.cpp
     src/print/layout_json.cpp
     src/print/grain.cpp
     src/print/guides.cpp
     src/print/sheet_output.cpp
+    src/print/cut_files.cpp
     src/print/assembly_order.cpp
     src/print/booklet.cpp
     src/print/fabrication.cpp

@@ -76,6 +76,7 @@ void check_physics_flag(const std::string& physics) {
   }
 }
 
+
 // The sheet settings, checked before any work.
 fab::FabricationSettings sheet_settings(const FabricateOptions& options) {
   fab::FabricationSettings settings;
@@ -90,6 +91,8 @@ fab::FabricationSettings sheet_settings(const FabricateOptions& options) {
     settings.sheet.grain.align = fab::parse_grain_align(options.grain_align);
     settings.guides.min_tab_depth_mm = options.min_tab_mm;
     settings.single_sided = options.single_sided;
+    settings.tiling.enabled = options.tiling;
+    settings.cut_files = cut_file_settings(options.cut_files, options.fold_lines, options.margin_mm);
     (void)fab::guided_printable_area(settings);
   }
   return settings;
@@ -170,7 +173,7 @@ void claim_earlier_outputs(OutputSet& out, const std::string& stem) {
   out.replaces("", stem + "_supported_", ".png");
   out.replaces("visibility", "model_", ".png");
   out.replaces("", [](const std::string& file) {
-    return fab::is_sheet_file_name(file) ||
+    return fab::is_sheet_file_name(file) || fab::is_cut_file_name(file) ||
            std::find(std::begin(kFabricationTexts), std::end(kFabricationTexts), file) !=
                std::end(kFabricationTexts) ||
            file == kFabricationSummary || file == kBooklet;
@@ -188,11 +191,12 @@ void write_fabrication(const FabricateOptions& options, const fab::LoadedScene& 
   out.add_text("guides.json", fab::guides_to_json(f.unfolding, f.guides));
   out.add_text("assembly.md", fab::assembly_to_markdown(f.order, "'" + placed.supported.name + "' (" + source + ")"));
   out.add_text("assembly.json", fab::assembly_to_json(f.order));
-  const fab::BookletPlan booklet = fab::plan_booklet(placed.supported, f, loaded.stem() + "_supported.json");
+  // The pieces' faces are those of the tiled scene (the supported scene with its large faces creased).
+  const fab::BookletPlan booklet = fab::plan_booklet(f.tiling.scene, f, loaded.stem() + "_supported.json");
   out.add_text("booklet.json", fab::booklet_plan_to_json(booklet));
   for (const char* name : kFabricationTexts) files.push_back(name);
   if (options.render) {
-    const fab::BookletPictures pictures = render_booklet_pictures(placed.supported, booklet, 900, 600);
+    const fab::BookletPictures pictures = render_booklet_pictures(f.tiling.scene, booklet, 900, 600);
     out.add_text(kBooklet, fab::booklet_pdf(booklet, pictures));
     files.push_back(kBooklet);
   }
@@ -205,6 +209,9 @@ void write_fabrication(const FabricateOptions& options, const fab::LoadedScene& 
     for (const std::string& name : *list) files.push_back(name);
   }
   if (!written.pdf.empty()) files.push_back(written.pdf);
+  std::vector<std::string> cut_names;
+  add_cut_files(f.cut_sheets, out, cut_names);
+  for (const std::string& name : cut_names) files.push_back(name);
   files.push_back(kFabricationSummary);
   Json summary = fab::fabrication_json(loaded, placed, f, settings);
   if (physics) summary["physics"] = *physics;
@@ -219,6 +226,11 @@ void write_fabrication(const FabricateOptions& options, const fab::LoadedScene& 
   std::printf("unfolded at scale %g: %zu pieces on %d %s sheets (paper use %.1f %%), %d guide pairs, %zu assembly steps\n",
               f.unfolding.scale, f.unfolding.pieces.size(), f.layout.sheet_count, settings.sheet.paper.name.c_str(),
               100.0 * f.layout.paper_use(f.unfolding), f.guides.pair_count(), f.order.steps.size());
+  if (!f.tiling.faces.empty()) {
+    std::printf("tiled %zu faces larger than the printable area into %zu tiles: %zu seams to tape (overlap strips "
+                "with matching numbers and alignment marks)\n",
+                f.tiling.faces.size(), f.tiling.tile_count(), f.tile_seams);
+  }
   print_grain(f.unfolding, f.layout);
 }
 
