@@ -468,7 +468,7 @@ void refuse_unreadable_count(const PlyElement& e, const PlyBody& body, const std
   }
 }
 
-PolygonSoup parse_ply(std::string_view bytes, const std::string& source) {
+PolygonSoup parse_ply(std::string_view bytes, const std::string& source, bool points_allowed = false) {
   LineReader lines(bytes);
   std::string_view line;
   if (!lines.next(line) || line != "ply") throw InputError(source + ":1", "not a PLY file (the first line must be 'ply')");
@@ -524,7 +524,9 @@ PolygonSoup parse_ply(std::string_view bytes, const std::string& source) {
     if (e.name == "face") face = &e;
   }
   if (!vertex) throw InputError(source, "the PLY header declares no 'element vertex'");
-  if (!face) throw InputError(source, "the PLY header declares no 'element face' (a point cloud is not a surface)");
+  if (!face && !points_allowed) {
+    throw InputError(source, "the PLY header declares no 'element face' (a point cloud is not a surface)");
+  }
   auto find = [](const PlyElement& e, std::initializer_list<const char*> names) -> int {
     for (const char* name : names) {
       for (std::size_t i = 0; i < e.properties.size(); ++i) {
@@ -540,14 +542,15 @@ PolygonSoup parse_ply(std::string_view bytes, const std::string& source) {
   const int is = find(*vertex, {"s", "u", "texture_u", "texture_s"});
   const int it = find(*vertex, {"t", "v", "texture_v", "texture_t"});
   int indices = -1;
-  for (std::size_t i = 0; i < face->properties.size(); ++i) {
+  for (std::size_t i = 0; face && i < face->properties.size(); ++i) {
     const PlyProperty& p = face->properties[i];
     if (p.is_list && (p.name == "vertex_indices" || p.name == "vertex_index")) indices = static_cast<int>(i);
   }
-  if (indices < 0) fail_at(source, face->header_line, "element face needs a list property 'vertex_indices'");
-  if (!ply_integral(face->properties[static_cast<std::size_t>(indices)].type)) {
+  if (face && indices < 0) fail_at(source, face->header_line, "element face needs a list property 'vertex_indices'");
+  if (face && !ply_integral(face->properties[static_cast<std::size_t>(indices)].type)) {
     fail_at(source, face->header_line, "vertex_indices must have an integer type");
   }
+  const std::uint64_t face_count = face ? face->count : 0;
   if (vertex->count > 0xFFFFFFFEull) fail_at(source, vertex->header_line, "too many vertices");
 
   PolygonSoup soup;
@@ -555,8 +558,8 @@ PolygonSoup parse_ply(std::string_view bytes, const std::string& source) {
   PlyBody body(bytes, lines.offset(), encoding, lines.number() + 1, source);
   // Only counts the body could hold (a byte an entry at the least, two in ASCII) are refused by
   // the bound; a file cut short says so where it ends.
-  if (body.remaining() / (body.binary() ? 1 : 2) >= vertex->count + face->count) {
-    check_mesh_counts(source, vertex->count, face->count);
+  if (body.remaining() / (body.binary() ? 1 : 2) >= vertex->count + face_count) {
+    check_mesh_counts(source, vertex->count, face_count);
   }
   for (const PlyElement& e : elements) {
     refuse_unreadable_count(e, body, source);
@@ -776,6 +779,11 @@ PolygonSoup parse_mesh(std::string_view bytes, MeshFormat format, const std::str
     case MeshFormat::Stl: return parse_stl(bytes, source);
   }
   return {};
+}
+
+PolygonSoup parse_mesh_or_points(std::string_view bytes, MeshFormat format, const std::string& source) {
+  if (format == MeshFormat::Ply) return parse_ply(bytes, source, true);
+  return parse_mesh(bytes, format, source);
 }
 
 PolygonSoup read_mesh_file(const std::filesystem::path& path) {

@@ -22,6 +22,8 @@
 #include <vtkTextProperty.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLUnstructuredGridReader.h>
+#include <vtkXMLPolyDataReader.h>
+#include <vtkXMLPolyDataWriter.h>
 #include <vtkXMLUnstructuredGridWriter.h>
 
 #include <algorithm>
@@ -119,6 +121,45 @@ void write_field_vtu(const FieldMesh& mesh, const std::filesystem::path& path) {
   });
 }
 
+void write_field_vtp(const FieldMesh& mesh, const std::filesystem::path& path) {
+  mesh.check();
+  vtkNew<vtkPolyData> poly;
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(static_cast<vtkIdType>(mesh.points.size()));
+  for (std::size_t i = 0; i < mesh.points.size(); ++i) {
+    points->SetPoint(static_cast<vtkIdType>(i), mesh.points[i].x(), mesh.points[i].y(), mesh.points[i].z());
+  }
+  poly->SetPoints(points);
+  vtkNew<vtkCellArray> cells;
+  if (mesh.triangles.empty()) {
+    for (std::size_t i = 0; i < mesh.points.size(); ++i) {
+      const vtkIdType id = static_cast<vtkIdType>(i);
+      cells->InsertNextCell(1, &id);
+    }
+    poly->SetVerts(cells);
+  } else {
+    for (const auto& t : mesh.triangles) {
+      const vtkIdType ids[3] = {t[0], t[1], t[2]};
+      cells->InsertNextCell(3, ids);
+    }
+    poly->SetPolys(cells);
+  }
+  for (const auto& s : mesh.point_scalars) poly->GetPointData()->AddArray(scalar_array(s));
+  for (const auto& s : mesh.point_vectors) poly->GetPointData()->AddArray(vector_array(s));
+  for (const auto& s : mesh.cell_scalars) poly->GetCellData()->AddArray(scalar_array(s));
+  for (const auto& s : mesh.cell_vectors) poly->GetCellData()->AddArray(vector_array(s));
+  write_via_temporary(path, [&](const std::filesystem::path& tmp) {
+    vtkNew<vtkXMLPolyDataWriter> writer;
+    writer->SetFileName(tmp.c_str());
+    writer->SetInputData(poly);
+    writer->SetDataModeToAppended();
+    writer->EncodeAppendedDataOff();
+    writer->SetCompressorTypeToNone();  // deterministic bytes, no zlib version in the way
+    if (writer->Write() != 1) throw InputError(path.string(), "VTK could not write the .vtp file");
+  });
+}
+
 double VtuSummary::max_point_magnitude(const std::string& name) const {
   for (const auto& [n, v] : point_array_max) {
     if (n == name) return v;
@@ -126,13 +167,9 @@ double VtuSummary::max_point_magnitude(const std::string& name) const {
   return 0.0;
 }
 
-VtuSummary read_vtu_summary(const std::filesystem::path& path) {
-  if (!std::filesystem::exists(path)) throw InputError(path.string(), "no such file");
-  vtkNew<vtkXMLUnstructuredGridReader> reader;
-  reader->SetFileName(path.c_str());
-  reader->Update();
-  vtkUnstructuredGrid* grid = reader->GetOutput();
-  if (!grid) throw InputError(path.string(), "VTK could not read it as an UnstructuredGrid");
+namespace {
+
+VtuSummary summary_of(vtkDataSet* grid) {
   VtuSummary out;
   out.points = grid->GetNumberOfPoints();
   out.cells = grid->GetNumberOfCells();
@@ -156,6 +193,28 @@ VtuSummary read_vtu_summary(const std::filesystem::path& path) {
   return out;
 }
 
+}  // namespace
+
+VtuSummary read_vtu_summary(const std::filesystem::path& path) {
+  if (!std::filesystem::exists(path)) throw InputError(path.string(), "no such file");
+  vtkNew<vtkXMLUnstructuredGridReader> reader;
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  vtkUnstructuredGrid* grid = reader->GetOutput();
+  if (!grid) throw InputError(path.string(), "VTK could not read it as an UnstructuredGrid");
+  return summary_of(grid);
+}
+
+VtuSummary read_vtp_summary(const std::filesystem::path& path) {
+  if (!std::filesystem::exists(path)) throw InputError(path.string(), "no such file");
+  vtkNew<vtkXMLPolyDataReader> reader;
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  vtkPolyData* poly = reader->GetOutput();
+  if (!poly) throw InputError(path.string(), "VTK could not read it as PolyData");
+  return summary_of(poly);
+}
+
 void FieldRenderOptions::validate() const {
   if (width_px < 0 || height_px < 0 || width_px > 16384 || height_px > 16384 || (width_px == 0) != (height_px == 0)) {
     throw InputError("render size", "width and height must both be 0 (the view's size) or both in 1..16384, not " +
@@ -165,6 +224,9 @@ void FieldRenderOptions::validate() const {
     throw InputError("render display factor", "must be positive, not " + format_double(display_factor));
   }
   if (!std::isfinite(warp_factor)) throw InputError("render warp factor", "must be finite");
+  if (!(point_size_px > 0.0 && point_size_px <= 64.0)) {
+    throw InputError("render point size", "must be in (0, 64] pixels, not " + format_double(point_size_px));
+  }
   if (!(range_max >= 0.0) || !std::isfinite(range_max)) {
     throw InputError("render colour range", "must be a non-negative number, not " + format_double(range_max));
   }
@@ -196,11 +258,19 @@ Image render_field(const FieldMesh& mesh, const model::Camera& view, const Field
   }
   poly->SetPoints(points);
   vtkNew<vtkCellArray> cells;
-  for (const auto& t : mesh.triangles) {
-    const vtkIdType ids[3] = {t[0], t[1], t[2]};
-    cells->InsertNextCell(3, ids);
+  if (mesh.triangles.empty()) {
+    for (std::size_t i = 0; i < mesh.points.size(); ++i) {
+      const vtkIdType id = static_cast<vtkIdType>(i);
+      cells->InsertNextCell(1, &id);
+    }
+    poly->SetVerts(cells);
+  } else {
+    for (const auto& t : mesh.triangles) {
+      const vtkIdType ids[3] = {t[0], t[1], t[2]};
+      cells->InsertNextCell(3, ids);
+    }
+    poly->SetPolys(cells);
   }
-  poly->SetPolys(cells);
   vtkNew<vtkDoubleArray> values;
   values->SetName("shown");
   double lo = INFINITY, hi = -INFINITY;
@@ -240,6 +310,7 @@ Image render_field(const FieldMesh& mesh, const model::Camera& view, const Field
   actor->GetProperty()->SetAmbient(0.3);
   actor->GetProperty()->SetDiffuse(0.7);
   actor->GetProperty()->SetSpecular(0.0);
+  if (mesh.triangles.empty()) actor->GetProperty()->SetPointSize(static_cast<float>(options.point_size_px));
   renderer->AddActor(actor);
 
   if (ground && options.show_ground) {

@@ -42,6 +42,9 @@ struct PolygonSoup {
 
 /// Parses a mesh held in memory. `source` names it in messages (usually the file path).
 PolygonSoup parse_mesh(std::string_view bytes, MeshFormat format, const std::string& source);
+/// As parse_mesh, but the file may hold points only (a scan's point cloud): a PLY without an
+/// `element face`, an OBJ of `v` lines alone. The soup's polygons are then empty.
+PolygonSoup parse_mesh_or_points(std::string_view bytes, MeshFormat format, const std::string& source);
 /// Reads a mesh file; the format follows the extension.
 PolygonSoup read_mesh_file(const std::filesystem::path& path);
 

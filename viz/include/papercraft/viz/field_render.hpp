@@ -41,6 +41,11 @@ struct FieldMesh {
 /// Writes the mesh as a VTK XML UnstructuredGrid (triangles, binary appended data), atomically.
 void write_field_vtu(const FieldMesh& mesh, const std::filesystem::path& path);
 
+/// Writes the mesh as VTK XML PolyData (.vtp), atomically: its triangles as polygons or, for a
+/// mesh of no triangles (a point cloud), one vertex cell per point; every field as point or cell
+/// data (binary appended, uncompressed: deterministic bytes).
+void write_field_vtp(const FieldMesh& mesh, const std::filesystem::path& path);
+
 /// What a .vtu file holds (read back with VTK's reader; for tests and checks).
 struct VtuSummary {
   long long points = 0, cells = 0;
@@ -50,6 +55,8 @@ struct VtuSummary {
   std::vector<std::pair<std::string, double>> point_array_max;  // name, largest tuple norm
 };
 VtuSummary read_vtu_summary(const std::filesystem::path& path);
+/// The same of a .vtp file (write_field_vtp's).
+VtuSummary read_vtp_summary(const std::filesystem::path& path);
 
 struct FieldRenderOptions {
   /// The point scalar shown as colour.
@@ -64,12 +71,15 @@ struct FieldRenderOptions {
   double warp_factor = 0.0;
   int width_px = 0, height_px = 0;  ///< 0: the view's own size
   bool show_ground = true;
+  /// A mesh of no triangles (a point cloud) is drawn as points this many pixels wide.
+  double point_size_px = 2.0;
   /// InputError if a value is unusable.
   void validate() const;
 };
 
 /// Renders the mesh from `view` (same units as the mesh) coloured by the scalar (blue = lowest,
-/// red = highest, over the field's own range), with a colour bar; the ground plane of `ground` if
+/// red = highest, over the field's own range), with a colour bar (a mesh without triangles: its
+/// points); the ground plane of `ground` if
 /// given. InputError without an X display or for an unknown field name.
 Image render_field(const FieldMesh& mesh, const model::Camera& view, const FieldRenderOptions& options,
                    const model::GroundPlane* ground = nullptr);
