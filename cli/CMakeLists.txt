@@ -12,9 +12,10 @@ add_executable(papercraft
   src/booklet_command.cpp
   src/simulate_command.cpp
   src/verify_command.cpp
-  src/print3d_command.cpp)
+  src/print3d_command.cpp
+  src/scan_command.cpp)
 target_link_libraries(papercraft PRIVATE
-  papercraft::model papercraft::viz papercraft::sim papercraft::fab papercraft::check papercraft::print3d
+  papercraft::model papercraft::viz papercraft::sim papercraft::fab papercraft::check papercraft::print3d papercraft::scan
   papercraft::experiments papercraft::common papercraft::warnings
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(papercraft PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -17,6 +17,7 @@
 #include "print3d_command.hpp"
 #include "papercraft/common/errors.hpp"
 #include "papercraft/common/limits.hpp"
+#include "scan_command.hpp"
 #include "scene_commands.hpp"
 #include "simulate_command.hpp"
 #include "unfold_command.hpp"
@@ -443,6 +444,36 @@ void add_print3d_command(CLI::App& app, int& status) {
   cmd->callback([p, &status] { status = cli::run_print3d(*p); });
 }
 
+// Reports on built models: `report scan` measures a scan against its scene or a mesh (docs/scan.md).
+void add_report_commands(CLI::App& app, int& status) {
+  CLI::App* report = app.add_subcommand("report", "Accuracy reports on built and printed models");
+  report->require_subcommand(1);
+  auto p = std::make_shared<cli::ScanCommandOptions>();
+  CLI::App* cmd = report->add_subcommand(
+      "scan", "A scan (PLY, OBJ, STL mesh or point cloud, XYZ points) aligned to its reference (a scene or a mesh: "
+              "principal axes or landmarks, then ICP with a robust loss) and its distances both ways, Hausdorff, per "
+              "model: scan.json, scan.md, scan.html, scan_distances.vtp, scan_distance.png");
+  cmd->add_option("scan", p->scan, "Scan file (.ply, .obj, .stl, .xyz)")->required();
+  cmd->add_option("--reference", p->reference, "Scene (.json) or mesh (.ply, .obj, .off, .stl)")->required();
+  cmd->add_option("-o,--output", p->output_dir, "Output directory")->required();
+  cmd->add_option("--units", p->units, "The scan's units: mm, cm, m or in")->required();
+  cmd->add_option("--reference-units", p->reference_units, "A mesh reference's units (default: the scan's)");
+  cmd->add_option("--landmarks", p->landmarks, "Landmark pairs, one a line: sx sy sz rx ry rz (coarse start)");
+  cmd->add_flag("--scale-free", p->scale_free, "Fit one uniform scale too");
+  cmd->add_flag("!--no-align", p->align, "The scan is already in the reference's frame: measure only");
+  cmd->add_flag("!--no-render", p->render, "Do not render the distances (no X display needed)");
+  cmd->add_option("--threads", p->threads, "Threads for the closest-point queries (default: all; same results)");
+  cmd->add_option("--icp-points", p->icp_points, "Scan points taking part in ICP (default 20000)");
+  cmd->add_option("--reference-samples", p->reference_samples, "Reference samples for reference -> scan (default 100000)");
+  cmd->add_option("--seed", p->seed, "Seed of the reference samples (default 1)");
+  cmd->add_option("--overlap-distance", p->overlap_distance, "Overlap distance, fraction of the reference's diagonal (default 0.02)");
+  cmd->add_option("--min-overlap", p->min_overlap, "Share of scan points that must overlap, else alignment fails (default 0.5)");
+  cmd->add_option("--width", p->width_px, "Render width, pixels (default 1024)");
+  cmd->add_option("--height", p->height_px, "Render height, pixels (default 768)");
+  cmd->add_flag("!--no-times", p->times, "Write no wall times, so reruns give identical files");
+  cmd->callback([p, &status] { status = cli::run_report_scan(*p); });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -457,7 +488,7 @@ int main(int argc, char** argv) {
   for (auto* add : {add_build_command, add_render_command, add_info_command, add_replay_command, add_import_command,
                     add_export_command, add_calibrate_command, add_fabricate_command, add_sweep_command,
                     add_unfold_command, add_simulate_command, add_verify_command, add_print3d_command,
-                    add_booklet_command}) {
+                    add_booklet_command, add_report_commands}) {
     add(app, status);
   }
   try {

@@ -28,3 +28,7 @@ add_dependencies(test_print3d_cli papercraft)
 # `papercraft booklet` and the booklet `fabricate` writes; renders, so under xvfb (20-40 s: slow).
 papercraft_add_gtest(test_booklet_cli SOURCES test_booklet_cli.cpp LIBS nlohmann_json::nlohmann_json XVFB LABELS slow)
 add_dependencies(test_booklet_cli papercraft)
+# `papercraft report scan`: synthetic scans against a mesh and a scene, bad input; renders, so under xvfb.
+papercraft_add_gtest(test_scan_cli SOURCES test_scan_cli.cpp LIBS papercraft::scan papercraft::fab papercraft::viz
+  nlohmann_json::nlohmann_json XVFB LABELS integration)
+add_dependencies(test_scan_cli papercraft)

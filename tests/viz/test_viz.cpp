@@ -7,6 +7,7 @@
 #include "papercraft/common/errors.hpp"
 #include "papercraft/common/files.hpp"
 #include "papercraft/model/scene_io.hpp"
+#include "papercraft/viz/field_render.hpp"
 #include "papercraft/viz/render.hpp"
 #include "papercraft/viz/vtk_export.hpp"
 
@@ -58,6 +59,25 @@ TEST(Vtp, FacesAndEdgesReadBackWithTheirCounts) {
   // Deterministic bytes.
   write_faces_vtp(scene, dir / "again.vtp");
   EXPECT_EQ(read_text_file(dir / "scene.vtp"), read_text_file(dir / "again.vtp"));
+}
+
+TEST(Vtp, FieldMeshesWithAndWithoutTrianglesReadBack) {
+  FieldMesh cloud;
+  cloud.points = {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d(0, 0.1, 0.05)};
+  cloud.point_scalars.push_back({"distance_mm", {0.5, 2.5, 1.0}});
+  const fs::path dir = scratch("field_vtp");
+  write_field_vtp(cloud, dir / "cloud.vtp");
+  const VtuSummary c = read_vtp_summary(dir / "cloud.vtp");
+  EXPECT_EQ(c.points, 3);
+  EXPECT_EQ(c.cells, 3) << "one vertex cell a point";
+  EXPECT_DOUBLE_EQ(c.max_point_magnitude("distance_mm"), 2.5);
+  EXPECT_EQ(read_vtp_counts(dir / "cloud.vtp").polygons, 0);
+  FieldMesh mesh = cloud;
+  mesh.triangles = {{0, 1, 2}};
+  write_field_vtp(mesh, dir / "mesh.vtp");
+  EXPECT_EQ(read_vtp_counts(dir / "mesh.vtp").polygons, 1);
+  write_field_vtp(mesh, dir / "again.vtp");
+  EXPECT_EQ(read_text_file(dir / "mesh.vtp"), read_text_file(dir / "again.vtp"));
 }
 
 TEST(Render, FrontAndBackOfTheSheetShowTheirColours) {
