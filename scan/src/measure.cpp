@@ -279,8 +279,16 @@ ScanReport measure_scan(const ScanData& scan, const Reference& reference, const 
   // Reference -> scan: each reference sample's distance to the scan's surface (a mesh) or nearest
   // point (a point cloud).
   std::vector<double> sample_distance;
-  if (scan.is_mesh()) {
-    const detail::ClosestTriangles scan_tree(r.aligned_points_m, scan.triangles);
+  std::vector<std::array<int, 3>> scan_triangles;  // of positive area (a scan mesh may hold slivers)
+  for (const auto& tri : scan.triangles) {
+    const Vector3d& a = r.aligned_points_m[static_cast<std::size_t>(tri[0])];
+    if ((r.aligned_points_m[static_cast<std::size_t>(tri[1])] - a).cross(r.aligned_points_m[static_cast<std::size_t>(tri[2])] - a).norm() > 0.0) {
+      scan_triangles.push_back(tri);
+    }
+  }
+  const bool mesh = !scan_triangles.empty();
+  if (mesh) {
+    const detail::ClosestTriangles scan_tree(r.aligned_points_m, scan_triangles);
     const std::vector<detail::Hit> hits = scan_tree.closest_all(samples.points, options.threads);
     for (const detail::Hit& h : hits) sample_distance.push_back(h.distance);
   } else {
@@ -297,7 +305,7 @@ ScanReport measure_scan(const ScanData& scan, const Reference& reference, const 
   // refined against the point cloud to 1e-4 of the diagonal.
   r.hausdorff_scan_to_reference_m = detail::pmp_max_distance_to_triangles(r.aligned_points_m, reference.vertices_m, reference.triangles);
   r.hausdorff_reference_to_scan_m =
-      scan.is_mesh() ? detail::pmp_max_distance_to_triangles(samples.points, r.aligned_points_m, scan.triangles)
+      mesh ? detail::pmp_max_distance_to_triangles(samples.points, r.aligned_points_m, scan_triangles)
                      : detail::pmp_max_distance_to_point_set(reference.vertices_m, reference.triangles, r.aligned_points_m,
                                                              1e-4 * r.reference_diagonal_m);
   r.hausdorff_m = std::max(r.hausdorff_scan_to_reference_m, r.hausdorff_reference_to_scan_m);
