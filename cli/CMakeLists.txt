@@ -25,8 +25,8 @@ set(_family_unfold_sources src/unfold_command.cpp src/cut_file_outputs.cpp)
 set(_family_unfold_libs papercraft::fab papercraft::model)
 set(_family_print3d_sources src/print3d_command.cpp)
 set(_family_print3d_libs papercraft::print3d papercraft::fab papercraft::viz)
-set(_family_report_sources src/report_commands.cpp src/support_flags.cpp)
-set(_family_report_libs papercraft::accuracy papercraft::check papercraft::fab)
+set(_family_report_sources src/report_commands.cpp src/scan_command.cpp src/support_flags.cpp)
+set(_family_report_libs papercraft::accuracy papercraft::scan papercraft::check papercraft::fab papercraft::viz)
 
 # The scene summary is shared by `info` (model family) and `build` (scene family).
 add_library(papercraft_cli_summary STATIC src/scene_summary.cpp)
@@ -44,7 +44,7 @@ function(papercraft_add_cli_program name)
   target_link_libraries(${name} PRIVATE papercraft::common papercraft::warnings CLI11::CLI11
     nlohmann_json::nlohmann_json Eigen3::Eigen ${CMAKE_DL_LIBS})
   foreach(_lib papercraft_model papercraft_sim papercraft_fab papercraft_check papercraft_viz
-          papercraft_print3d papercraft_accuracy papercraft_experiments)
+          papercraft_print3d papercraft_accuracy papercraft_scan papercraft_experiments)
     target_include_directories(${name} PRIVATE $<TARGET_PROPERTY:${_lib},INTERFACE_INCLUDE_DIRECTORIES>)
   endforeach()
 endfunction()

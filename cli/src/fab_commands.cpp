@@ -76,7 +76,6 @@ void check_physics_flag(const std::string& physics) {
   }
 }
 
-
 // The sheet settings, checked before any work.
 fab::FabricationSettings sheet_settings(const FabricateOptions& options) {
   fab::FabricationSettings settings;

@@ -20,6 +20,7 @@
 #include "report_commands.hpp"
 #include "papercraft/common/errors.hpp"
 #include "papercraft/common/limits.hpp"
+#include "scan_command.hpp"
 #include "scene_commands.hpp"
 #include "simulate_command.hpp"
 #include "unfold_command.hpp"
@@ -470,11 +471,39 @@ void add_print3d_command(CLI::App& app, int& status) {
   cmd->callback([p, &status] { status = cli::run_command("print3d", "print3d", *p); });
 }
 
-// `report`: accuracy reports (docs/accuracy.md); `report accuracy` here.
+// `report scan` measures a scan of a built or printed model against its scene or a mesh (docs/scan.md).
+void add_report_scan_command(CLI::App* report, int& status) {
+  auto p = std::make_shared<cli::ScanCommandOptions>();
+  CLI::App* cmd = report->add_subcommand(
+      "scan", "A scan (PLY, OBJ, STL mesh or point cloud, XYZ points) aligned to its reference (a scene or a mesh: "
+              "principal axes or landmarks, then ICP with a robust loss) and its distances both ways, Hausdorff, per "
+              "model: scan.json, scan.md, scan.html, scan_distances.vtp, scan_distance.png");
+  cmd->add_option("scan", p->scan, "Scan file (.ply, .obj, .stl, .xyz)")->required();
+  cmd->add_option("--reference", p->reference, "Scene (.json) or mesh (.ply, .obj, .off, .stl)")->required();
+  cmd->add_option("-o,--output", p->output_dir, "Output directory")->required();
+  cmd->add_option("--units", p->units, "The scan's units: mm, cm, m or in")->required();
+  cmd->add_option("--reference-units", p->reference_units, "A mesh reference's units (default: the scan's)");
+  cmd->add_option("--landmarks", p->landmarks, "Landmark pairs, one a line: sx sy sz rx ry rz (coarse start)");
+  cmd->add_flag("--scale-free", p->scale_free, "Fit one uniform scale too");
+  cmd->add_flag("!--no-align", p->align, "The scan is already in the reference's frame: measure only");
+  cmd->add_flag("!--no-render", p->render, "Do not render the distances (no X display needed)");
+  cmd->add_option("--threads", p->threads, "Threads for the closest-point queries (default: all; same results)");
+  cmd->add_option("--icp-points", p->icp_points, "Scan points taking part in ICP (default 20000)");
+  cmd->add_option("--reference-samples", p->reference_samples, "Reference samples for reference -> scan (default 100000)");
+  cmd->add_option("--seed", p->seed, "Seed of the reference samples (default 1)");
+  cmd->add_option("--overlap-distance", p->overlap_distance, "Overlap distance, fraction of the reference's diagonal (default 0.02)");
+  cmd->add_option("--min-overlap", p->min_overlap, "Share of scan points that must overlap, else alignment fails (default 0.5)");
+  cmd->add_option("--width", p->width_px, "Render width, pixels (default 1024)");
+  cmd->add_option("--height", p->height_px, "Render height, pixels (default 768)");
+  cmd->add_flag("!--no-times", p->times, "Write no wall times, so reruns give identical files");
+  cmd->callback([p, &status] { status = cli::run_command("report", "report_scan", *p); });
+}
+
+// `report`: accuracy reports (docs/accuracy.md) and scans (docs/scan.md).
 void add_report_commands(CLI::App& app, int& status) {
   CLI::App* report = app.add_subcommand(
-      "report", "Accuracy reports of built scenes: measured vertex-pair distances against the virtual scene and "
-                "the errors the testbed predicts (docs/accuracy.md)");
+      "report", "Accuracy reports of built and printed scenes: measured vertex-pair distances against the virtual "
+                "scene and the errors the testbed predicts (docs/accuracy.md), scans against their scene (docs/scan.md)");
   report->require_subcommand(1);
   auto a = std::make_shared<cli::ReportAccuracyOptions>();
   CLI::App* cmd = report->add_subcommand(
@@ -500,6 +529,7 @@ void add_report_commands(CLI::App& app, int& status) {
   cmd->add_option("--mesh-size", a->mesh_size_m, "Shell model: largest triangle edge, metres (default 0.01)");
   add_support_flags(cmd, a->flags);
   cmd->callback([a, &status] { status = cli::run_command("report", "report_accuracy", *a); });
+  add_report_scan_command(report, status);
 }
 
 }  // namespace

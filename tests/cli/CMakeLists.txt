@@ -38,3 +38,7 @@ endif()
 # `papercraft report accuracy`: Table 3's figures, the prediction on the stage set, bad input.
 papercraft_add_gtest(test_report_cli SOURCES test_report_cli.cpp LIBS nlohmann_json::nlohmann_json LABELS integration)
 add_dependencies(test_report_cli papercraft)
+# `papercraft report scan`: synthetic scans against a mesh and a scene, bad input; renders, so under xvfb.
+papercraft_add_gtest(test_scan_cli SOURCES test_scan_cli.cpp LIBS papercraft::scan papercraft::fab papercraft::viz
+  nlohmann_json::nlohmann_json XVFB LABELS integration)
+add_dependencies(test_scan_cli papercraft)
