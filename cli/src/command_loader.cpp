@@ -8,6 +8,7 @@
 #include <map>
 
 #include "papercraft/common/errors.hpp"
+#include "papercraft/common/limits.hpp"
 
 namespace papercraft::cli {
 namespace {
@@ -53,6 +54,9 @@ int run_command_in_family(const std::string& family, const std::string& command,
   if (entry == nullptr) {
     throw InvariantError("the '" + family + "' commands have no '" + command + "' (" + symbol + ")");
   }
+  // The memory bound (papercraft/common/limits.hpp) is for the command's work: set it once the
+  // family's libraries are mapped, as they were at start when every family was linked in.
+  apply_memory_bound();
   return reinterpret_cast<CommandEntry>(entry)(options);
 }
 

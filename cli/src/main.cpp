@@ -550,8 +550,7 @@ int main(int argc, char** argv) {
     add(app, status);
   }
   try {
-    apply_memory_bound();
-    app.parse(argc, argv);
+    app.parse(argc, argv);  // the memory bound is set once the command's family is loaded
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {

@@ -1,6 +1,7 @@
 #pragma once
 // Running the real `papercraft` program from tests.
 #include <array>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -34,8 +35,18 @@ inline CommandResult run(const std::string& args, const std::string& env = "") {
   return run_command(env + " " + papercraft_binary() + " " + args + " 2>&1");
 }
 
+/// A short tag of this build tree (FNV-1a of its path), so that the scratch directories of two
+/// build trees running their suites at once do not collide.
+inline std::string build_tree_tag() {
+  std::uint32_t h = 2166136261u;
+  for (const char c : std::string(PAPERCRAFT_BINARY_DIR)) h = (h ^ static_cast<unsigned char>(c)) * 16777619u;
+  char text[9];
+  std::snprintf(text, sizeof text, "%08x", h);
+  return text;
+}
+
 inline std::filesystem::path scratch(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("papercraft_cli_" + name);
+  const auto dir = std::filesystem::temp_directory_path() / ("papercraft_cli_" + build_tree_tag() + "_" + name);
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

@@ -49,7 +49,8 @@ CommandResult shell(const std::string& command) {
 }
 
 fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("papercraft_faults_" + name);
+  const fs::path dir =
+      fs::temp_directory_path() / ("papercraft_faults_" + papercraft::cli::testing::build_tree_tag() + "_" + name);
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
